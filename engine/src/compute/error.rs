@@ -1,0 +1,23 @@
+use thiserror::Error;
+
+/// Everything that can go wrong talking to OpenCL.
+#[derive(Debug, Error)]
+pub enum ComputeError {
+    #[error(
+        "no OpenCL platform found (is an ICD installed? on Debian: apt-get install pocl-opencl-icd ocl-icd-opencl-dev)"
+    )]
+    NoPlatform,
+    #[error("no OpenCL device matches {wanted:?}; available devices:\n{available}")]
+    NoDevice { wanted: String, available: String },
+    #[error("OpenCL program `{program}` failed to build on {device}:\n{log}")]
+    Build { program: String, device: String, log: String },
+    #[error("OpenCL error while {doing}: {message}")]
+    Ocl { doing: String, message: String },
+}
+
+impl ComputeError {
+    /// Wraps an `ocl` error with what was being done.
+    pub fn ocl(doing: impl Into<String>, error: impl std::fmt::Display) -> Self {
+        Self::Ocl { doing: doing.into(), message: error.to_string() }
+    }
+}

@@ -1,0 +1,136 @@
+//! Loading RON data files with errors a person can act on.
+//!
+//! Every data file of the project (actors, scenes, app settings) goes through
+//! [`parse_ron`] / [`load_ron`], so every error carries the file, the line and
+//! the column, printed the way compilers print them (`FILE:LINE:COL: message`)
+//! so editors can jump to the spot.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+
+/// Where in a data file something is (1-based line and column).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Location {
+    pub line: usize,
+    pub col: usize,
+}
+
+/// An error in a data file: the file, the position and what went wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct DataError {
+    pub file: PathBuf,
+    /// `None` when the file could not be read at all.
+    pub location: Option<Location>,
+    pub message: String,
+}
+
+impl fmt::Display for DataError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.location {
+            Some(Location { line, col }) => {
+                write!(f, "{}:{line}:{col}: {}", self.file.display(), self.message)
+            }
+            None => write!(f, "{}: {}", self.file.display(), self.message),
+        }
+    }
+}
+
+impl DataError {
+    pub fn new(file: impl Into<PathBuf>, location: Option<Location>, message: impl Into<String>) -> Self {
+        Self { file: file.into(), location, message: message.into() }
+    }
+}
+
+/// The RON options every loader uses: newtype variants may be written without
+/// the inner parentheses (`Camera(fov_degrees: 60.0)` instead of `Camera((...))`).
+pub fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
+}
+
+/// Parses RON text; `file` names it in errors.
+pub fn parse_ron<T: DeserializeOwned>(file: &Path, text: &str) -> Result<T, DataError> {
+    ron_options().from_str(text).map_err(|e| {
+        let start = e.span.start;
+        DataError::new(file, Some(Location { line: start.line, col: start.col }), e.code.to_string())
+    })
+}
+
+/// Reads and parses a RON file.
+pub fn load_ron<T: DeserializeOwned>(file: &Path) -> Result<T, DataError> {
+    let text = read_text(file)?;
+    parse_ron(file, &text)
+}
+
+/// Reads a text file, naming it in the error.
+pub fn read_text(file: &Path) -> Result<String, DataError> {
+    std::fs::read_to_string(file).map_err(|e| DataError::new(file, None, format!("cannot read: {e}")))
+}
+
+/// Finds where `field: ...` is written in `text`, searching from the first
+/// occurrence of `after` (e.g. a component's name), so validation errors of
+/// a field found after parsing can still point at the line and column.
+/// Falls back to the position of `after`, then to the start of the file.
+pub fn locate_field(text: &str, after: &str, field: &str) -> Location {
+    let from = find_identifier(text, after, 0).unwrap_or(0);
+    let at = find_identifier(text, field, from)
+        .filter(|&i| text[i + field.len()..].trim_start().starts_with(':'))
+        .unwrap_or(from);
+    offset_to_location(text, at)
+}
+
+fn find_identifier(text: &str, ident: &str, from: usize) -> Option<usize> {
+    let is_ident = |c: char| c.is_alphanumeric() || c == '_';
+    let mut start = from;
+    while let Some(i) = text.get(start..)?.find(ident) {
+        let at = start + i;
+        let before_ok = text[..at].chars().next_back().is_none_or(|c| !is_ident(c));
+        let after_ok = text[at + ident.len()..].chars().next().is_none_or(|c| !is_ident(c));
+        if before_ok && after_ok {
+            return Some(at);
+        }
+        start = at + ident.len();
+    }
+    None
+}
+
+fn offset_to_location(text: &str, offset: usize) -> Location {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    Location { line, col }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    struct Thing {
+        #[allow(dead_code)]
+        size: f32,
+    }
+
+    #[test]
+    fn syntax_errors_carry_line_and_column() {
+        let err = parse_ron::<Thing>(Path::new("t.ron"), "(\n  sise: 1.0,\n)").unwrap_err();
+        assert_eq!(err.location, Some(Location { line: 2, col: 3 }));
+        assert!(err.to_string().starts_with("t.ron:2:3: "), "{err}");
+        assert!(err.message.contains("sise"), "{err}");
+    }
+
+    #[test]
+    fn locate_field_finds_the_field_after_the_component() {
+        let text = "A(\n radius: 1,\n)\nB(\n  radius: -1,\n)";
+        assert_eq!(locate_field(text, "B", "radius"), Location { line: 5, col: 3 });
+        assert_eq!(locate_field(text, "B", "missing"), Location { line: 4, col: 1 });
+    }
+
+    #[test]
+    fn unreadable_file_names_the_file() {
+        let err = load_ron::<Thing>(Path::new("/nonexistent/x.ron")).unwrap_err();
+        assert!(err.to_string().starts_with("/nonexistent/x.ron: cannot read"), "{err}");
+    }
+}
