@@ -1,12 +1,18 @@
 //! `OpenCLSystem`: device choice, context, queue and program builds with
-//! readable build logs, over the `ocl` crate.
+//! readable build logs, over the `ocl` crate; and the generic device
+//! primitives built on it: an exclusive prefix scan and a stable radix sort.
 
 mod device;
 mod error;
 mod program;
+mod scan;
 mod system;
+#[cfg(test)]
+mod test_rng;
+mod work_group;
 
 pub use device::{DeviceEntry, DeviceKind, list_devices};
 pub use error::ComputeError;
 pub use program::{Defines, KernelSource};
+pub use scan::PrefixScan;
 pub use system::OpenCLSystem;
