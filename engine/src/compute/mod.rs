@@ -5,6 +5,7 @@
 mod device;
 mod error;
 mod program;
+mod radix_sort;
 mod scan;
 mod system;
 #[cfg(test)]
@@ -14,5 +15,6 @@ mod work_group;
 pub use device::{DeviceEntry, DeviceKind, list_devices};
 pub use error::ComputeError;
 pub use program::{Defines, KernelSource};
+pub use radix_sort::RadixSort;
 pub use scan::PrefixScan;
 pub use system::OpenCLSystem;
