@@ -74,10 +74,32 @@ pub fn read_text(file: &Path) -> Result<String, DataError> {
 /// Falls back to the position of `after`, then to the start of the file.
 pub fn locate_field(text: &str, after: &str, field: &str) -> Location {
     let from = find_identifier(text, after, 0).unwrap_or(0);
-    let at = find_identifier(text, field, from)
-        .filter(|&i| text[i + field.len()..].trim_start().starts_with(':'))
-        .unwrap_or(from);
+    let at = find_field(text, field, from).unwrap_or(from);
     offset_to_location(text, at)
+}
+
+/// Finds a nested field written as `outer: ( ... inner: ...)` by following
+/// the path one field after another; stops at the deepest one found.
+pub fn locate_path(text: &str, path: &[&str]) -> Location {
+    let mut at = 0;
+    for field in path {
+        match find_field(text, field, at) {
+            Some(i) => at = i,
+            None => break,
+        }
+    }
+    offset_to_location(text, at)
+}
+
+fn find_field(text: &str, field: &str, from: usize) -> Option<usize> {
+    let mut start = from;
+    loop {
+        let i = find_identifier(text, field, start)?;
+        if text[i + field.len()..].trim_start().starts_with(':') {
+            return Some(i);
+        }
+        start = i + field.len();
+    }
 }
 
 fn find_identifier(text: &str, ident: &str, from: usize) -> Option<usize> {
@@ -126,6 +148,13 @@ mod tests {
         let text = "A(\n radius: 1,\n)\nB(\n  radius: -1,\n)";
         assert_eq!(locate_field(text, "B", "radius"), Location { line: 5, col: 3 });
         assert_eq!(locate_field(text, "B", "missing"), Location { line: 4, col: 1 });
+    }
+
+    #[test]
+    fn locate_path_follows_nested_fields() {
+        let text = "(\n spacing: 1,\n physics: (\n   kernel: X,\n   spacing: 2,\n ),\n)";
+        assert_eq!(locate_path(text, &["physics", "spacing"]), Location { line: 5, col: 4 });
+        assert_eq!(locate_path(text, &["spacing"]), Location { line: 2, col: 2 });
     }
 
     #[test]

@@ -1,1 +1,5 @@
-pub fn placeholder() {}
+//! The fluid on the engine: scenes, the SPH step on the device, the water
+//! components and the `sph` command line.
+
+pub mod scene;
+pub mod sph;

@@ -1,0 +1,156 @@
+//! The initial particles of a scene: fluid blocks on a cubic lattice of the
+//! spacing, and (with boundary-particle walls) layers of static particles
+//! behind each wall and inside each obstacle's shell.
+
+use std::f64::consts::PI;
+
+use super::schema::*;
+
+/// Fluid particles move; boundary particles are static walls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParticleKind {
+    Fluid,
+    Boundary,
+}
+
+/// The particles a scene starts with: fluid first (ids `0..fluid_count`),
+/// then boundary particles.
+#[derive(Clone, Debug, Default)]
+pub struct Layout {
+    pub positions: Vec<Vec3>,
+    pub velocities: Vec<Vec3>,
+    pub fluid_count: usize,
+}
+
+impl Layout {
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    pub fn kind(&self, index: usize) -> ParticleKind {
+        if index < self.fluid_count { ParticleKind::Fluid } else { ParticleKind::Boundary }
+    }
+
+    /// Builds the layout of a validated scene.
+    pub fn new(scene: &Scene) -> Self {
+        let mut layout = Layout::default();
+        for_each_fluid(scene, |p, block| {
+            layout.positions.push(p);
+            layout.velocities.push(initial_velocity(block.velocity, p));
+        });
+        layout.fluid_count = layout.positions.len();
+        if let Walls::BoundaryParticles { layers } = scene.physics.walls {
+            for_each_boundary(scene, layers, |p| {
+                layout.positions.push(p);
+                layout.velocities.push([0.0; 3]);
+            });
+        }
+        layout
+    }
+}
+
+/// The number of fluid particles, without allocating them.
+pub fn count_fluid(scene: &Scene) -> usize {
+    let mut n = 0;
+    for_each_fluid(scene, |_, _| n += 1);
+    n
+}
+
+/// The number of boundary particles, without allocating them.
+pub fn count_boundary(scene: &Scene) -> usize {
+    let mut n = 0;
+    if let Walls::BoundaryParticles { layers } = scene.physics.walls {
+        for_each_boundary(scene, layers, |_| n += 1);
+    }
+    n
+}
+
+fn initial_velocity(velocity: InitialVelocity, p: Vec3) -> Vec3 {
+    match velocity {
+        InitialVelocity::Rest => [0.0; 3],
+        InitialVelocity::Uniform(v) => v,
+        InitialVelocity::TaylorGreen { speed, length } => {
+            let (x, y) = (2.0 * PI * p[0] / length, 2.0 * PI * p[1] / length);
+            [-speed * x.cos() * y.sin(), speed * x.sin() * y.cos(), 0.0]
+        }
+    }
+}
+
+/// Lattice points `min + (i + 1/2) dp` that fit in `[min, max]`.
+fn lattice(min: f64, max: f64, dp: f64) -> impl Iterator<Item = f64> {
+    let n = ((max - min) / dp + 1e-9).floor().max(0.0) as usize;
+    (0..n).map(move |i| min + (i as f64 + 0.5) * dp)
+}
+
+fn for_each_fluid(scene: &Scene, mut f: impl FnMut(Vec3, &FluidBlock)) {
+    let dp = scene.spacing;
+    let margin = match scene.physics.walls {
+        Walls::BoundaryParticles { .. } => 0.5 * dp,
+        Walls::Reflect { .. } => 0.0,
+    };
+    for block in &scene.fluid {
+        for z in lattice(block.min[2], block.max[2], dp) {
+            for y in lattice(block.min[1], block.max[1], dp) {
+                for x in lattice(block.min[0], block.max[0], dp) {
+                    let p = [x, y, z];
+                    let blocked = scene
+                        .obstacles
+                        .iter()
+                        .any(|o| (0..3).all(|a| p[a] > o.min[a] - margin && p[a] < o.max[a] + margin));
+                    if !blocked {
+                        f(p, block);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Coordinates along one axis for the walls: the interior lattice (fitted
+/// to the domain) plus `layers` wall coordinates on each side of a wall axis.
+/// The flag says whether a coordinate lies in a wall.
+fn wall_axis(min: f64, max: f64, dp: f64, layers: u32, periodic: bool) -> Vec<(f64, bool)> {
+    let cells = ((max - min) / dp).round().max(1.0) as usize;
+    let step = (max - min) / cells as f64;
+    let interior = (0..cells).map(|i| (min + (i as f64 + 0.5) * step, false));
+    if periodic {
+        return interior.collect();
+    }
+    let below = (0..layers).rev().map(|k| (min - (k as f64 + 0.5) * dp, true));
+    let above = (0..layers).map(|k| (max + (k as f64 + 0.5) * dp, true));
+    below.chain(interior).chain(above).collect()
+}
+
+fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
+    let dp = scene.spacing;
+    let periodic = scene.periodic.axes();
+    let axes: Vec<Vec<(f64, bool)>> =
+        (0..3).map(|a| wall_axis(scene.domain.min[a], scene.domain.max[a], dp, layers, periodic[a])).collect();
+    for &(z, wz) in &axes[2] {
+        for &(y, wy) in &axes[1] {
+            for &(x, wx) in &axes[0] {
+                if wx || wy || wz {
+                    f([x, y, z]);
+                }
+            }
+        }
+    }
+    let shell = layers as f64 * dp;
+    for o in &scene.obstacles {
+        for z in lattice(o.min[2], o.max[2], dp) {
+            for y in lattice(o.min[1], o.max[1], dp) {
+                for x in lattice(o.min[0], o.max[0], dp) {
+                    let p = [x, y, z];
+                    let deep = (0..3).all(|a| p[a] > o.min[a] + shell && p[a] < o.max[a] - shell);
+                    if !deep {
+                        f(p);
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,35 @@
+//! Scene files: loading, validation and the initial particle layout.
+
+mod layout;
+mod schema;
+mod validate;
+
+use std::path::Path;
+
+use engine::data::{self, DataError};
+
+pub use layout::{Layout, ParticleKind, count_boundary, count_fluid};
+
+/// (fluid, boundary) particle counts of a scene, without allocating them.
+pub fn layout_counts(scene: &Scene) -> (usize, usize) {
+    (count_fluid(scene), count_boundary(scene))
+}
+pub use schema::*;
+pub use validate::SceneIssue;
+
+/// Loads and validates a scene file. Every error names the file, the line
+/// and the column (of the offending field for validation errors).
+pub fn load_scene(file: &Path) -> Result<Scene, DataError> {
+    let text = data::read_text(file)?;
+    parse_scene(file, &text)
+}
+
+/// Parses and validates scene text; `file` names it in errors.
+pub fn parse_scene(file: &Path, text: &str) -> Result<Scene, DataError> {
+    let scene: Scene = data::parse_ron(file, text)?;
+    scene.validate().map_err(|issue| {
+        let location = data::locate_path(text, &issue.path);
+        DataError::new(file, Some(location), format!("{}: {}", issue.path.join("."), issue.message))
+    })?;
+    Ok(scene)
+}

@@ -1,0 +1,223 @@
+//! The scene file format: what a `data/scenes/*.ron` file may say.
+//! Documented with one example per option in `data/README.md`.
+
+use serde::Deserialize;
+
+/// A point or vector in metres (y is up).
+pub type Vec3 = [f64; 3];
+
+/// A whole scene: the box, the particles and the physics they obey.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// The fluid's container: an axis-aligned box (interior, in metres).
+    pub domain: Aabb,
+    /// Axes on which the domain wraps around instead of having walls.
+    #[serde(default)]
+    pub periodic: Periodic,
+    /// Initial particle spacing `dp` in metres.
+    pub spacing: f64,
+    /// Blocks filled with fluid particles on a cubic lattice of `spacing`.
+    pub fluid: Vec<FluidBlock>,
+    /// Solid boxes inside the domain.
+    #[serde(default)]
+    pub obstacles: Vec<Aabb>,
+    pub physics: Physics,
+}
+
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Aabb {
+    pub fn size(&self) -> Vec3 {
+        [self.max[0] - self.min[0], self.max[1] - self.min[1], self.max[2] - self.min[2]]
+    }
+
+    pub fn contains(&self, p: Vec3) -> bool {
+        (0..3).all(|a| p[a] >= self.min[a] && p[a] <= self.max[a])
+    }
+
+    pub fn contains_box(&self, other: &Aabb) -> bool {
+        self.contains(other.min) && self.contains(other.max)
+    }
+}
+
+/// Which axes wrap around.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Periodic {
+    #[serde(default)]
+    pub x: bool,
+    #[serde(default)]
+    pub y: bool,
+    #[serde(default)]
+    pub z: bool,
+}
+
+impl Periodic {
+    pub fn axes(&self) -> [bool; 3] {
+        [self.x, self.y, self.z]
+    }
+}
+
+/// A block of fluid, optionally with an initial velocity field.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    pub min: Vec3,
+    pub max: Vec3,
+    #[serde(default)]
+    pub velocity: InitialVelocity,
+}
+
+/// The velocity particles start with.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+pub enum InitialVelocity {
+    #[default]
+    Rest,
+    Uniform(Vec3),
+    /// The 2D Taylor-Green vortex in the x-y plane with period `length`:
+    /// u = -U cos(2 pi x/L) sin(2 pi y/L), v = U sin(2 pi x/L) cos(2 pi y/L).
+    TaylorGreen {
+        speed: f64,
+        length: f64,
+    },
+}
+
+/// The physical model, compiled into the kernels (`-D` options).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    #[serde(default = "default_gravity")]
+    pub gravity: Vec3,
+    /// Rest density rho0 in kg/m^3.
+    #[serde(default = "default_rest_density")]
+    pub rest_density: f64,
+    /// Smoothing length h; the support radius is `kernel.support_factor() * h`.
+    pub smoothing_length: SmoothingLength,
+    #[serde(default)]
+    pub kernel: KernelChoice,
+    pub equation_of_state: EquationOfState,
+    #[serde(default)]
+    pub viscosity: Viscosity,
+    #[serde(default)]
+    pub walls: Walls,
+    pub time_step: TimeStep,
+    /// The most neighbours a particle stores (`neighbours_to_find` of the thesis).
+    #[serde(default = "default_neighbours")]
+    pub neighbours_to_find: u32,
+}
+
+fn default_gravity() -> Vec3 {
+    [0.0, -9.81, 0.0]
+}
+fn default_rest_density() -> f64 {
+    1000.0
+}
+fn default_neighbours() -> u32 {
+    64
+}
+
+/// The smoothing length, absolute or as a multiple of the spacing.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+pub enum SmoothingLength {
+    Metres(f64),
+    Spacings(f64),
+}
+
+/// The smoothing kernel family.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum KernelChoice {
+    /// Mueller, Charypar & Gross 2003: poly6 for density, spiky gradient for
+    /// pressure, viscosity-kernel Laplacian; support radius = h (the thesis).
+    #[default]
+    Mueller,
+    /// Wendland C2 (Wendland 1995; Dehnen & Aly 2012), support 2h.
+    Wendland,
+    /// The M4 cubic spline (Monaghan & Lattanzio 1985), support 2h.
+    CubicSpline,
+}
+
+impl KernelChoice {
+    /// Support radius over smoothing length.
+    pub fn support_factor(self) -> f64 {
+        match self {
+            KernelChoice::Mueller => 1.0,
+            KernelChoice::Wendland | KernelChoice::CubicSpline => 2.0,
+        }
+    }
+}
+
+/// Pressure from density.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+pub enum EquationOfState {
+    /// p = k (rho - rho0) (Desbrun & Gascuel 1996; the thesis).
+    Linear { stiffness: f64 },
+    /// Tait: p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma (Monaghan 1994;
+    /// Becker & Teschner 2007). `clamp_negative` sets p = max(p, 0), which keeps
+    /// free surfaces of summation-density SPH from clumping.
+    Tait {
+        speed_of_sound: f64,
+        #[serde(default = "default_gamma")]
+        gamma: f64,
+        #[serde(default)]
+        clamp_negative: bool,
+        /// Added to p (Taylor-Green needs it to keep p > 0 in the vortex cores).
+        #[serde(default)]
+        background_pressure: f64,
+    },
+}
+
+fn default_gamma() -> f64 {
+    7.0
+}
+
+/// Viscous forces.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+pub enum Viscosity {
+    #[default]
+    None,
+    /// The Laplacian of Mueller's viscosity kernel with dynamic viscosity mu (the thesis).
+    Laplacian { dynamic_viscosity: f64 },
+    /// Monaghan's (1992) artificial viscosity with coefficient alpha.
+    Artificial { alpha: f64 },
+}
+
+/// What keeps the fluid in the box.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+pub enum Walls {
+    /// Particles that would leave the box are reflected (the thesis): the
+    /// position is mirrored and the normal velocity reversed and scaled by
+    /// `restitution`.
+    Reflect { restitution: f64 },
+    /// Static boundary particles in `layers` layers behind each wall and in
+    /// each obstacle (Akinci et al. 2012: volume-weighted boundary density
+    /// and pressure mirroring).
+    BoundaryParticles { layers: u32 },
+}
+
+impl Default for Walls {
+    fn default() -> Self {
+        Walls::Reflect { restitution: 0.5 }
+    }
+}
+
+/// How the time step is chosen.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+pub enum TimeStep {
+    Fixed(f64),
+    /// dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 / nu)
+    /// (Monaghan 1992; Morris et al. 1997), capped at `max`.
+    Adaptive {
+        cfl: f64,
+        max: f64,
+    },
+}

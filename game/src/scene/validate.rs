@@ -1,0 +1,183 @@
+//! Refusing impossible scenes before anything is allocated.
+
+use super::layout;
+use super::schema::*;
+
+/// What is wrong with a scene, and which field (a path such as
+/// `physics.smoothing_length`) says so.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneIssue {
+    pub path: Vec<&'static str>,
+    pub message: String,
+}
+
+fn issue(path: &[&'static str], message: impl Into<String>) -> SceneIssue {
+    SceneIssue { path: path.to_vec(), message: message.into() }
+}
+
+fn positive(path: &[&'static str], value: f64) -> Result<(), SceneIssue> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(issue(path, format!("must be a positive number, found {value}")))
+    }
+}
+
+fn non_negative(path: &[&'static str], value: f64) -> Result<(), SceneIssue> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(issue(path, format!("must be zero or positive, found {value}")))
+    }
+}
+
+fn check_box(path: &[&'static str], min: Vec3, max: Vec3) -> Result<(), SceneIssue> {
+    for a in 0..3 {
+        if !(min[a].is_finite() && max[a].is_finite() && min[a] < max[a]) {
+            return Err(issue(path, format!("min must be below max on every axis, found min {min:?} max {max:?}")));
+        }
+    }
+    Ok(())
+}
+
+/// The largest grid the neighbour search accepts (cells), so a tiny
+/// smoothing length in a big box is refused instead of exhausting memory.
+pub const MAX_GRID_CELLS: u64 = 1 << 27;
+
+impl Scene {
+    /// Checks everything that can be checked without a device.
+    pub fn validate(&self) -> Result<(), SceneIssue> {
+        if self.name.trim().is_empty() {
+            return Err(issue(&["name"], "must not be empty"));
+        }
+        positive(&["spacing"], self.spacing)?;
+        check_box(&["domain"], self.domain.min, self.domain.max)?;
+        for block in &self.fluid {
+            check_box(&["fluid"], block.min, block.max)?;
+            if !self.domain.contains_box(&Aabb { min: block.min, max: block.max }) {
+                return Err(issue(
+                    &["fluid"],
+                    format!(
+                        "fluid block {:?}..{:?} lies (partly) outside the domain {:?}..{:?}",
+                        block.min, block.max, self.domain.min, self.domain.max
+                    ),
+                ));
+            }
+            if let InitialVelocity::TaylorGreen { speed, length } = block.velocity {
+                non_negative(&["fluid", "speed"], speed)?;
+                positive(&["fluid", "length"], length)?;
+            }
+        }
+        for obstacle in &self.obstacles {
+            check_box(&["obstacles"], obstacle.min, obstacle.max)?;
+            if !self.domain.contains_box(obstacle) {
+                return Err(issue(&["obstacles"], "obstacle lies (partly) outside the domain"));
+            }
+        }
+        self.physics.validate(self.spacing)?;
+        let support = self.support_radius();
+        for (a, axis) in ["x", "y", "z"].into_iter().enumerate() {
+            let length = self.domain.size()[a];
+            if self.periodic.axes()[a] && length < 2.0 * support {
+                return Err(issue(
+                    &["periodic", axis],
+                    format!(
+                        "a periodic axis must be at least twice the support radius long ({:.4} m), found {length:.4} m",
+                        2.0 * support
+                    ),
+                ));
+            }
+        }
+        let cells = crate::sph::Grid::new(self).cell_count() as u64;
+        if cells > MAX_GRID_CELLS {
+            return Err(issue(
+                &["physics", "smoothing_length"],
+                format!(
+                    "the neighbour grid would have {cells} cells (at most {MAX_GRID_CELLS}): smoothing length too small for the domain"
+                ),
+            ));
+        }
+        if layout::count_fluid(self) == 0 {
+            return Err(issue(&["fluid"], "the fluid blocks hold no particle at this spacing"));
+        }
+        Ok(())
+    }
+
+    /// Smoothing length h in metres.
+    pub fn smoothing_length(&self) -> f64 {
+        match self.physics.smoothing_length {
+            SmoothingLength::Metres(h) => h,
+            SmoothingLength::Spacings(k) => k * self.spacing,
+        }
+    }
+
+    /// Radius beyond which the kernel vanishes.
+    pub fn support_radius(&self) -> f64 {
+        self.physics.kernel.support_factor() * self.smoothing_length()
+    }
+}
+
+impl Physics {
+    fn validate(&self, spacing: f64) -> Result<(), SceneIssue> {
+        for (a, g) in self.gravity.iter().enumerate() {
+            if !g.is_finite() {
+                return Err(issue(&["physics", "gravity"], format!("component {a} is not a finite number")));
+            }
+        }
+        positive(&["physics", "rest_density"], self.rest_density)?;
+        let h = match self.smoothing_length {
+            SmoothingLength::Metres(h) => h,
+            SmoothingLength::Spacings(k) => k * spacing,
+        };
+        positive(&["physics", "smoothing_length"], h)?;
+        if h < spacing {
+            return Err(issue(
+                &["physics", "smoothing_length"],
+                format!("must not be smaller than the spacing ({spacing} m), found {h} m"),
+            ));
+        }
+        if !(1..=1024).contains(&self.neighbours_to_find) {
+            return Err(issue(&["physics", "neighbours_to_find"], "must be between 1 and 1024"));
+        }
+        match self.equation_of_state {
+            EquationOfState::Linear { stiffness } => positive(&["physics", "stiffness"], stiffness)?,
+            EquationOfState::Tait { speed_of_sound, gamma, background_pressure, .. } => {
+                positive(&["physics", "speed_of_sound"], speed_of_sound)?;
+                if !(gamma.is_finite() && gamma >= 1.0) {
+                    return Err(issue(&["physics", "gamma"], format!("must be at least 1, found {gamma}")));
+                }
+                non_negative(&["physics", "background_pressure"], background_pressure)?;
+            }
+        }
+        match self.viscosity {
+            Viscosity::None => {}
+            Viscosity::Laplacian { dynamic_viscosity } => {
+                non_negative(&["physics", "dynamic_viscosity"], dynamic_viscosity)?
+            }
+            Viscosity::Artificial { alpha } => non_negative(&["physics", "alpha"], alpha)?,
+        }
+        match self.walls {
+            Walls::Reflect { restitution } => {
+                if !(0.0..=1.0).contains(&restitution) {
+                    return Err(issue(&["physics", "restitution"], format!("must be in [0, 1], found {restitution}")));
+                }
+            }
+            Walls::BoundaryParticles { layers } => {
+                if !(1..=8).contains(&layers) {
+                    return Err(issue(&["physics", "layers"], format!("must be between 1 and 8, found {layers}")));
+                }
+            }
+        }
+        match self.time_step {
+            TimeStep::Fixed(dt) => positive(&["physics", "time_step"], dt)?,
+            TimeStep::Adaptive { cfl, max } => {
+                positive(&["physics", "cfl"], cfl)?;
+                if cfl > 1.0 {
+                    return Err(issue(&["physics", "cfl"], format!("must not exceed 1, found {cfl}")));
+                }
+                positive(&["physics", "max"], max)?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,23 @@
+//! The host side of the SPH step: the model, the grid, the device buffers,
+//! the kernel pipeline, the time-step control and the CPU reference.
+
+mod buffers;
+mod grid;
+mod kernel;
+mod model;
+mod pipeline;
+pub mod reference;
+mod simulation;
+mod stage;
+mod timestep;
+
+pub use buffers::{Buffers, ParticleState};
+pub use grid::Grid;
+pub use kernel::SmoothingKernel;
+pub use model::Model;
+pub use pipeline::{DeviceParticles, Health, Pipeline, SOURCES};
+pub use simulation::{Frame, Simulation, SimulationError};
+pub use stage::{Stage, StageTimings};
+pub use timestep::adaptive_dt;
+#[cfg(test)]
+mod pipeline_tests;

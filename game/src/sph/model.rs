@@ -1,0 +1,154 @@
+//! The physical model of a scene, resolved into numbers, and the `-D`
+//! options that compile exactly that model into the kernels.
+
+use engine::compute::Defines;
+
+use super::{Grid, SmoothingKernel};
+use crate::scene::{EquationOfState, KernelChoice, Scene, TimeStep, Viscosity, Walls};
+
+/// Everything the step needs to know about the physics of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub grid: Grid,
+    pub kernel: SmoothingKernel,
+    /// Mass of a fluid particle: rho0 dp^3.
+    pub particle_mass: f64,
+    pub rest_density: f64,
+    pub gravity: [f64; 3],
+    pub equation_of_state: EquationOfState,
+    pub viscosity: Viscosity,
+    pub walls: Walls,
+    pub time_step: TimeStep,
+    pub neighbours_to_find: u32,
+    /// The box integrate keeps particles in: the domain for reflecting walls,
+    /// the outside of the boundary layers for boundary particles.
+    pub wall_min: [f64; 3],
+    pub wall_max: [f64; 3],
+}
+
+impl Model {
+    pub fn new(scene: &Scene) -> Self {
+        let grid = Grid::new(scene);
+        let (wall_min, wall_max) = match scene.physics.walls {
+            Walls::Reflect { .. } => (scene.domain.min, scene.domain.max),
+            Walls::BoundaryParticles { .. } => {
+                (grid.min, [grid.min[0] + grid.size[0], grid.min[1] + grid.size[1], grid.min[2] + grid.size[2]])
+            }
+        };
+        let physics = &scene.physics;
+        Model {
+            grid,
+            kernel: SmoothingKernel::new(physics.kernel, scene.smoothing_length()),
+            particle_mass: physics.rest_density * scene.spacing.powi(3),
+            rest_density: physics.rest_density,
+            gravity: physics.gravity,
+            equation_of_state: physics.equation_of_state,
+            viscosity: physics.viscosity,
+            walls: physics.walls,
+            time_step: physics.time_step,
+            neighbours_to_find: physics.neighbours_to_find,
+            wall_min,
+            wall_max,
+        }
+    }
+
+    /// The speed of sound c0 = sqrt(dp/drho) at rest density.
+    pub fn speed_of_sound(&self) -> f64 {
+        match self.equation_of_state {
+            EquationOfState::Linear { stiffness } => stiffness.sqrt(),
+            EquationOfState::Tait { speed_of_sound, .. } => speed_of_sound,
+        }
+    }
+
+    /// Tait's B = c0^2 rho0 / gamma.
+    pub fn tait_b(&self) -> f64 {
+        match self.equation_of_state {
+            EquationOfState::Tait { speed_of_sound, gamma, .. } => speed_of_sound.powi(2) * self.rest_density / gamma,
+            EquationOfState::Linear { .. } => 0.0,
+        }
+    }
+
+    /// Pressure from density (the CPU twin of `equation_of_state` in kernels/density.cl).
+    pub fn pressure(&self, density: f64) -> f64 {
+        match self.equation_of_state {
+            EquationOfState::Linear { stiffness } => stiffness * (density - self.rest_density),
+            EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. } => {
+                let p = self.tait_b() * ((density / self.rest_density).powf(gamma) - 1.0) + background_pressure;
+                if clamp_negative { p.max(0.0) } else { p }
+            }
+        }
+    }
+
+    /// Device memory the particles and the grid need, in bytes.
+    pub fn device_bytes(&self, particles: usize) -> u64 {
+        let per_particle = 2 * (16 + 16 + 4) // position, velocity, id, twice (sort ping-pong)
+            + 16 + 4 + 4 // acceleration, density, pressure
+            + 4 * 4 // cell, index (and the sort's scratch twins)
+            + 4 + 4 * self.neighbours_to_find as u64; // neighbour count and map
+        let per_cell = 4 + 64 * 4; // cell_start, voxel neighbours
+        particles as u64 * per_particle + self.grid.cell_count() as u64 * per_cell
+    }
+
+    /// The build options for exactly this model.
+    pub fn defines(&self) -> Defines {
+        let mut d = Defines::new();
+        let g = &self.grid;
+        for (a, axis) in ["X", "Y", "Z"].iter().enumerate() {
+            d.set(&format!("GRID_CELLS_{axis}"), g.cells[a]);
+            d.set_float(&format!("GRID_MIN_{axis}"), g.min[a]);
+            d.set_float(&format!("CELL_SIZE_{axis}"), g.cell_size[a]);
+            d.set_float(&format!("DOMAIN_SIZE_{axis}"), g.size[a]);
+            d.set(&format!("PERIODIC_{axis}"), g.periodic[a] as u32);
+            d.set_float(&format!("WALL_MIN_{axis}"), self.wall_min[a]);
+            d.set_float(&format!("WALL_MAX_{axis}"), self.wall_max[a]);
+            d.set_float(&format!("GRAVITY_{axis}"), self.gravity[a]);
+        }
+        let k = &self.kernel;
+        d.set_float("SMOOTHING_LENGTH", k.smoothing_length);
+        d.set_float("SUPPORT_RADIUS", k.support_radius);
+        d.set_float("KERNEL_NORM", k.norm);
+        match k.choice {
+            KernelChoice::Mueller => {
+                d.flag("KERNEL_MUELLER").set_float("SPIKY_GRAD_NORM", k.spiky_gradient_norm());
+            }
+            KernelChoice::Wendland => {
+                d.flag("KERNEL_WENDLAND");
+            }
+            KernelChoice::CubicSpline => {
+                d.flag("KERNEL_CUBIC_SPLINE");
+            }
+        }
+        d.set_float("REST_DENSITY", self.rest_density);
+        d.set_float("SPEED_OF_SOUND", self.speed_of_sound());
+        match self.equation_of_state {
+            EquationOfState::Linear { stiffness } => {
+                d.flag("EOS_LINEAR").set_float("STIFFNESS", stiffness);
+            }
+            EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. } => {
+                d.flag("EOS_TAIT")
+                    .set_float("TAIT_B", self.tait_b())
+                    .set_float("TAIT_GAMMA", gamma)
+                    .set("CLAMP_NEGATIVE_PRESSURE", clamp_negative as u32)
+                    .set_float("BACKGROUND_PRESSURE", background_pressure);
+            }
+        }
+        match self.viscosity {
+            Viscosity::None => {}
+            Viscosity::Laplacian { dynamic_viscosity } => {
+                d.flag("VISCOSITY_LAPLACIAN")
+                    .set_float("DYNAMIC_VISCOSITY", dynamic_viscosity)
+                    .set_float("VISCOSITY_LAPLACIAN_NORM", k.viscosity_laplacian_norm());
+            }
+            Viscosity::Artificial { alpha } => {
+                d.flag("VISCOSITY_ARTIFICIAL").set_float("ARTIFICIAL_ALPHA", alpha);
+            }
+        }
+        let restitution = match self.walls {
+            Walls::Reflect { restitution } => restitution,
+            Walls::BoundaryParticles { .. } => 0.0,
+        };
+        d.set_float("RESTITUTION", restitution);
+        d.set("NEIGHBOURS_TO_FIND", self.neighbours_to_find);
+        d
+    }
+}

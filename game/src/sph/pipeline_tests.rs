@@ -1,0 +1,317 @@
+//! Each kernel of the pipeline against the CPU reference, on random valid
+//! particle sets (a fresh seed each run, printed on failure), on PoCL.
+
+use std::sync::OnceLock;
+
+use ocl::prm::Float4;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+use engine::compute::OpenCLSystem;
+
+use super::reference::{self, Particles};
+use super::{Model, Pipeline};
+use crate::scene::*;
+
+pub(crate) fn opencl() -> &'static OpenCLSystem {
+    static CL: OnceLock<OpenCLSystem> = OnceLock::new();
+    CL.get_or_init(|| OpenCLSystem::new(None).expect("an OpenCL device (PoCL in CI)"))
+}
+
+fn seeded() -> (StdRng, u64) {
+    let seed = rand::rng().random();
+    (StdRng::seed_from_u64(seed), seed)
+}
+
+/// A box 1 x 0.6 x 0.5 m with one periodic axis, and a model of each kind.
+fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, periodic: Periodic) -> Scene {
+    Scene {
+        name: "random".into(),
+        description: String::new(),
+        domain: Aabb { min: [0.0, 0.0, 0.0], max: [1.0, 0.6, 0.5] },
+        periodic,
+        spacing: 0.03,
+        fluid: vec![FluidBlock { min: [0.0; 3], max: [0.3, 0.3, 0.3], velocity: InitialVelocity::Rest }],
+        obstacles: vec![],
+        physics: Physics {
+            gravity: [0.0, -9.81, 0.0],
+            rest_density: 1000.0,
+            smoothing_length: SmoothingLength::Metres(if kernel == KernelChoice::Mueller { 0.1 } else { 0.05 }),
+            kernel,
+            equation_of_state: eos,
+            viscosity,
+            walls: Walls::Reflect { restitution: 0.4 },
+            time_step: TimeStep::Fixed(1e-3),
+            neighbours_to_find: 512,
+        },
+    }
+}
+
+fn models() -> Vec<Scene> {
+    let tait =
+        EquationOfState::Tait { speed_of_sound: 30.0, gamma: 7.0, clamp_negative: false, background_pressure: 0.0 };
+    vec![
+        scene(
+            KernelChoice::Mueller,
+            EquationOfState::Linear { stiffness: 3.0 },
+            Viscosity::Laplacian { dynamic_viscosity: 0.5 },
+            Periodic { x: true, y: false, z: false },
+        ),
+        scene(
+            KernelChoice::Wendland,
+            tait,
+            Viscosity::Artificial { alpha: 0.1 },
+            Periodic { x: false, y: false, z: true },
+        ),
+        scene(KernelChoice::CubicSpline, tait, Viscosity::None, Periodic::default()),
+    ]
+}
+
+/// Random particles: most uniform in the box, a dense cluster in one cell,
+/// a slab hugging the periodic or wall faces, and some boundary particles.
+fn random_particles(rng: &mut StdRng, scene: &Scene, model: &Model, n: usize) -> Particles {
+    let d = &scene.domain;
+    let mut p = Particles::default();
+    let size = d.size();
+    let cell = model.grid.cell_size;
+    for i in 0..n {
+        let mut x = [0.0; 3];
+        for a in 0..3 {
+            let u: f64 = rng.random();
+            x[a] = match i % 5 {
+                // a cluster inside one cell
+                0 => d.min[a] + cell[a] * (0.2 + 0.6 * u),
+                // close to the low or high face
+                1 => {
+                    if rng.random_bool(0.5) {
+                        d.min[a] + 0.02 * u * size[a]
+                    } else {
+                        d.max[a] - 0.02 * u * size[a]
+                    }
+                }
+                _ => d.min[a] + u * size[a] * 0.999,
+            };
+        }
+        p.position.push(x);
+        p.velocity.push([rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)]);
+        let boundary = i % 11 == 3;
+        p.boundary.push(boundary);
+        p.weight.push(if boundary { model.particle_mass * rng.random_range(0.5..1.5) } else { model.particle_mass });
+    }
+    // leave the upper part of the box empty so the grid has runs of empty cells
+    for x in &mut p.position {
+        x[1] = d.min[1] + (x[1] - d.min[1]) * 0.6;
+    }
+    p
+}
+
+fn upload(pipeline: &mut Pipeline, p: &Particles) {
+    let f4 = |v: [f64; 3], w: f64| Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, w as f32);
+    let position: Vec<Float4> = p.position.iter().zip(&p.weight).map(|(&x, &w)| f4(x, w)).collect();
+    let velocity: Vec<Float4> =
+        p.velocity.iter().zip(&p.boundary).map(|(&v, &b)| f4(v, if b { 1.0 } else { 0.0 })).collect();
+    let ids: Vec<u32> = (0..p.position.len() as u32).collect();
+    pipeline.upload(&position, &velocity, &ids).unwrap();
+}
+
+/// The reference particles in the device's sorted order (f32-rounded, as uploaded).
+fn sorted_reference(p: &Particles, ids: &[u32]) -> Particles {
+    let r = |v: [f64; 3]| v.map(|x| x as f32 as f64);
+    let mut out = Particles::default();
+    for &id in ids {
+        let i = id as usize;
+        out.position.push(r(p.position[i]));
+        out.velocity.push(r(p.velocity[i]));
+        out.weight.push(p.weight[i] as f32 as f64);
+        out.boundary.push(p.boundary[i]);
+    }
+    out
+}
+
+#[test]
+fn voxel_neighbours_match_the_reference() {
+    for scene in models() {
+        let model = Model::new(&scene);
+        let pipeline = Pipeline::new(opencl(), &model, 10, &[]).unwrap();
+        let device = pipeline.read(|b| &b.voxel_neighbours).unwrap();
+        assert_eq!(device, reference::voxel_neighbours(&model.grid), "{:?} grid {:?}", scene.periodic, model.grid);
+    }
+}
+
+#[test]
+fn grid_sort_and_neighbour_map_match_the_reference() {
+    let (mut rng, seed) = seeded();
+    for scene in models() {
+        let model = Model::new(&scene);
+        let n = 1500;
+        let p = random_particles(&mut rng, &scene, &model, n);
+        let mut pipeline = Pipeline::new(opencl(), &model, n, &[]).unwrap();
+        upload(&mut pipeline, &p);
+        pipeline.find_neighbours().unwrap();
+        let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
+        let cells = pipeline.read(|b| &b.particle_cell).unwrap();
+        let rounded = sorted_reference(&p, &(0..n as u32).collect::<Vec<_>>());
+        let ref_cells = reference::hash(&model.grid, &rounded.position);
+        let order = reference::sort_by_cell(&ref_cells);
+        assert_eq!(ids, order, "seed {seed}: the sort is not the stable sort by cell");
+        let sorted_cells: Vec<u32> = order.iter().map(|&i| ref_cells[i as usize]).collect();
+        assert_eq!(cells, sorted_cells, "seed {seed}");
+        let starts = pipeline.read(|b| &b.cell_start).unwrap();
+        assert_eq!(starts, reference::cell_start(model.grid.cell_count(), &sorted_cells), "seed {seed}");
+
+        assert_eq!(pipeline.overflow().unwrap(), 0, "seed {seed}: the test's neighbour cap is too small");
+        let sorted = sorted_reference(&p, &ids);
+        let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+        let counts = pipeline.read(|b| &b.neighbour_count).unwrap();
+        let map = pipeline.read(|b| &b.neighbours).unwrap();
+        let k = model.neighbours_to_find as usize;
+        let radius = model.kernel.support_radius;
+        for i in 0..n {
+            let mut found: Vec<usize> = map[i * k..i * k + counts[i] as usize].iter().map(|&j| j as usize).collect();
+            found.sort();
+            // pairs within 1e-5 R of the support radius may fall either way in f32
+            let borderline = |j: &usize| {
+                let d = model.grid.displacement(sorted.position[i], sorted.position[*j]);
+                ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - radius).abs() < 1e-5 * radius
+            };
+            let want: Vec<usize> = expected[i].iter().copied().filter(|j| !borderline(j)).collect();
+            let got: Vec<usize> = found.into_iter().filter(|j| !borderline(j)).collect();
+            assert_eq!(got, want, "seed {seed}: neighbours of sorted particle {i} ({:?})", scene.physics.kernel);
+        }
+    }
+}
+
+#[test]
+fn neighbour_cap_overflow_is_counted() {
+    let (mut rng, seed) = seeded();
+    let mut scene = models().remove(1);
+    scene.physics.neighbours_to_find = 8;
+    let model = Model::new(&scene);
+    let n = 800;
+    let p = random_particles(&mut rng, &scene, &model, n);
+    let mut pipeline = Pipeline::new(opencl(), &model, n, &[]).unwrap();
+    upload(&mut pipeline, &p);
+    pipeline.find_neighbours().unwrap();
+    let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
+    let sorted = sorted_reference(&p, &ids);
+    let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+    let over = expected.iter().filter(|e| e.len() > 8).count() as i64;
+    let counted = pipeline.overflow().unwrap() as i64;
+    assert!((counted - over).abs() <= 2, "seed {seed}: overflow {counted}, reference {over}");
+    assert!(pipeline.read(|b| &b.neighbour_count).unwrap().iter().all(|&c| c <= 8));
+}
+
+/// Relative error of each vector against the reference, scaled by the RMS
+/// of the reference so near-zero entries are judged against the field's size.
+fn worst_error(got: &[[f64; 3]], want: &[[f64; 3]]) -> f64 {
+    let rms = (want.iter().map(|v| v.iter().map(|x| x * x).sum::<f64>()).sum::<f64>() / want.len() as f64).sqrt();
+    got.iter()
+        .zip(want)
+        .map(|(g, w)| ((0..3).map(|a| (g[a] - w[a]).powi(2)).sum::<f64>()).sqrt() / (rms + 1e-12))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn density_pressure_acceleration_and_integration_match_the_reference() {
+    let (mut rng, seed) = seeded();
+    for scene in models() {
+        let model = Model::new(&scene);
+        // a jittered lattice (realistic neighbour counts and densities)
+        let mut p = Particles::default();
+        let dp = scene.spacing;
+        for z in 0..8 {
+            for y in 0..8 {
+                for x in 0..10 {
+                    let mut jitter = || rng.random_range(-0.2..0.2) * dp;
+                    let pos = [
+                        0.1 + x as f64 * dp + jitter(),
+                        0.02 + y as f64 * dp + jitter(),
+                        0.01 + z as f64 * dp + jitter(),
+                    ];
+                    p.position.push(pos.map(|c| c.max(0.0)));
+                    p.velocity.push([0.0; 3].map(|_| rng.random_range(-0.5..0.5)));
+                    let boundary = y == 0;
+                    p.boundary.push(boundary);
+                    p.weight.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });
+                }
+            }
+        }
+        let n = p.position.len();
+        let mut pipeline = Pipeline::new(opencl(), &model, n, &[]).unwrap();
+        upload(&mut pipeline, &p);
+        pipeline.find_neighbours().unwrap();
+        pipeline.compute_forces().unwrap();
+        let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
+        let sorted = sorted_reference(&p, &ids);
+        let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+        let (density, pressure) = reference::density_pressure(&model, &sorted, &neighbours);
+        let got_density = pipeline.read(|b| &b.density).unwrap();
+        let got_pressure = pipeline.read(|b| &b.pressure).unwrap();
+        let label = format!("seed {seed}, {:?}", scene.physics.kernel);
+        for i in 0..n {
+            // f32 sums of ~100 terms: 1e-5 relative on density
+            assert!((got_density[i] as f64 - density[i]).abs() <= 1e-5 * density[i], "{label}: density {i}");
+            // pressure amplifies density's rounding by up to gamma rho0/(rho - rho0)
+            let scale = model.pressure(model.rest_density * 1.01).abs().max(1.0);
+            assert!((got_pressure[i] as f64 - pressure[i]).abs() <= 1e-3 * scale, "{label}: pressure {i}");
+        }
+        let want = reference::acceleration(&model, &sorted, &neighbours, &density, &pressure);
+        let got: Vec<[f64; 3]> = pipeline
+            .read(|b| &b.acceleration)
+            .unwrap()
+            .iter()
+            .map(|a| [a[0] as f64, a[1] as f64, a[2] as f64])
+            .collect();
+        let err = worst_error(&got, &want);
+        // pressure differences of nearly equal f32 pressures: 1e-3 of the RMS
+        assert!(err < 1e-3, "{label}: acceleration error {err}");
+
+        let dt = 2e-3;
+        pipeline.integrate(dt).unwrap();
+        let state = pipeline.read_state().unwrap();
+        let mut moved = sorted.clone();
+        reference::integrate(&model, &mut moved, &got, dt, &[]);
+        for i in 0..n {
+            for a in 0..3 {
+                let x = state.position[i][a] as f64;
+                assert!((x - moved.position[i][a]).abs() < 1e-5, "{label}: position {i} axis {a}");
+                let v = state.velocity[i][a] as f64;
+                assert!((v - moved.velocity[i][a]).abs() < 1e-4, "{label}: velocity {i} axis {a}");
+            }
+        }
+    }
+}
+
+#[test]
+fn boundary_weights_match_the_reference() {
+    let mut scene = models().remove(1);
+    scene.physics.walls = Walls::BoundaryParticles { layers: 2 };
+    scene.spacing = 0.05;
+    scene.physics.smoothing_length = SmoothingLength::Spacings(1.3);
+    scene.physics.neighbours_to_find = 128;
+    let layout = Layout::new(&scene);
+    let sim = super::Simulation::new(opencl(), &scene).unwrap();
+    let state = sim.pipeline().read_state().unwrap();
+    let model = sim.model();
+    let mut p = Particles::default();
+    for i in 0..state.position.len() {
+        let pos = state.position[i];
+        p.position.push([pos[0] as f64, pos[1] as f64, pos[2] as f64]);
+        p.velocity.push([0.0; 3]);
+        p.weight.push(pos[3] as f64);
+        p.boundary.push(state.velocity[i][3] > 0.5);
+    }
+    assert_eq!(p.boundary.iter().filter(|&&b| b).count(), layout.len() - layout.fluid_count);
+    let neighbours = reference::neighbours(&model.grid, &p.position, model.kernel.support_radius);
+    let want = reference::boundary_weights(model, &p, &neighbours);
+    for i in 0..p.position.len() {
+        if p.boundary[i] {
+            assert!(
+                (p.weight[i] - want[i]).abs() <= 1e-5 * want[i],
+                "boundary weight {i}: {} vs {}",
+                p.weight[i],
+                want[i]
+            );
+        }
+    }
+}

@@ -1,0 +1,234 @@
+//! The CPU reference of every stage, in plain f64 Rust, written for clarity
+//! rather than speed (the neighbour search is brute force, O(N^2)). The
+//! tests compare each kernel's output with these functions.
+
+use super::{Grid, Model};
+use crate::scene::{KernelChoice, Viscosity, Walls};
+
+/// Particles as the reference sees them (the same layout as the device:
+/// `weight` is the mass or the boundary weight Psi_b).
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    pub position: Vec<[f64; 3]>,
+    pub velocity: Vec<[f64; 3]>,
+    pub weight: Vec<f64>,
+    pub boundary: Vec<bool>,
+}
+
+/// `find_voxel_neighbours`: per cell and octant the 8 cells to search, -1 outside.
+pub fn voxel_neighbours(grid: &Grid) -> Vec<i32> {
+    let mut out = Vec::with_capacity(grid.cell_count() * 64);
+    for cell in 0..grid.cell_count() {
+        let here =
+            [cell % grid.cells[0], (cell / grid.cells[0]) % grid.cells[1], cell / (grid.cells[0] * grid.cells[1])];
+        for octant in 0..8 {
+            for k in 0..8 {
+                let mut c = [0usize; 3];
+                let mut valid = true;
+                for a in 0..3 {
+                    let step: i64 = if (k >> a) & 1 == 1 { if (octant >> a) & 1 == 1 { 1 } else { -1 } } else { 0 };
+                    let n = grid.cells[a] as i64;
+                    let mut v = here[a] as i64 + step;
+                    if v < 0 || v >= n {
+                        if grid.periodic[a] { v = v.rem_euclid(n) } else { valid = false }
+                    }
+                    if step != 0 && v == here[a] as i64 {
+                        valid = false;
+                    }
+                    c[a] = v.max(0) as usize;
+                }
+                out.push(if valid { grid.cell_index(c) as i32 } else { -1 });
+            }
+        }
+    }
+    out
+}
+
+/// `hash_particles`: the cell of each particle.
+pub fn hash(grid: &Grid, position: &[[f64; 3]]) -> Vec<u32> {
+    position.iter().map(|&p| grid.cell_index(grid.cell_coords(p)) as u32).collect()
+}
+
+/// The stable sort by cell: particle indices in sorted order.
+pub fn sort_by_cell(cells: &[u32]) -> Vec<u32> {
+    let mut order: Vec<u32> = (0..cells.len() as u32).collect();
+    order.sort_by_key(|&i| cells[i as usize]);
+    order
+}
+
+/// `find_index` + `index_post_pass`: `cell_start[c]` is the first sorted
+/// index at or after cell c; `cell_start[cells] = N`.
+pub fn cell_start(cell_count: usize, sorted_cells: &[u32]) -> Vec<u32> {
+    (0..=cell_count).map(|c| sorted_cells.partition_point(|&s| (s as usize) < c) as u32).collect()
+}
+
+/// All neighbours within the support radius (self excluded), brute force.
+pub fn neighbours(grid: &Grid, position: &[[f64; 3]], radius: f64) -> Vec<Vec<usize>> {
+    (0..position.len())
+        .map(|i| {
+            (0..position.len())
+                .filter(|&j| j != i && length(grid.displacement(position[i], position[j])) < radius)
+                .collect()
+        })
+        .collect()
+}
+
+/// `compute_density_pressure`: (density, pressure); boundary particles get rho0 and 0.
+pub fn density_pressure(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f64>, Vec<f64>) {
+    let k = &model.kernel;
+    let density: Vec<f64> = (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return model.rest_density;
+            }
+            let others: f64 = neighbours[i]
+                .iter()
+                .map(|&j| p.weight[j] * k.w(length(model.grid.displacement(p.position[i], p.position[j]))))
+                .sum();
+            p.weight[i] * k.w(0.0) + others
+        })
+        .collect();
+    let pressure =
+        density.iter().zip(&p.boundary).map(|(&rho, &b)| if b { 0.0 } else { model.pressure(rho) }).collect();
+    (density, pressure)
+}
+
+/// `compute_boundary_volume`: Psi_b = rho0 / sum over boundary neighbours of W (self included).
+pub fn boundary_weights(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
+    let k = &model.kernel;
+    (0..p.position.len())
+        .map(|i| {
+            if !p.boundary[i] {
+                return p.weight[i];
+            }
+            let sum: f64 = k.w(0.0)
+                + neighbours[i]
+                    .iter()
+                    .filter(|&&j| p.boundary[j])
+                    .map(|&j| k.w(length(model.grid.displacement(p.position[i], p.position[j]))))
+                    .sum::<f64>();
+            model.rest_density / sum
+        })
+        .collect()
+}
+
+/// `compute_acceleration` (see kernels/forces.cl for the formulas).
+pub fn acceleration(
+    model: &Model,
+    p: &Particles,
+    neighbours: &[Vec<usize>],
+    density: &[f64],
+    pressure: &[f64],
+) -> Vec<[f64; 3]> {
+    let k = &model.kernel;
+    let h = k.smoothing_length;
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return [0.0; 3];
+            }
+            let mut a = model.gravity;
+            let (rho_i, p_i) = (density[i], pressure[i]);
+            for &j in &neighbours[i] {
+                let d = model.grid.displacement(p.position[i], p.position[j]);
+                let r = length(d);
+                let grad = k.gradient(d);
+                let m_j = p.weight[j];
+                let scale = if p.boundary[j] {
+                    -m_j * p_i / (rho_i * rho_i)
+                } else {
+                    let (rho_j, p_j) = (density[j], pressure[j]);
+                    let mut s = match k.choice {
+                        KernelChoice::Mueller => -m_j * (p_i + p_j) / (2.0 * rho_j * rho_i),
+                        _ => -m_j * (p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j)),
+                    };
+                    let v_ij = sub(p.velocity[i], p.velocity[j]);
+                    match model.viscosity {
+                        Viscosity::None => {}
+                        Viscosity::Laplacian { dynamic_viscosity } => {
+                            let f = dynamic_viscosity * m_j / (rho_i * rho_j) * k.viscosity_laplacian(r);
+                            for (axis, value) in a.iter_mut().enumerate() {
+                                *value -= f * v_ij[axis];
+                            }
+                        }
+                        Viscosity::Artificial { alpha } => {
+                            let vr = dot(v_ij, d);
+                            if vr < 0.0 {
+                                let mu = h * vr / (r * r + 0.01 * h * h);
+                                let pi_ij = -alpha * model.speed_of_sound() * mu / (0.5 * (rho_i + rho_j));
+                                s -= m_j * pi_ij;
+                            }
+                        }
+                    }
+                    s
+                };
+                for axis in 0..3 {
+                    a[axis] += scale * grad[axis];
+                }
+            }
+            a
+        })
+        .collect()
+}
+
+/// `integrate`: semi-implicit Euler with periodic wrap, wall reflection and
+/// box obstacles (`obstacles` as (min, max) pairs).
+pub fn integrate(model: &Model, p: &mut Particles, acceleration: &[[f64; 3]], dt: f64, obstacles: &[[[f64; 3]; 2]]) {
+    let restitution = match model.walls {
+        Walls::Reflect { restitution } => restitution,
+        Walls::BoundaryParticles { .. } => 0.0,
+    };
+    let g = &model.grid;
+    for i in 0..p.position.len() {
+        if p.boundary[i] {
+            continue;
+        }
+        let (x, v) = (&mut p.position[i], &mut p.velocity[i]);
+        for a in 0..3 {
+            v[a] += acceleration[i][a] * dt;
+            x[a] += v[a] * dt;
+            if g.periodic[a] {
+                x[a] -= g.size[a] * ((x[a] - g.min[a]) / g.size[a]).floor();
+            } else {
+                let (lo, hi) = (model.wall_min[a], model.wall_max[a]);
+                if x[a] < lo {
+                    x[a] = 2.0 * lo - x[a];
+                    v[a] *= -restitution;
+                }
+                if x[a] > hi {
+                    x[a] = 2.0 * hi - x[a];
+                    v[a] *= -restitution;
+                }
+                x[a] = x[a].clamp(lo, hi);
+            }
+        }
+        for [lo, hi] in obstacles {
+            if (0..3).all(|a| x[a] > lo[a] && x[a] < hi[a]) {
+                let to_lo = sub(*x, *lo);
+                let to_hi = sub(*hi, *x);
+                let nearest: Vec<f64> = (0..3).map(|a| to_lo[a].min(to_hi[a])).collect();
+                let a = if nearest[0] <= nearest[1] && nearest[0] <= nearest[2] {
+                    0
+                } else if nearest[1] <= nearest[2] {
+                    1
+                } else {
+                    2
+                };
+                x[a] = if to_lo[a] < to_hi[a] { lo[a] - to_lo[a] } else { hi[a] + to_hi[a] };
+                v[a] *= -restitution;
+            }
+        }
+    }
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn length(d: [f64; 3]) -> f64 {
+    dot(d, d).sqrt()
+}

@@ -1,0 +1,231 @@
+//! `Simulation`: the front type of the SPH step (`step()`), owning the
+//! device pipeline, the clock and the watch for instability.
+
+use ocl::prm::Float4;
+use thiserror::Error;
+
+use engine::compute::{ComputeError, OpenCLSystem};
+
+use super::{Health, Model, Pipeline, adaptive_dt};
+use crate::scene::{Layout, Scene, TimeStep, layout_counts};
+
+#[derive(Debug, Error)]
+pub enum SimulationError {
+    #[error(transparent)]
+    Compute(#[from] ComputeError),
+    #[error(
+        "the scene needs {needed_mib:.0} MiB of device memory for {particles} particles, but {device} has {available_mib:.0} MiB{hint}"
+    )]
+    TooLarge { particles: usize, needed_mib: f64, available_mib: f64, device: String, hint: String },
+    #[error("unstable at step {step} (t = {time:.6} s): {cause}")]
+    Unstable { step: u64, time: f64, cause: String },
+}
+
+/// The fluid particles of one moment, indexed by particle id (0..fluid count).
+#[derive(Clone, Debug, Default)]
+pub struct Frame {
+    pub time: f64,
+    pub position: Vec<[f64; 3]>,
+    pub velocity: Vec<[f64; 3]>,
+    pub density: Vec<f64>,
+    pub pressure: Vec<f64>,
+}
+
+/// One SPH simulation of one scene on one device.
+pub struct Simulation {
+    scene: Scene,
+    model: Model,
+    pipeline: Pipeline,
+    fluid_count: usize,
+    time: f64,
+    steps: u64,
+    last_dt: f64,
+    health: Health,
+}
+
+impl Simulation {
+    /// Checks that the scene fits the device, lays out the particles,
+    /// builds the kernels for the scene's model and uploads the state.
+    pub fn new(cl: &OpenCLSystem, scene: &Scene) -> Result<Self, SimulationError> {
+        let model = Model::new(scene);
+        let (fluid, boundary) = layout_counts(scene);
+        check_fits(cl, &model, fluid + boundary)?;
+        let layout = Layout::new(scene);
+        let obstacles: Vec<Float4> = scene
+            .obstacles
+            .iter()
+            .flat_map(|o| [o.min, o.max])
+            .map(|p| Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, 0.0))
+            .collect();
+        let obstacles =
+            if matches!(scene.physics.walls, crate::scene::Walls::Reflect { .. }) { obstacles } else { vec![] };
+        let mut pipeline = Pipeline::new(cl, &model, layout.len(), &obstacles)?;
+        let (position, velocity) = initial_state(&layout, model.particle_mass);
+        let ids: Vec<u32> = (0..layout.len() as u32).collect();
+        pipeline.upload(&position, &velocity, &ids)?;
+        if boundary > 0 {
+            pipeline.find_neighbours()?;
+            pipeline.compute_boundary_volume()?;
+        }
+        let last_dt = match model.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Adaptive { max, .. } => max,
+        };
+        Ok(Self {
+            scene: scene.clone(),
+            model,
+            pipeline,
+            fluid_count: layout.fluid_count,
+            time: 0.0,
+            steps: 0,
+            last_dt,
+            health: Health::default(),
+        })
+    }
+
+    /// Advances by one time step. A NaN or infinity in the fluid stops the
+    /// run with the step and time, before anything non-finite is written out.
+    pub fn step(&mut self) -> Result<(), SimulationError> {
+        self.pipeline.find_neighbours()?;
+        self.pipeline.compute_forces()?;
+        self.health = self.pipeline.health()?;
+        if self.health.non_finite > 0 {
+            return Err(SimulationError::Unstable {
+                step: self.steps,
+                time: self.time,
+                cause: format!("{} fluid particles hold NaN or infinite values", self.health.non_finite),
+            });
+        }
+        let dt = match self.model.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Adaptive { cfl, max } => adaptive_dt(&self.model, &self.health, cfl, max),
+        };
+        self.pipeline.integrate(dt)?;
+        self.last_dt = dt;
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    pub fn pipeline(&self) -> &Pipeline {
+        &self.pipeline
+    }
+
+    pub fn pipeline_mut(&mut self) -> &mut Pipeline {
+        &mut self.pipeline
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+
+    /// Maxima over the fluid at the last step's force computation.
+    pub fn health(&self) -> &Health {
+        &self.health
+    }
+
+    pub fn fluid_count(&self) -> usize {
+        self.fluid_count
+    }
+
+    pub fn particle_count(&self) -> usize {
+        self.pipeline.particle_count()
+    }
+
+    /// Reads the fluid back, ordered by particle id. Density and pressure
+    /// are those of the last step's force computation.
+    pub fn frame(&self) -> Result<Frame, SimulationError> {
+        let state = self.pipeline.read_state()?;
+        let density = self.pipeline.read(|b| &b.density)?;
+        let pressure = self.pipeline.read(|b| &b.pressure)?;
+        let n = self.fluid_count;
+        let mut frame = Frame {
+            time: self.time,
+            position: vec![[0.0; 3]; n],
+            velocity: vec![[0.0; 3]; n],
+            density: vec![0.0; n],
+            pressure: vec![0.0; n],
+        };
+        for (i, &id) in state.particle_id.iter().enumerate() {
+            let id = id as usize;
+            if id < n {
+                let (p, v) = (state.position[i], state.velocity[i]);
+                frame.position[id] = [p[0] as f64, p[1] as f64, p[2] as f64];
+                frame.velocity[id] = [v[0] as f64, v[1] as f64, v[2] as f64];
+                frame.density[id] = density[i] as f64;
+                frame.pressure[id] = pressure[i] as f64;
+            }
+        }
+        Ok(frame)
+    }
+
+    /// Fluid particles further than half a spacing outside the domain on a wall axis.
+    pub fn escaped(&self, frame: &Frame) -> usize {
+        let d = &self.scene.domain;
+        let margin = 0.5 * self.scene.spacing;
+        let periodic = self.scene.periodic.axes();
+        frame
+            .position
+            .iter()
+            .filter(|p| (0..3).any(|a| !periodic[a] && (p[a] < d.min[a] - margin || p[a] > d.max[a] + margin)))
+            .count()
+    }
+}
+
+/// Positions carry the particle's weight in w (its mass for fluid; the
+/// boundary weight is computed on the device), velocities the kind.
+fn initial_state(layout: &Layout, mass: f64) -> (Vec<Float4>, Vec<Float4>) {
+    let mut position = Vec::with_capacity(layout.len());
+    let mut velocity = Vec::with_capacity(layout.len());
+    for (i, (p, v)) in layout.positions.iter().zip(&layout.velocities).enumerate() {
+        let fluid = i < layout.fluid_count;
+        let weight = if fluid { mass as f32 } else { 0.0 };
+        position.push(Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, weight));
+        velocity.push(Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, if fluid { 0.0 } else { 1.0 }));
+    }
+    (position, velocity)
+}
+
+/// Refuses, before any allocation, a scene that does not fit the device.
+fn check_fits(cl: &OpenCLSystem, model: &Model, particles: usize) -> Result<(), SimulationError> {
+    let device = cl.device();
+    let needed = model.device_bytes(particles);
+    let largest = particles as u64 * 4 * model.neighbours_to_find as u64;
+    let too_big = needed as f64 > 0.9 * device.global_memory_bytes as f64 || largest > device.max_allocation_bytes;
+    if too_big {
+        let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        let hint = if largest > device.max_allocation_bytes {
+            format!(
+                " (the neighbour map alone is {:.0} MiB, over the device's largest allocation of {:.0} MiB; lower neighbours_to_find or coarsen the spacing)",
+                mib(largest),
+                mib(device.max_allocation_bytes)
+            )
+        } else {
+            String::new()
+        };
+        return Err(SimulationError::TooLarge {
+            particles,
+            needed_mib: mib(needed),
+            available_mib: mib(device.global_memory_bytes),
+            device: device.label(),
+            hint,
+        });
+    }
+    Ok(())
+}

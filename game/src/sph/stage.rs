@@ -1,0 +1,86 @@
+//! The stages of one step, and the per-stage device time of the last steps.
+
+use std::fmt;
+
+/// One kernel (or kernel group) of the pipeline, in the order a step runs them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Stage {
+    HashParticles,
+    Sort,
+    SortPostPass,
+    FindIndex,
+    IndexPostPass,
+    NeighbourMap,
+    DensityPressure,
+    Acceleration,
+    Health,
+    Integrate,
+}
+
+impl Stage {
+    pub const ALL: [Stage; 10] = [
+        Stage::HashParticles,
+        Stage::Sort,
+        Stage::SortPostPass,
+        Stage::FindIndex,
+        Stage::IndexPostPass,
+        Stage::NeighbourMap,
+        Stage::DensityPressure,
+        Stage::Acceleration,
+        Stage::Health,
+        Stage::Integrate,
+    ];
+
+    /// The kernel's name in kernels/*.cl (the sort is several kernels).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::HashParticles => "hash_particles",
+            Stage::Sort => "sort",
+            Stage::SortPostPass => "sort_post_pass",
+            Stage::FindIndex => "find_index",
+            Stage::IndexPostPass => "index_post_pass",
+            Stage::NeighbourMap => "neighbour_map",
+            Stage::DensityPressure => "compute_density_pressure",
+            Stage::Acceleration => "compute_acceleration",
+            Stage::Health => "reduce_health",
+            Stage::Integrate => "integrate",
+        }
+    }
+}
+
+impl fmt::Display for Stage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Accumulated device milliseconds per stage over a number of steps.
+#[derive(Clone, Debug, Default)]
+pub struct StageTimings {
+    milliseconds: [f64; Stage::ALL.len()],
+    steps: u64,
+}
+
+impl StageTimings {
+    pub fn add(&mut self, stage: Stage, milliseconds: f64) {
+        self.milliseconds[stage as usize] += milliseconds;
+    }
+
+    pub fn finish_step(&mut self) {
+        self.steps += 1;
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Mean milliseconds per step of a stage.
+    pub fn per_step(&self, stage: Stage) -> f64 {
+        if self.steps == 0 { 0.0 } else { self.milliseconds[stage as usize] / self.steps as f64 }
+    }
+
+    /// Mean milliseconds per step of all stages together.
+    pub fn total_per_step(&self) -> f64 {
+        Stage::ALL.iter().map(|&s| self.per_step(s)).sum()
+    }
+}

@@ -1,0 +1,57 @@
+// Accelerations: pressure, viscosity and gravity.
+//   Mueller kernel (thesis, Mueller et al. 2003):
+//     a_p = -1/rho_i sum_j m_j (p_i + p_j) / (2 rho_j) grad W_spiky
+//   Wendland / cubic spline (symmetric form, Monaghan 1992):
+//     a_p = -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W
+//   Boundary particles (Akinci et al. 2012, pressure mirrored):
+//     a_p = -sum_b Psi_b p_i / rho_i^2 grad W
+//   Viscosity: Mueller's Laplacian  a_v = mu / rho_i sum_j m_j (v_j - v_i) / rho_j lap W_visc,
+//     or Monaghan's artificial viscosity  a_v = -sum_j m_j Pi_ij grad W.
+__kernel void compute_acceleration(__global const float4* position, __global const float4* velocity,
+                                   __global const float* density, __global const float* pressure,
+                                   __global const uint* neighbours, __global const uint* neighbour_count,
+                                   __global float4* acceleration, uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    float4 vi = velocity[i];
+    if (IS_BOUNDARY(vi)) {
+        acceleration[i] = (float4)(0.0f);
+        return;
+    }
+    float4 pi = position[i];
+    float rho_i = density[i];
+    float p_i = pressure[i];
+    float p_over_rho2 = p_i / (rho_i * rho_i);
+    float3 a = (float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z);
+    uint count = neighbour_count[i];
+    for (uint k = 0; k < count; ++k) {
+        uint j = neighbours[i * NEIGHBOURS_TO_FIND + k];
+        float4 pj = position[j];
+        float4 vj = velocity[j];
+        float3 d = displacement(pi, pj);
+        float r = length(d);
+        float3 grad = kernel_grad(d, r);
+        if (IS_BOUNDARY(vj)) {
+            a -= (pj.w * p_over_rho2) * grad;
+            continue;
+        }
+        float rho_j = density[j];
+        float p_j = pressure[j];
+#if KERNEL_MUELLER
+        a -= (pj.w * (p_i + p_j) / (2.0f * rho_j * rho_i)) * grad;
+#else
+        a -= (pj.w * (p_over_rho2 + p_j / (rho_j * rho_j))) * grad;
+#endif
+#if VISCOSITY_LAPLACIAN
+        a += (DYNAMIC_VISCOSITY * pj.w / (rho_i * rho_j) * viscosity_laplacian(r)) * (vj.xyz - vi.xyz);
+#elif VISCOSITY_ARTIFICIAL
+        float vr = dot(vi.xyz - vj.xyz, d);
+        if (vr < 0.0f) {
+            float mu = SMOOTHING_LENGTH * vr / (r * r + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH);
+            float pi_ij = -ARTIFICIAL_ALPHA * SPEED_OF_SOUND * mu / (0.5f * (rho_i + rho_j));
+            a -= (pj.w * pi_ij) * grad;
+        }
+#endif
+    }
+    acceleration[i] = (float4)(a, 0.0f);
+}

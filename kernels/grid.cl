@@ -1,0 +1,88 @@
+// The uniform grid of the neighbour search (the thesis's voxel grid).
+// Cells are at least twice the support radius wide, so a particle finds all
+// its neighbours in the 2 x 2 x 2 cells towards the octant of its cell it
+// lies in.
+
+// For each cell and each of its 8 octants, the 8 cells (itself included) a
+// particle in that octant searches; -1 where the grid ends on a wall axis.
+// Periodic axes wrap. Entry [cell * 64 + octant * 8 + k], octant bit 0 = x
+// upper half, bit 1 = y, bit 2 = z.
+__kernel void find_voxel_neighbours(__global int* voxel_neighbours) {
+    int cell = get_global_id(0);
+    if (cell >= CELL_COUNT) return;
+    int cx = cell % GRID_CELLS_X;
+    int cy = (cell / GRID_CELLS_X) % GRID_CELLS_Y;
+    int cz = cell / (GRID_CELLS_X * GRID_CELLS_Y);
+    int periodic[3] = {PERIODIC_X, PERIODIC_Y, PERIODIC_Z};
+    int cells[3] = {GRID_CELLS_X, GRID_CELLS_Y, GRID_CELLS_Z};
+    int here[3] = {cx, cy, cz};
+    for (int octant = 0; octant < 8; ++octant) {
+        for (int k = 0; k < 8; ++k) {
+            int c[3];
+            int valid = 1;
+            for (int a = 0; a < 3; ++a) {
+                int upper = (octant >> a) & 1;
+                int step = ((k >> a) & 1) ? (upper ? 1 : -1) : 0;
+                int v = here[a] + step;
+                if (v < 0 || v >= cells[a]) {
+                    if (periodic[a]) v = (v + cells[a]) % cells[a];
+                    else valid = 0;
+                }
+                // A periodic axis of one cell would list its cell twice.
+                if (step != 0 && v == here[a]) valid = 0;
+                c[a] = v;
+            }
+            voxel_neighbours[cell * 64 + octant * 8 + k] =
+                valid ? c[0] + GRID_CELLS_X * (c[1] + GRID_CELLS_Y * c[2]) : -1;
+        }
+    }
+}
+
+// Cell of each particle as a (key, value) pair for the sort.
+__kernel void hash_particles(__global const float4* position, __global uint* particle_cell,
+                             __global uint* particle_index, uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    particle_cell[i] = (uint)cell_index(cell_of(position[i]));
+    particle_index[i] = i;
+}
+
+// Gathers the particle state into the sorted order.
+__kernel void sort_post_pass(__global const uint* particle_index, __global const float4* position,
+                             __global const float4* velocity, __global const uint* particle_id,
+                             __global float4* sorted_position, __global float4* sorted_velocity,
+                             __global uint* sorted_particle_id, uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    uint from = particle_index[i];
+    sorted_position[i] = position[from];
+    sorted_velocity[i] = velocity[from];
+    sorted_particle_id[i] = particle_id[from];
+}
+
+#define EMPTY_CELL 0xffffffffu
+
+// First sorted index of each non-empty cell; cell_start[CELL_COUNT] = N.
+// cell_start must be filled with EMPTY_CELL before.
+__kernel void find_index(__global const uint* particle_cell, __global uint* cell_start, uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    uint cell = particle_cell[i];
+    if (i == 0 || particle_cell[i - 1] != cell) cell_start[cell] = i;
+    if (i == particle_count - 1) cell_start[CELL_COUNT] = particle_count;
+}
+
+// Fills each empty cell with the start of the next non-empty one, so the
+// particles of cell c are [cell_start[c], cell_start[c + 1]). Found by a
+// binary search in the sorted cells: O(log N) per empty cell, however long
+// the run of empty cells.
+__kernel void index_post_pass(__global const uint* particle_cell, __global uint* cell_start, uint particle_count) {
+    uint cell = get_global_id(0);
+    if (cell >= CELL_COUNT || cell_start[cell] != EMPTY_CELL) return;
+    uint lo = 0, hi = particle_count;
+    while (lo < hi) {
+        uint mid = lo + (hi - lo) / 2;
+        if (particle_cell[mid] < cell) lo = mid + 1; else hi = mid;
+    }
+    cell_start[cell] = lo;
+}

@@ -1,0 +1,71 @@
+// Semi-implicit Euler: v += a dt, x += v dt (fluid particles only).
+// Periodic axes wrap. On wall axes a particle that leaves [WALL_MIN, WALL_MAX]
+// is reflected: its position mirrored at the wall and its normal velocity
+// reversed and scaled by RESTITUTION (the thesis). With boundary-particle
+// walls the same box, placed at the outside of the boundary layers, only
+// catches particles that tunnelled through (RESTITUTION 0 there).
+// Box obstacles (reflecting walls only) push a particle out through the
+// nearest face, with the same rule.
+
+// Reflects (x, v) = xv at [lo, hi].
+inline float2 reflect_axis(float2 xv, float lo, float hi) {
+    if (xv.x < lo) xv = (float2)(lo + (lo - xv.x), -RESTITUTION * xv.y);
+    if (xv.x > hi) xv = (float2)(hi - (xv.x - hi), -RESTITUTION * xv.y);
+    return (float2)(clamp(xv.x, lo, hi), xv.y);
+}
+
+inline float wrap(float x, float lo, float size) {
+    float y = x - size * floor((x - lo) / size);
+    return y >= lo + size ? lo : y;
+}
+
+__kernel void integrate(__global float4* position, __global float4* velocity, __global const float4* acceleration,
+                        __global const float4* obstacles, uint obstacle_count, float dt, uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    float4 v = velocity[i];
+    if (IS_BOUNDARY(v)) return;
+    float4 p = position[i];
+    v.xyz += acceleration[i].xyz * dt;
+    p.xyz += v.xyz * dt;
+#if PERIODIC_X
+    p.x = wrap(p.x, GRID_MIN_X, DOMAIN_SIZE_X);
+#else
+    float2 rx = reflect_axis((float2)(p.x, v.x), WALL_MIN_X, WALL_MAX_X);
+    p.x = rx.x;
+    v.x = rx.y;
+#endif
+#if PERIODIC_Y
+    p.y = wrap(p.y, GRID_MIN_Y, DOMAIN_SIZE_Y);
+#else
+    float2 ry = reflect_axis((float2)(p.y, v.y), WALL_MIN_Y, WALL_MAX_Y);
+    p.y = ry.x;
+    v.y = ry.y;
+#endif
+#if PERIODIC_Z
+    p.z = wrap(p.z, GRID_MIN_Z, DOMAIN_SIZE_Z);
+#else
+    float2 rz = reflect_axis((float2)(p.z, v.z), WALL_MIN_Z, WALL_MAX_Z);
+    p.z = rz.x;
+    v.z = rz.y;
+#endif
+    for (uint o = 0; o < obstacle_count; ++o) {
+        float3 lo = obstacles[2 * o].xyz, hi = obstacles[2 * o + 1].xyz;
+        if (all(p.xyz > lo) && all(p.xyz < hi)) {
+            float3 to_lo = p.xyz - lo, to_hi = hi - p.xyz;
+            float3 nearest = fmin(to_lo, to_hi);
+            if (nearest.x <= nearest.y && nearest.x <= nearest.z) {
+                p.x = to_lo.x < to_hi.x ? lo.x - to_lo.x : hi.x + to_hi.x;
+                v.x = -RESTITUTION * v.x;
+            } else if (nearest.y <= nearest.z) {
+                p.y = to_lo.y < to_hi.y ? lo.y - to_lo.y : hi.y + to_hi.y;
+                v.y = -RESTITUTION * v.y;
+            } else {
+                p.z = to_lo.z < to_hi.z ? lo.z - to_lo.z : hi.z + to_hi.z;
+                v.z = -RESTITUTION * v.z;
+            }
+        }
+    }
+    position[i] = p;
+    velocity[i] = v;
+}

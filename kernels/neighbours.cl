@@ -1,0 +1,32 @@
+// The neighbour map of the thesis: up to NEIGHBOURS_TO_FIND neighbours of
+// each particle within the support radius, in sorted-index order, from the
+// 8 cells of its octant. Particles with more neighbours than fit are
+// counted in `overflow` (and keep the first ones found).
+__kernel void neighbour_map(__global const float4* position, __global const uint* cell_start,
+                            __global const int* voxel_neighbours, __global uint* neighbours,
+                            __global uint* neighbour_count, __global uint* overflow, uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    float4 p = position[i];
+    int4 c = cell_of(p);
+    int cell = cell_index(c);
+    int octant = ((p.x - GRID_MIN_X - c.x * CELL_SIZE_X) >= 0.5f * CELL_SIZE_X ? 1 : 0)
+               | ((p.y - GRID_MIN_Y - c.y * CELL_SIZE_Y) >= 0.5f * CELL_SIZE_Y ? 2 : 0)
+               | ((p.z - GRID_MIN_Z - c.z * CELL_SIZE_Z) >= 0.5f * CELL_SIZE_Z ? 4 : 0);
+    uint found = 0;
+    for (int k = 0; k < 8; ++k) {
+        int other = voxel_neighbours[cell * 64 + octant * 8 + k];
+        if (other < 0) continue;
+        uint end = cell_start[other + 1];
+        for (uint j = cell_start[other]; j < end; ++j) {
+            if (j == i) continue;
+            float3 d = displacement(p, position[j]);
+            if (dot(d, d) < SUPPORT_RADIUS * SUPPORT_RADIUS) {
+                if (found < NEIGHBOURS_TO_FIND) neighbours[i * NEIGHBOURS_TO_FIND + found] = j;
+                ++found;
+            }
+        }
+    }
+    neighbour_count[i] = min(found, (uint)NEIGHBOURS_TO_FIND);
+    if (found > NEIGHBOURS_TO_FIND) atomic_inc(overflow);
+}
