@@ -1,12 +1,19 @@
 // The neighbour map of the thesis: up to NEIGHBOURS_TO_FIND neighbours of
 // each particle within the support radius, in sorted-index order, from the
 // 8 cells of its octant. Particles with more neighbours than fit are
-// counted in `overflow` (and keep the first ones found).
-__kernel void neighbour_map(__global const float4* position, __global const uint* cell_start,
-                            __global const int* voxel_neighbours, __global uint* neighbours,
-                            __global uint* neighbour_count, __global uint* overflow, uint particle_count) {
+// counted in `overflow` (and keep the first ones found). Boundary particles
+// get lists only when `boundary_lists` is set (once, for their volumes):
+// the step never reads them.
+__kernel void neighbour_map(__global const float4* position, __global const float4* velocity,
+                            __global const uint* cell_start, __global const int* voxel_neighbours,
+                            __global uint* neighbours, __global uint* neighbour_count, __global uint* overflow,
+                            uint boundary_lists, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
+    if (!boundary_lists && IS_BOUNDARY(velocity[i])) {
+        neighbour_count[i] = 0;
+        return;
+    }
     float4 p = position[i];
     int4 c = cell_of(p);
     int cell = cell_index(c);

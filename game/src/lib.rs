@@ -3,3 +3,5 @@
 
 pub mod scene;
 pub mod sph;
+pub mod cli;
+pub mod output;

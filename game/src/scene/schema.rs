@@ -80,6 +80,7 @@ pub struct FluidBlock {
 
 /// The velocity particles start with.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum InitialVelocity {
     #[default]
     Rest,
@@ -128,6 +129,7 @@ fn default_neighbours() -> u32 {
 
 /// The smoothing length, absolute or as a multiple of the spacing.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum SmoothingLength {
     Metres(f64),
     Spacings(f64),
@@ -135,6 +137,7 @@ pub enum SmoothingLength {
 
 /// The smoothing kernel family.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
 pub enum KernelChoice {
     /// Mueller, Charypar & Gross 2003: poly6 for density, spiky gradient for
     /// pressure, viscosity-kernel Laplacian; support radius = h (the thesis).
@@ -158,6 +161,7 @@ impl KernelChoice {
 
 /// Pressure from density.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum EquationOfState {
     /// p = k (rho - rho0) (Desbrun & Gascuel 1996; the thesis).
     Linear { stiffness: f64 },
@@ -182,6 +186,7 @@ fn default_gamma() -> f64 {
 
 /// Viscous forces.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum Viscosity {
     #[default]
     None,
@@ -193,6 +198,7 @@ pub enum Viscosity {
 
 /// What keeps the fluid in the box.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum Walls {
     /// Particles that would leave the box are reflected (the thesis): the
     /// position is mirrored and the normal velocity reversed and scaled by
@@ -212,6 +218,7 @@ impl Default for Walls {
 
 /// How the time step is chosen.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum TimeStep {
     Fixed(f64),
     /// dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 / nu)

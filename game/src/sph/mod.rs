@@ -21,3 +21,5 @@ pub use stage::{Stage, StageTimings};
 pub use timestep::adaptive_dt;
 #[cfg(test)]
 mod pipeline_tests;
+#[cfg(test)]
+mod step_tests;

@@ -150,9 +150,15 @@ impl Pipeline {
         self.launch(Some(Stage::NeighbourMap), |k| &k.neighbour_map, n)
     }
 
-    /// Computes the boundary particles' weights Psi_b (once, after the first
-    /// neighbour search; the boundary does not move).
+    /// Computes the boundary particles' weights Psi_b (once: the boundary
+    /// does not move), from a neighbour search that includes their lists.
     pub fn compute_boundary_volume(&mut self) -> Result<(), ComputeError> {
+        let set_lists = |k: &Kernels, on: u32| {
+            k.neighbour_map.set_arg("boundary_lists", on).map_err(ocl_err("setting boundary_lists"))
+        };
+        set_lists(&self.kernels, 1)?;
+        self.find_neighbours()?;
+        set_lists(&self.kernels, 0)?;
         self.launch(None, |k| &k.compute_boundary_volume, self.particle_count)
     }
 
@@ -239,8 +245,8 @@ impl Pipeline {
         let bind = |kernel: &Kernel, name: &'static str, buffer: &ocl::Buffer<Float4>| {
             kernel.set_arg(name, buffer).map_err(ocl_err("binding the particle state"))
         };
+        bind(&k.hash_particles, "position", position)?;
         for kernel in [
-            &k.hash_particles,
             &k.neighbour_map,
             &k.compute_density_pressure,
             &k.compute_boundary_volume,
@@ -249,14 +255,6 @@ impl Pipeline {
             &k.reduce_health,
         ] {
             bind(kernel, "position", position)?;
-        }
-        for kernel in [
-            &k.compute_density_pressure,
-            &k.compute_boundary_volume,
-            &k.compute_acceleration,
-            &k.integrate,
-            &k.reduce_health,
-        ] {
             bind(kernel, "velocity", velocity)?;
         }
         let post = &k.sort_post_pass;
@@ -357,11 +355,13 @@ impl Kernels {
             ),
             neighbour_map: kernel!("neighbour_map",
                 "position" => &s.position,
+                "velocity" => &s.velocity,
                 "cell_start" => &b.cell_start,
                 "voxel_neighbours" => &b.voxel_neighbours,
                 "neighbours" => &b.neighbours,
                 "neighbour_count" => &b.neighbour_count,
                 "overflow" => &b.overflow,
+                "boundary_lists" => 0u32,
                 "particle_count" => n,
             ),
             compute_density_pressure: kernel!("compute_density_pressure",

@@ -161,7 +161,13 @@ fn grid_sort_and_neighbour_map_match_the_reference() {
 
         assert_eq!(pipeline.overflow().unwrap(), 0, "seed {seed}: the test's neighbour cap is too small");
         let sorted = sorted_reference(&p, &ids);
-        let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+        let mut expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+        // boundary particles get no list during a step (they are never read)
+        for (list, &boundary) in expected.iter_mut().zip(&sorted.boundary) {
+            if boundary {
+                list.clear();
+            }
+        }
         let counts = pipeline.read(|b| &b.neighbour_count).unwrap();
         let map = pipeline.read(|b| &b.neighbours).unwrap();
         let k = model.neighbours_to_find as usize;
@@ -195,7 +201,7 @@ fn neighbour_cap_overflow_is_counted() {
     let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
     let sorted = sorted_reference(&p, &ids);
     let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
-    let over = expected.iter().filter(|e| e.len() > 8).count() as i64;
+    let over = expected.iter().zip(&sorted.boundary).filter(|(e, b)| !**b && e.len() > 8).count() as i64;
     let counted = pipeline.overflow().unwrap() as i64;
     assert!((counted - over).abs() <= 2, "seed {seed}: overflow {counted}, reference {over}");
     assert!(pipeline.read(|b| &b.neighbour_count).unwrap().iter().all(|&c| c <= 8));
@@ -250,7 +256,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         let label = format!("seed {seed}, {:?}", scene.physics.kernel);
         for i in 0..n {
             // f32 sums of ~100 terms: 1e-5 relative on density
-            assert!((got_density[i] as f64 - density[i]).abs() <= 1e-5 * density[i], "{label}: density {i}");
+            assert!((got_density[i] as f64 - density[i]).abs() <= 1e-5 * density[i], "{label}: density {i}: {} vs {} boundary {}", got_density[i], density[i], sorted.boundary[i]);
             // pressure amplifies density's rounding by up to gamma rho0/(rho - rho0)
             let scale = model.pressure(model.rest_density * 1.01).abs().max(1.0);
             assert!((got_pressure[i] as f64 - pressure[i]).abs() <= 1e-3 * scale, "{label}: pressure {i}");

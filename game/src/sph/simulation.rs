@@ -64,7 +64,6 @@ impl Simulation {
         let ids: Vec<u32> = (0..layout.len() as u32).collect();
         pipeline.upload(&position, &velocity, &ids)?;
         if boundary > 0 {
-            pipeline.find_neighbours()?;
             pipeline.compute_boundary_volume()?;
         }
         let last_dt = match model.time_step {

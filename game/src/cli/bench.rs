@@ -1,0 +1,81 @@
+use std::process::ExitCode;
+use std::time::Instant;
+
+use engine::compute::OpenCLSystem;
+
+use super::CliError;
+use super::run::scene_with_spacing;
+use crate::sph::{Simulation, Stage};
+
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// OpenCL device: a substring of "platform / device".
+    #[arg(long)]
+    pub device: Option<String>,
+    /// The scene to time (its fluid volume sets the spacing for each size).
+    #[arg(long, default_value = "data/scenes/dam_break_3d.ron")]
+    pub scene: std::path::PathBuf,
+    /// Target fluid particle counts.
+    #[arg(long, value_delimiter = ',', default_values_t = [16_000usize, 130_000, 1_000_000])]
+    pub sizes: Vec<usize>,
+    /// Timed steps per size (after 3 warm-up steps).
+    #[arg(long, default_value_t = 20)]
+    pub steps: u64,
+}
+
+/// `sph bench`: ms per step per kernel and particle-steps per second at
+/// each size, on one device.
+pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
+    let cl = OpenCLSystem::new(args.device.as_deref())?;
+    let base = scene_with_spacing(&args.scene, None)?;
+    let volume: f64 = base.fluid.iter().map(|b| (0..3).map(|a| b.max[a] - b.min[a]).product::<f64>()).sum();
+    println!("device: {}", cl.device().label());
+    println!("scene: {} ({} timed steps after 3 warm-up steps)", base.name, args.steps);
+    let mut header = format!("{:>9} {:>9} {:>9}", "fluid", "boundary", "spacing");
+    for stage in Stage::ALL {
+        header += &format!(" {:>9}", short(stage));
+    }
+    header += &format!(" {:>9} {:>11} {:>11}", "total ms", "wall ms", "fluid p-s/s");
+    println!("{header}");
+    for &target in &args.sizes {
+        let spacing = (volume / target as f64).cbrt();
+        let scene = scene_with_spacing(&args.scene, Some(spacing))?;
+        let mut sim = Simulation::new(&cl, &scene)?;
+        for _ in 0..3 {
+            sim.step()?;
+        }
+        cl.finish()?;
+        sim.pipeline_mut().enable_timings();
+        let started = Instant::now();
+        for _ in 0..args.steps {
+            sim.step()?;
+        }
+        cl.finish()?;
+        let wall_ms = started.elapsed().as_secs_f64() * 1e3 / args.steps as f64;
+        let timings = sim.pipeline().timings().cloned().unwrap_or_default();
+        let mut line = format!("{:>9} {:>9} {:>9.5}", sim.fluid_count(), sim.particle_count() - sim.fluid_count(), spacing);
+        for stage in Stage::ALL {
+            line += &format!(" {:>9.3}", timings.per_step(stage));
+        }
+        let rate = sim.fluid_count() as f64 / (wall_ms * 1e-3);
+        line += &format!(" {:>9.3} {:>11.3} {:>11.3e}", timings.total_per_step(), wall_ms, rate);
+        println!("{line}");
+    }
+    println!("(per-kernel columns: device ms per step from profiling events; sort: host-timed around its kernels)");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn short(stage: Stage) -> &'static str {
+    match stage {
+        Stage::HashParticles => "hash",
+        Stage::Sort => "sort",
+        Stage::SortPostPass => "reorder",
+        Stage::FindIndex => "index",
+        Stage::IndexPostPass => "idx_post",
+        Stage::NeighbourMap => "neighbour",
+        Stage::DensityPressure => "density",
+        Stage::Acceleration => "accel",
+        Stage::Health => "health",
+        Stage::Integrate => "integrate",
+    }
+}

@@ -1,0 +1,82 @@
+//! The `sph` command line: one module per subcommand.
+
+mod bench;
+mod check;
+mod devices;
+mod run;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use thiserror::Error;
+
+use engine::compute::ComputeError;
+use engine::data::DataError;
+
+use crate::output::{FrameFormat, OutputError};
+use crate::sph::SimulationError;
+
+/// GPU SPH fluid simulator: OpenCL kernels, headless runs, benchmarks.
+#[derive(Debug, Parser)]
+#[command(name = "sph", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The sample app in a window (not yet: comes with the rendering issue).
+    App { scene: Option<PathBuf> },
+    /// Runs a scene without a window, writing frames and summary.json.
+    Run(run::RunArgs),
+    /// Times the step on the dam break at about 16k, 130k and 1M particles.
+    Bench(bench::BenchArgs),
+    /// Validates actor and scene files; prints FILE:LINE:COL: message for each error.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Lists OpenCL platforms and devices.
+    Devices,
+    /// Validation against experiments (not yet: comes with the validation issue).
+    Validate { case: String },
+    /// Speed-accuracy and stability studies (not yet: comes with the studies issue).
+    Study { kind: String },
+}
+
+/// Errors of the command line, printed for a person by `main`.
+#[derive(Debug, Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Data(#[from] DataError),
+    #[error(transparent)]
+    Compute(#[from] ComputeError),
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("{0}")]
+    Usage(String),
+    #[error("`sph {0}` is not built yet (see the open issues)")]
+    NotYet(&'static str),
+}
+
+pub fn run_cli(cli: Cli) -> Result<ExitCode, CliError> {
+    match cli.command {
+        None => run::run_default(),
+        Some(Command::App { .. }) => Err(CliError::NotYet("app")),
+        Some(Command::Run(args)) => run::run(&args),
+        Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Check { files }) => Ok(check::check(&files)),
+        Some(Command::Devices) => devices::devices(),
+        Some(Command::Validate { .. }) => Err(CliError::NotYet("validate")),
+        Some(Command::Study { .. }) => Err(CliError::NotYet("study")),
+    }
+}
+
+/// The frame format flag, shared by `run`.
+pub(crate) fn default_format() -> FrameFormat {
+    FrameFormat::Csv
+}

@@ -1,0 +1,210 @@
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use engine::compute::OpenCLSystem;
+use engine::data::DataError;
+
+use super::{CliError, default_format};
+use crate::output::{FrameFormat, OutputError, Outcome, Summary, write_preview};
+use crate::scene::{Scene, load_scene};
+use crate::sph::{Simulation, SimulationError, Stage};
+
+/// The scene `sph` runs when given no command and no window can be opened.
+pub const DEFAULT_SCENE: &str = "data/scenes/thesis_default.ron";
+
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The scene file (data/scenes/*.ron).
+    pub scene: PathBuf,
+    /// Run without a window (the only mode until the app exists).
+    #[arg(long)]
+    pub headless: bool,
+    /// OpenCL device: a substring of "platform / device" (see `sph devices`).
+    #[arg(long)]
+    pub device: Option<String>,
+    /// Number of steps to run.
+    #[arg(long, conflicts_with = "until")]
+    pub steps: Option<u64>,
+    /// Simulated seconds to run.
+    #[arg(long)]
+    pub until: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "out/run")]
+    pub out: PathBuf,
+    /// Write a frame every this many simulated seconds (0: first and last only).
+    #[arg(long, default_value_t = 0.0)]
+    pub every: f64,
+    /// Frame file format.
+    #[arg(long, value_enum, default_value_t = default_format())]
+    pub format: FrameFormat,
+    /// Override the scene's particle spacing (metres).
+    #[arg(long)]
+    pub spacing: Option<f64>,
+}
+
+/// `sph` with no command: a headless run of the default scene (the window
+/// comes with the rendering issue).
+pub fn run_default() -> Result<ExitCode, CliError> {
+    eprintln!("no command given: running {DEFAULT_SCENE} headless for 1 s into out/default (see `sph --help`)");
+    run(&RunArgs {
+        scene: DEFAULT_SCENE.into(),
+        headless: true,
+        device: None,
+        steps: None,
+        until: Some(1.0),
+        out: "out/default".into(),
+        every: 0.1,
+        format: FrameFormat::Csv,
+        spacing: None,
+    })
+}
+
+/// Loads a scene and applies a spacing override, validating the result.
+pub fn scene_with_spacing(path: &Path, spacing: Option<f64>) -> Result<Scene, CliError> {
+    let mut scene = load_scene(path)?;
+    if let Some(spacing) = spacing {
+        scene.spacing = spacing;
+        scene.validate().map_err(|issue| {
+            DataError::new(path, None, format!("with --spacing {spacing}: {}: {}", issue.path.join("."), issue.message))
+        })?;
+    }
+    Ok(scene)
+}
+
+/// `sph run SCENE --headless ...`.
+pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
+    let scene = scene_with_spacing(&args.scene, args.spacing)?;
+    let (steps, until) = match (args.steps, args.until) {
+        (Some(n), _) => (Some(n), None),
+        (None, Some(t)) if t > 0.0 && t.is_finite() => (None, Some(t)),
+        (None, Some(t)) => return Err(CliError::Usage(format!("--until must be a positive number of seconds, found {t}"))),
+        (None, None) => (None, Some(1.0)),
+    };
+    if !args.every.is_finite() || args.every < 0.0 {
+        return Err(CliError::Usage(format!("--every must be zero or positive, found {}", args.every)));
+    }
+    let cl = OpenCLSystem::new(args.device.as_deref())?;
+    if let Some(notice) = cl.notice() {
+        eprintln!("note: {notice}");
+    }
+    std::fs::create_dir_all(&args.out).map_err(OutputError::at(&args.out))?;
+    let mut sim = Simulation::new(&cl, &scene)?;
+    sim.pipeline_mut().enable_timings();
+    eprintln!(
+        "{}: {} fluid + {} boundary particles on {}",
+        scene.name,
+        sim.fluid_count(),
+        sim.particle_count() - sim.fluid_count(),
+        cl.device().label()
+    );
+
+    let progress = progress_bar(steps, until);
+    let started = Instant::now();
+    let mut frames = 0;
+    let mut next_frame = 0.0;
+    let mut outcome = Outcome::Stable;
+    loop {
+        let done = steps.is_some_and(|n| sim.steps() >= n) || until.is_some_and(|t| sim.time() >= t - 1e-12);
+        if (args.every > 0.0 && sim.time() >= next_frame - 1e-12) || sim.steps() == 0 || done {
+            args.format.write(&args.out, frames, &sim.frame()?)?;
+            frames += 1;
+            next_frame += args.every;
+        }
+        if done {
+            break;
+        }
+        match sim.step() {
+            Ok(()) => {}
+            Err(SimulationError::Unstable { step, time, cause }) => {
+                outcome = Outcome::Unstable { step, time, cause };
+                break;
+            }
+            Err(e) => return Err(e.into()),
+        }
+        match (steps, until) {
+            (Some(_), _) => progress.set_position(sim.steps()),
+            _ => progress.set_position((sim.time() * 1000.0) as u64),
+        }
+    }
+    progress.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    let summary = summarise(&sim, &cl, wall, outcome.clone())?;
+    summary.write(&args.out.join("summary.json"))?;
+    if outcome == Outcome::Stable {
+        write_preview(&args.out.join("preview.png"), &sim.frame()?, &scene.domain, preview_speed(&scene))?;
+    }
+    eprintln!(
+        "{} steps, {:.3} s simulated in {:.1} s ({:.3e} particle-steps/s), max density error {:.2}% (compression {:.2}%), {} escaped; wrote {} frames to {}",
+        summary.steps,
+        summary.simulated_seconds,
+        wall,
+        summary.particle_steps_per_second,
+        100.0 * summary.max_density_error,
+        100.0 * summary.max_compression,
+        summary.escaped_particles,
+        frames,
+        args.out.display()
+    );
+    match outcome {
+        Outcome::Stable => Ok(ExitCode::SUCCESS),
+        Outcome::Unstable { step, time, cause } => {
+            eprintln!("unstable at step {step} (t = {time:.6} s): {cause}");
+            Ok(ExitCode::from(2))
+        }
+    }
+}
+
+fn progress_bar(steps: Option<u64>, until: Option<f64>) -> ProgressBar {
+    let (len, unit) = match (steps, until) {
+        (Some(n), _) => (n, "steps"),
+        (None, Some(t)) => ((t * 1000.0) as u64, "ms simulated"),
+        _ => (0, ""),
+    };
+    let bar = ProgressBar::new(len);
+    let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} [{{elapsed_precise}}, eta {{eta}}]");
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// A colour scale for the preview: the free-fall speed over the domain height.
+fn preview_speed(scene: &Scene) -> f64 {
+    let g = scene.physics.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (2.0 * g * scene.domain.size()[1]).sqrt().max(1.0)
+}
+
+pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, CliError> {
+    let frame = sim.frame()?;
+    let rho0 = sim.model().rest_density;
+    let max_density_error = frame.density.iter().map(|rho| (rho / rho0 - 1.0).abs()).fold(0.0, f64::max);
+    let max_compression = frame.density.iter().map(|rho| rho / rho0 - 1.0).fold(0.0, f64::max);
+    let mut kernel_ms_per_step = BTreeMap::new();
+    if let Some(t) = sim.pipeline().timings() {
+        for stage in Stage::ALL {
+            kernel_ms_per_step.insert(stage.name().to_string(), t.per_step(stage));
+        }
+        kernel_ms_per_step.insert("total".to_string(), t.total_per_step());
+    }
+    Ok(Summary {
+        scene: sim.scene().name.clone(),
+        device: cl.device().label(),
+        particles: sim.fluid_count(),
+        boundary_particles: sim.particle_count() - sim.fluid_count(),
+        steps: sim.steps(),
+        simulated_seconds: sim.time(),
+        wall_seconds: wall,
+        particle_steps_per_second: sim.fluid_count() as f64 * sim.steps() as f64 / wall.max(1e-9),
+        max_density_error,
+        max_compression,
+        escaped_particles: sim.escaped(&frame),
+        neighbour_overflow: sim.pipeline().overflow().map_err(SimulationError::from)?,
+        last_dt: sim.last_dt(),
+        kernel_ms_per_step,
+        outcome,
+    })
+}

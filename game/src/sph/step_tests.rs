@@ -1,0 +1,111 @@
+//! Whole-step properties of the simulation on PoCL: rest, free fall,
+//! momentum in a periodic box, containment and mass.
+
+use super::pipeline_tests::opencl;
+use super::Simulation;
+use crate::scene::*;
+
+fn base_scene() -> Scene {
+    parse_scene(
+        std::path::Path::new("inline"),
+        r#"Scene(
+            name: "step test",
+            domain: (min: (0.0, 0.0, 0.0), max: (0.4, 0.4, 0.4)),
+            spacing: 0.02,
+            fluid: [(min: (0.1, 0.1, 0.1), max: (0.3, 0.3, 0.3))],
+            physics: (
+                gravity: (0.0, 0.0, 0.0),
+                smoothing_length: Spacings(1.3),
+                kernel: Wendland,
+                equation_of_state: Tait(speed_of_sound: 20.0),
+                viscosity: Artificial(alpha: 0.1),
+                walls: Reflect(restitution: 0.5),
+                time_step: Fixed(0.0002),
+                neighbours_to_find: 96,
+            ),
+        )"#,
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_lone_particle_at_rest_stays_at_rest_without_gravity() {
+    let mut scene = base_scene();
+    scene.fluid = vec![FluidBlock { min: [0.19; 3], max: [0.21; 3], velocity: InitialVelocity::Rest }];
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    assert_eq!(sim.fluid_count(), 1);
+    for _ in 0..50 {
+        sim.step().unwrap();
+    }
+    let frame = sim.frame().unwrap();
+    assert_eq!(frame.position[0], [0.2f32 as f64; 3]);
+    assert_eq!(frame.velocity[0], [0.0; 3]);
+}
+
+#[test]
+fn a_free_particle_falls_as_g_t_squared_over_two() {
+    let mut scene = base_scene();
+    scene.physics.gravity = [0.0, -9.81, 0.0];
+    scene.domain.max[1] = 2.0;
+    scene.fluid = vec![FluidBlock { min: [0.19, 1.89, 0.19], max: [0.21, 1.91, 0.21], velocity: InitialVelocity::Rest }];
+    let dt = 1e-3;
+    scene.physics.time_step = TimeStep::Fixed(dt);
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    let steps = 300;
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let t = steps as f64 * dt;
+    let y = sim.frame().unwrap().position[0][1];
+    // semi-implicit Euler: y0 - g dt^2 n(n+1)/2, within f32 rounding (1e-5 m); within dt g t of g t^2/2
+    let exact = 1.9 - 9.81 * dt * dt * (steps * (steps + 1)) as f64 / 2.0;
+    assert!((y - exact).abs() < 1e-4, "y {y}, semi-implicit Euler {exact}");
+    assert!((y - (1.9 - 0.5 * 9.81 * t * t)).abs() <= 9.81 * dt * t, "y {y} vs g t^2/2");
+}
+
+#[test]
+fn momentum_is_conserved_in_a_periodic_box() {
+    let mut scene = base_scene();
+    scene.periodic = Periodic { x: true, y: true, z: true };
+    scene.fluid = vec![FluidBlock {
+        min: [0.0; 3],
+        max: [0.4; 3],
+        velocity: InitialVelocity::TaylorGreen { speed: 0.5, length: 0.4 },
+    }];
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    let momentum = |sim: &Simulation| {
+        let f = sim.frame().unwrap();
+        (0..3).map(|a| f.velocity.iter().map(|v| v[a]).sum::<f64>()).collect::<Vec<_>>()
+    };
+    let speed_sum: f64 = sim.frame().unwrap().velocity.iter().map(|v| v[0].abs() + v[1].abs()).sum();
+    let before = momentum(&sim);
+    for _ in 0..40 {
+        sim.step().unwrap();
+    }
+    let after = momentum(&sim);
+    for a in 0..3 {
+        // the symmetric pressure and viscosity terms cancel pairwise; f32 sums leave ~1e-6 of the total speed
+        assert!((after[a] - before[a]).abs() < 1e-4 * speed_sum, "axis {a}: {} -> {}", before[a], after[a]);
+    }
+}
+
+#[test]
+fn no_particle_leaves_the_box_and_mass_is_constant() {
+    for walls in [Walls::Reflect { restitution: 0.5 }, Walls::BoundaryParticles { layers: 2 }] {
+        let mut scene = base_scene();
+        scene.physics.gravity = [0.0, -9.81, 0.0];
+        scene.physics.walls = walls;
+        scene.fluid[0].velocity = InitialVelocity::Uniform([2.0, -1.0, 1.5]);
+        let mut sim = Simulation::new(opencl(), &scene).unwrap();
+        let mass_before: f64 = sim.pipeline().read_state().unwrap().position.iter().map(|p| p[3] as f64).sum();
+        for _ in 0..150 {
+            sim.step().unwrap();
+        }
+        let frame = sim.frame().unwrap();
+        let inside = |p: &[f64; 3]| (0..3).all(|a| p[a] >= sim.model().wall_min[a] && p[a] <= sim.model().wall_max[a]);
+        assert!(frame.position.iter().all(inside), "{walls:?}: a particle left the box");
+        let mass_after: f64 = sim.pipeline().read_state().unwrap().position.iter().map(|p| p[3] as f64).sum();
+        assert_eq!(mass_before, mass_after, "{walls:?}");
+        assert_eq!(frame.position.len(), sim.fluid_count());
+    }
+}

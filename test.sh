@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Everything CI checks: formatting, lints, and the whole test suite (under
+# Xvfb, so the OpenGL tests have a display). Stops at the first failure.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "System packages"
+tools/setup.sh
+
+step "Formatting (cargo fmt --check)"
+cargo fmt --all -- --check
+
+step "Lints (cargo clippy, warnings are errors)"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "Tests (cargo test, under xvfb-run)"
+xvfb-run -a -s "-screen 0 1280x1024x24" cargo test --workspace
+
+step "All checks passed"

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Installs the system packages the project needs, if any are missing, and
+# checks that Rust is there. A second run installs nothing and takes a moment.
+# Debian/Ubuntu (apt); on other systems it lists what to install by hand.
+set -euo pipefail
+
+packages=(
+    # OpenCL: PoCL (a CPU device, always there), the ICD loader and libOpenCL.so to link against, clinfo
+    pocl-opencl-icd ocl-icd-opencl-dev clinfo
+    # OpenGL without a screen: Xvfb (for xvfb-run), Mesa's software renderer over GLX and EGL, glxinfo
+    xvfb xauth libgl1-mesa-dri libegl1 libegl-mesa0 mesa-utils
+    # libraries winit opens at run time for an X11 window
+    libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0
+)
+if ! command -v cc >/dev/null 2>&1; then
+    packages+=(pkg-config build-essential) # a C compiler and linker for cargo
+fi
+
+if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
+    echo "setup: no apt/dpkg here (not Debian or Ubuntu); skipping system packages." >&2
+    echo "setup: install the equivalents of these yourself: ${packages[*]}" >&2
+else
+    missing=()
+    for package in "${packages[@]}"; do
+        if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'install ok installed'; then
+            missing+=("$package")
+        fi
+    done
+
+    if [ ${#missing[@]} -eq 0 ]; then
+        echo "setup: system packages already installed."
+    else
+        if [ "$(id -u)" -eq 0 ]; then
+            sudo=()
+        elif command -v sudo >/dev/null 2>&1; then
+            sudo=(sudo)
+        else
+            echo "setup: these packages are missing: ${missing[*]}" >&2
+            echo "setup: installing them needs root, and sudo is not available; run this script as root." >&2
+            exit 1
+        fi
+        echo "setup: installing ${missing[*]} (about 30 s)"
+        started=$(date +%s)
+        "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+        "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+        echo "setup: installed ${#missing[@]} packages in $(($(date +%s) - started)) s."
+    fi
+fi
+
+if ! command -v cargo >/dev/null 2>&1; then
+    echo "setup: cargo not found." >&2
+    if [ -x "$HOME/.cargo/bin/cargo" ]; then
+        echo "setup: it is in ~/.cargo/bin but not on PATH: run '. \"\$HOME/.cargo/env\"' (or open a new shell) and try again." >&2
+    else
+        echo "setup: install Rust with rustup (https://rustup.rs):" >&2
+        echo "    curl --proto '=https' --tlsv1.2 -sSf https://sh.rustup.rs | sh" >&2
+        echo "then open a new shell and try again." >&2
+    fi
+    exit 1
+fi
+echo "setup: $(cargo --version)"
