@@ -28,12 +28,21 @@ pub struct DataError {
 
 impl fmt::Display for DataError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.location {
-            Some(Location { line, col }) => {
-                write!(f, "{}:{line}:{col}: {}", self.file.display(), self.message)
-            }
-            None => write!(f, "{}: {}", self.file.display(), self.message),
-        }
+        write_located(f, &self.file, self.location, &self.message)
+    }
+}
+
+/// Writes `FILE:LINE:COL: message` (or `FILE: message` without a location),
+/// for every error type that points into a data file.
+pub fn write_located(
+    f: &mut fmt::Formatter<'_>,
+    file: &Path,
+    location: Option<Location>,
+    message: &dyn fmt::Display,
+) -> fmt::Result {
+    match location {
+        Some(Location { line, col }) => write!(f, "{}:{line}:{col}: {message}", file.display()),
+        None => write!(f, "{}: {message}", file.display()),
     }
 }
 
@@ -74,13 +83,35 @@ pub fn read_text(file: &Path) -> Result<String, DataError> {
 /// Falls back to the position of `after`, then to the start of the file.
 pub fn locate_field(text: &str, after: &str, field: &str) -> Location {
     let from = find_identifier(text, after, 0).unwrap_or(0);
-    let at = find_identifier(text, field, from)
-        .filter(|&i| text[i + field.len()..].trim_start().starts_with(':'))
-        .unwrap_or(from);
-    offset_to_location(text, at)
+    let mut at = find_identifier(text, field, from);
+    while let Some(i) = at.filter(|&i| !text[i + field.len()..].trim_start().starts_with(':')) {
+        at = find_identifier(text, field, i + field.len());
+    }
+    offset_to_location(text, at.unwrap_or(from))
+}
+
+/// Finds where the `occurrence`-th (0-based) struct or variant named `name`
+/// is written (`name(`, as RON writes them), e.g. the second of two
+/// duplicated components; `None` if there are fewer.
+pub fn locate_struct(text: &str, name: &str, occurrence: usize) -> Option<Location> {
+    let mut from = 0;
+    let mut seen = 0;
+    while let Some(at) = find_identifier(text, name, from) {
+        from = at + name.len();
+        if text[from..].trim_start().starts_with('(') {
+            if seen == occurrence {
+                return Some(offset_to_location(text, at));
+            }
+            seen += 1;
+        }
+    }
+    None
 }
 
 fn find_identifier(text: &str, ident: &str, from: usize) -> Option<usize> {
+    if ident.is_empty() {
+        return None;
+    }
     let is_ident = |c: char| c.is_alphanumeric() || c == '_';
     let mut start = from;
     while let Some(i) = text.get(start..)?.find(ident) {
@@ -126,6 +157,16 @@ mod tests {
         let text = "A(\n radius: 1,\n)\nB(\n  radius: -1,\n)";
         assert_eq!(locate_field(text, "B", "radius"), Location { line: 5, col: 3 });
         assert_eq!(locate_field(text, "B", "missing"), Location { line: 4, col: 1 });
+        let commented = "B( // radius in metres\n  radius: -1,\n)";
+        assert_eq!(locate_field(commented, "B", "radius"), Location { line: 2, col: 3 });
+    }
+
+    #[test]
+    fn locate_struct_counts_struct_names_only() {
+        let text = "name: \"Camera\",\nCameras(),\nCamera(a: 1)\n  Camera (b: 2)";
+        assert_eq!(locate_struct(text, "Camera", 0), Some(Location { line: 3, col: 1 }));
+        assert_eq!(locate_struct(text, "Camera", 1), Some(Location { line: 4, col: 3 }));
+        assert_eq!(locate_struct(text, "Camera", 2), None);
     }
 
     #[test]

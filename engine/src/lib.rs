@@ -3,5 +3,8 @@
 //! declared in RON, an OpenCL compute system and an OpenGL render system.
 //! It knows nothing about water; the game registers its components and events.
 
+pub mod actor;
 pub mod compute;
 pub mod data;
+pub mod event;
+pub mod input;

@@ -1,0 +1,48 @@
+//! What a component is, and how one is made from data.
+
+use std::any::Any;
+
+use serde::de::DeserializeOwned;
+
+use super::Siblings;
+use crate::event::EventManager;
+
+/// A piece of an actor's state and behaviour. Components of one actor are
+/// reached by type ([`World::get`](super::World::get),
+/// [`Siblings::get`]), never by downcasting at call sites.
+pub trait Component: Any + Send {
+    /// Called once all components of the actor are built, before it goes
+    /// live, with a view of the others; fails the actor on error.
+    fn post_init(&mut self, _siblings: &Siblings) -> Result<(), ComponentError> {
+        Ok(())
+    }
+
+    /// Called every tick with the tick length (seconds) and the app's events.
+    fn update(&mut self, _dt: f64, _events: &mut EventManager) {}
+}
+
+/// A component's data is unusable: which field, and why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct ComponentError {
+    /// The field as written in the actor file.
+    pub field: &'static str,
+    pub message: String,
+}
+
+impl ComponentError {
+    pub fn new(field: &'static str, message: impl Into<String>) -> Self {
+        Self { field, message: message.into() }
+    }
+}
+
+/// The game's closed enum of component definitions, as written in actor
+/// files (`Camera(fov_degrees: 60.0)`); the factory is generic over it.
+pub trait ComponentDefinition: DeserializeOwned {
+    /// The variant's name as written in files (`"Camera"`), for errors and
+    /// duplicate detection.
+    fn name(&self) -> &'static str;
+
+    /// Validates the data and builds the component (the book's `VInit`).
+    fn build(self) -> Result<Box<dyn Component>, ComponentError>;
+}

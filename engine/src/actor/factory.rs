@@ -1,0 +1,178 @@
+//! Actor files -> actors: deserialize, build (init), post-init, insert.
+
+use std::marker::PhantomData;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::{Actor, ActorError, ActorErrorKind, ActorId, ComponentDefinition, ComponentError, Siblings, World};
+use crate::data::{self, DataError};
+
+/// An actor file, as written:
+///
+/// ```ron
+/// Actor(
+///     name: "camera",
+///     components: [
+///         Camera(position: (0.0, 1.0, 3.0), target: (0.0, 0.5, 0.0), fov_degrees: 60.0),
+///     ],
+/// )
+/// ```
+#[derive(Deserialize)]
+#[serde(rename = "Actor", deny_unknown_fields)]
+struct ActorFile<D> {
+    name: String,
+    components: Vec<D>,
+}
+
+/// Makes actors from RON files whose components are `D`s, the game's enum
+/// of component definitions.
+pub struct ActorFactory<D> {
+    _definitions: PhantomData<fn() -> D>,
+}
+
+impl<D: ComponentDefinition> Default for ActorFactory<D> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<D: ComponentDefinition> ActorFactory<D> {
+    pub fn new() -> Self {
+        Self { _definitions: PhantomData }
+    }
+
+    /// Reads the actor file and inserts its actor into `world`.
+    pub fn load_file(&self, path: &Path, world: &mut World) -> Result<ActorId, ActorError> {
+        let text = data::read_text(path).map_err(|e| from_data(e, ActorErrorKind::Read))?;
+        self.load_str(path, &text, world)
+    }
+
+    /// Makes an actor from RON text (`file` names it in errors and becomes
+    /// the actor's source) and inserts it into `world`. Every component is
+    /// built, then post-initialised with a view of its siblings; on any
+    /// failure nothing is inserted.
+    pub fn load_str(&self, file: &Path, text: &str, world: &mut World) -> Result<ActorId, ActorError> {
+        let error = |location, kind| ActorError::new(file, Some(location), kind);
+        let ActorFile { name, components: definitions } =
+            data::parse_ron::<ActorFile<D>>(file, text).map_err(|e| from_data(e, ActorErrorKind::Parse))?;
+        if name.trim().is_empty() {
+            return Err(error(data::locate_field(text, "Actor", "name"), ActorErrorKind::EmptyName));
+        }
+        if definitions.is_empty() {
+            let kind = ActorErrorKind::NoComponents { actor: name };
+            return Err(error(data::locate_field(text, "Actor", "components"), kind));
+        }
+
+        let names: Vec<&'static str> = definitions.iter().map(D::name).collect();
+        if let Some(component) = names.iter().enumerate().find_map(|(i, n)| names[..i].contains(n).then_some(*n)) {
+            let location = data::locate_struct(text, component, 1)
+                .unwrap_or_else(|| data::locate_field(text, "Actor", "components"));
+            return Err(error(location, ActorErrorKind::DuplicateComponent { actor: name, component }));
+        }
+
+        let invalid = |component: &'static str, e: ComponentError| {
+            let kind =
+                ActorErrorKind::InvalidComponent { actor: name.clone(), component, field: e.field, message: e.message };
+            error(data::locate_field(text, component, e.field), kind)
+        };
+        let mut components = Vec::with_capacity(definitions.len());
+        for (definition, &component) in definitions.into_iter().zip(&names) {
+            components.push(definition.build().map_err(|e| invalid(component, e))?);
+        }
+        for (i, &component) in names.iter().enumerate() {
+            let (before, rest) = components.split_at_mut(i);
+            if let [this, after @ ..] = rest {
+                this.post_init(&Siblings::new(before, after)).map_err(|e| invalid(component, e))?;
+            }
+        }
+
+        Ok(world.spawn(Actor::new(name, file.to_path_buf()), components))
+    }
+}
+
+fn from_data(error: DataError, kind: fn(String) -> ActorErrorKind) -> ActorError {
+    ActorError::new(error.file, error.location, kind(error.message))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actor::test_support::{Health, Shield, TestComponent};
+    use crate::data::Location;
+
+    fn load(text: &str, world: &mut World) -> Result<ActorId, ActorError> {
+        ActorFactory::<TestComponent>::new().load_str(Path::new("t.ron"), text, world)
+    }
+
+    fn error(text: &str) -> ActorError {
+        let mut world = World::new();
+        let error = load(text, &mut world).expect_err("the actor should fail to load");
+        assert!(world.is_empty(), "a failed actor inserts nothing");
+        error
+    }
+
+    #[test]
+    fn builds_components_and_lets_them_see_their_siblings() {
+        let mut world = World::new();
+        let text = "Actor(name: \"knight\", components: [Shield(strength: 3), Health(points: 10)])";
+        let id = load(text, &mut world).expect("valid actor");
+        let actor = world.actor(id).expect("live actor");
+        assert_eq!((actor.name(), actor.source()), ("knight", Path::new("t.ron")));
+        assert_eq!(world.get::<Health>(id).map(|h| h.points), Some(10));
+        assert_eq!(world.get::<Shield>(id).map(|s| s.protects), Some(10));
+    }
+
+    #[test]
+    fn build_failure_names_actor_component_and_field_with_its_position() {
+        let e = error("Actor(\n  name: \"knight\",\n  components: [\n    Health(\n      points: -1)])");
+        assert_eq!(e.location, Some(Location { line: 5, col: 7 }));
+        assert_eq!(e.to_string(), "t.ron:5:7: actor `knight`: component Health: points: must be > 0 (got -1)");
+    }
+
+    #[test]
+    fn post_init_failure_fails_the_actor() {
+        let e = error("Actor(name: \"knight\",\n components: [Shield(strength: 3)])");
+        assert!(matches!(e.kind, ActorErrorKind::InvalidComponent { component: "Shield", field: "strength", .. }));
+        assert_eq!(e.location, Some(Location { line: 2, col: 22 }));
+    }
+
+    #[test]
+    fn duplicate_component_points_at_the_second_one() {
+        let e = error("Actor(name: \"knight\", components: [\n Health(points: 1),\n Health(points: 2),\n])");
+        assert_eq!(e.kind, ActorErrorKind::DuplicateComponent { actor: "knight".into(), component: "Health" });
+        assert_eq!(e.location, Some(Location { line: 3, col: 2 }));
+    }
+
+    #[test]
+    fn empty_name_and_empty_component_list_are_rejected() {
+        let e = error("Actor(\n  name: \" \",\n  components: [Health(points: 1)])");
+        assert_eq!((e.kind, e.location), (ActorErrorKind::EmptyName, Some(Location { line: 2, col: 3 })));
+        let e = error("Actor(name: \"ghost\", components: [])");
+        assert_eq!(e.kind, ActorErrorKind::NoComponents { actor: "ghost".into() });
+        assert_eq!(e.location, Some(Location { line: 1, col: 22 }));
+    }
+
+    #[test]
+    fn ron_errors_keep_rons_message_and_position() {
+        let e = error("Actor(name: \"knight\", components: [\n  Helth(points: 1)])");
+        assert_eq!(e.location, Some(Location { line: 2, col: 3 }));
+        let ActorErrorKind::Parse(message) = &e.kind else { panic!("expected a parse error, got {e:?}") };
+        assert!(message.contains("Helth") && message.contains("Health") && message.contains("Shield"), "{message}");
+    }
+
+    #[test]
+    fn converts_to_a_data_error_with_the_same_text() {
+        let e = error("Actor(name: \"\", components: [Health(points: 1)])");
+        let text = e.to_string();
+        assert_eq!(DataError::from(e).to_string(), text);
+    }
+
+    #[test]
+    fn unreadable_file_is_a_read_error_without_position() {
+        let factory = ActorFactory::<TestComponent>::new();
+        let e = factory.load_file(Path::new("/nonexistent/a.ron"), &mut World::new()).expect_err("no such file");
+        assert!(matches!(e.kind, ActorErrorKind::Read(_)) && e.location.is_none(), "{e:?}");
+        assert!(e.to_string().starts_with("/nonexistent/a.ron: cannot read"), "{e}");
+    }
+}

@@ -1,0 +1,142 @@
+//! Where live actors and their components are stored.
+
+use std::any::{Any, TypeId};
+use std::collections::HashMap;
+
+use slotmap::{SecondaryMap, SlotMap};
+
+use super::{Actor, ActorId, Component};
+use crate::event::EventManager;
+
+/// The live actors and, per component type, a map from actor to component.
+///
+/// Component types are stored, and updated, in the order in which the world
+/// first received a component of that type; within a type, in slot order.
+#[derive(Default)]
+pub struct World {
+    actors: SlotMap<ActorId, Actor>,
+    storages: Vec<Storage>,
+    storage_of: HashMap<TypeId, usize>,
+}
+
+/// The components of one type, by actor.
+type Storage = SecondaryMap<ActorId, Box<dyn Component>>;
+
+impl World {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Inserts an actor with its components, at most one of each type (the
+    /// factory checks that before building).
+    pub(crate) fn spawn(&mut self, actor: Actor, components: Vec<Box<dyn Component>>) -> ActorId {
+        let id = self.actors.insert(actor);
+        for component in components {
+            let type_id = (&*component as &dyn Any).type_id();
+            let storages = &mut self.storages;
+            let index = *self.storage_of.entry(type_id).or_insert_with(|| {
+                storages.push(Storage::new());
+                storages.len() - 1
+            });
+            self.storages[index].insert(id, component);
+        }
+        id
+    }
+
+    /// Removes the actor and all its components; `None` if it was not live.
+    pub fn remove_actor(&mut self, id: ActorId) -> Option<Actor> {
+        let actor = self.actors.remove(id)?;
+        for storage in &mut self.storages {
+            storage.remove(id);
+        }
+        Some(actor)
+    }
+
+    /// The actor, if it is live.
+    pub fn actor(&self, id: ActorId) -> Option<&Actor> {
+        self.actors.get(id)
+    }
+
+    /// How many actors are live.
+    pub fn len(&self) -> usize {
+        self.actors.len()
+    }
+
+    /// Whether no actor is live.
+    pub fn is_empty(&self) -> bool {
+        self.actors.is_empty()
+    }
+
+    /// The actor's component of type `C`.
+    pub fn get<C: Component>(&self, id: ActorId) -> Option<&C> {
+        let component: &dyn Any = &**self.storage::<C>()?.get(id)?;
+        component.downcast_ref()
+    }
+
+    /// The actor's component of type `C`, mutably.
+    pub fn get_mut<C: Component>(&mut self, id: ActorId) -> Option<&mut C> {
+        let index = *self.storage_of.get(&TypeId::of::<C>())?;
+        let component: &mut dyn Any = &mut **self.storages[index].get_mut(id)?;
+        component.downcast_mut()
+    }
+
+    /// Every component of type `C`, with its actor.
+    pub fn components<C: Component>(&self) -> impl Iterator<Item = (ActorId, &C)> {
+        self.storage::<C>().into_iter().flat_map(|storage| {
+            storage.iter().filter_map(|(id, component)| {
+                let component: &dyn Any = &**component;
+                Some((id, component.downcast_ref()?))
+            })
+        })
+    }
+
+    /// Updates every component of every actor once.
+    pub fn update(&mut self, dt: f64, events: &mut EventManager) {
+        for storage in &mut self.storages {
+            for component in storage.values_mut() {
+                component.update(dt, events);
+            }
+        }
+    }
+
+    fn storage<C: Component>(&self) -> Option<&Storage> {
+        self.storage_of.get(&TypeId::of::<C>()).map(|&index| &self.storages[index])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actor::test_support::{Health, Shield};
+    use std::path::PathBuf;
+
+    fn spawn_health(world: &mut World, name: &str, points: i32) -> ActorId {
+        let actor = Actor::new(name.into(), PathBuf::from("t.ron"));
+        world.spawn(actor, vec![Box::new(Health { points, ticks: 0 })])
+    }
+
+    #[test]
+    fn components_are_reached_by_type() {
+        let mut world = World::new();
+        let id = spawn_health(&mut world, "a", 5);
+        assert_eq!(world.get::<Health>(id).map(|h| h.points), Some(5));
+        assert!(world.get::<Shield>(id).is_none());
+        world.get_mut::<Health>(id).expect("health").points = 7;
+        assert_eq!(world.get::<Health>(id).map(|h| h.points), Some(7));
+    }
+
+    #[test]
+    fn update_reaches_every_component_and_removal_takes_them_away() {
+        let mut world = World::new();
+        let (a, b) = (spawn_health(&mut world, "a", 1), spawn_health(&mut world, "b", 2));
+        world.update(0.1, &mut EventManager::new());
+        let ticks: Vec<_> = world.components::<Health>().map(|(id, h)| (id, h.ticks)).collect();
+        assert_eq!(ticks, [(a, 1), (b, 1)]);
+
+        assert_eq!(world.remove_actor(a).map(|actor| actor.name().to_owned()), Some("a".into()));
+        assert!(world.remove_actor(a).is_none());
+        assert!(world.get::<Health>(a).is_none() && world.actor(a).is_none());
+        assert_eq!(world.components::<Health>().map(|(id, _)| id).collect::<Vec<_>>(), [b]);
+        assert_eq!(world.len(), 1);
+    }
+}
