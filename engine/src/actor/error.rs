@@ -1,7 +1,7 @@
 //! Why an actor file did not produce an actor.
 
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::data::{self, DataError, Location};
 
@@ -9,10 +9,10 @@ use crate::data::{self, DataError, Location};
 /// as `FILE:LINE:COL: message`, like [`DataError`] (which it converts into).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActorError {
-    pub file: PathBuf,
-    /// `None` only when the file could not be read.
-    pub location: Option<Location>,
-    pub kind: ActorErrorKind,
+    /// Boxed to keep `Result<_, ActorError>` small.
+    file: Box<Path>,
+    location: Option<Location>,
+    kind: ActorErrorKind,
 }
 
 /// What went wrong in an actor file.
@@ -41,7 +41,21 @@ pub enum ActorErrorKind {
 
 impl ActorError {
     pub(crate) fn new(file: impl Into<PathBuf>, location: Option<Location>, kind: ActorErrorKind) -> Self {
-        Self { file: file.into(), location, kind }
+        Self { file: file.into().into_boxed_path(), location, kind }
+    }
+
+    /// The actor file.
+    pub fn file(&self) -> &Path {
+        &self.file
+    }
+
+    /// Where in the file; `None` only when the file could not be read.
+    pub fn location(&self) -> Option<Location> {
+        self.location
+    }
+
+    pub fn kind(&self) -> &ActorErrorKind {
+        &self.kind
     }
 }
 
@@ -55,6 +69,6 @@ impl std::error::Error for ActorError {}
 
 impl From<ActorError> for DataError {
     fn from(error: ActorError) -> Self {
-        DataError::new(error.file, error.location, error.kind.to_string())
+        DataError::new(error.file.into_path_buf(), error.location, error.kind.to_string())
     }
 }

@@ -126,38 +126,38 @@ mod tests {
     #[test]
     fn build_failure_names_actor_component_and_field_with_its_position() {
         let e = error("Actor(\n  name: \"knight\",\n  components: [\n    Health(\n      points: -1)])");
-        assert_eq!(e.location, Some(Location { line: 5, col: 7 }));
+        assert_eq!(e.location(), Some(Location { line: 5, col: 7 }));
         assert_eq!(e.to_string(), "t.ron:5:7: actor `knight`: component Health: points: must be > 0 (got -1)");
     }
 
     #[test]
     fn post_init_failure_fails_the_actor() {
         let e = error("Actor(name: \"knight\",\n components: [Shield(strength: 3)])");
-        assert!(matches!(e.kind, ActorErrorKind::InvalidComponent { component: "Shield", field: "strength", .. }));
-        assert_eq!(e.location, Some(Location { line: 2, col: 22 }));
+        assert!(matches!(e.kind(), ActorErrorKind::InvalidComponent { component: "Shield", field: "strength", .. }));
+        assert_eq!(e.location(), Some(Location { line: 2, col: 22 }));
     }
 
     #[test]
     fn duplicate_component_points_at_the_second_one() {
         let e = error("Actor(name: \"knight\", components: [\n Health(points: 1),\n Health(points: 2),\n])");
-        assert_eq!(e.kind, ActorErrorKind::DuplicateComponent { actor: "knight".into(), component: "Health" });
-        assert_eq!(e.location, Some(Location { line: 3, col: 2 }));
+        assert_eq!(e.kind(), &ActorErrorKind::DuplicateComponent { actor: "knight".into(), component: "Health" });
+        assert_eq!(e.location(), Some(Location { line: 3, col: 2 }));
     }
 
     #[test]
     fn empty_name_and_empty_component_list_are_rejected() {
         let e = error("Actor(\n  name: \" \",\n  components: [Health(points: 1)])");
-        assert_eq!((e.kind, e.location), (ActorErrorKind::EmptyName, Some(Location { line: 2, col: 3 })));
+        assert_eq!((e.kind(), e.location()), (&ActorErrorKind::EmptyName, Some(Location { line: 2, col: 3 })));
         let e = error("Actor(name: \"ghost\", components: [])");
-        assert_eq!(e.kind, ActorErrorKind::NoComponents { actor: "ghost".into() });
-        assert_eq!(e.location, Some(Location { line: 1, col: 22 }));
+        assert_eq!(e.kind(), &ActorErrorKind::NoComponents { actor: "ghost".into() });
+        assert_eq!(e.location(), Some(Location { line: 1, col: 22 }));
     }
 
     #[test]
     fn ron_errors_keep_rons_message_and_position() {
         let e = error("Actor(name: \"knight\", components: [\n  Helth(points: 1)])");
-        assert_eq!(e.location, Some(Location { line: 2, col: 3 }));
-        let ActorErrorKind::Parse(message) = &e.kind else { panic!("expected a parse error, got {e:?}") };
+        assert_eq!(e.location(), Some(Location { line: 2, col: 3 }));
+        let ActorErrorKind::Parse(message) = e.kind() else { panic!("expected a parse error, got {e:?}") };
         assert!(message.contains("Helth") && message.contains("Health") && message.contains("Shield"), "{message}");
     }
 
@@ -172,7 +172,7 @@ mod tests {
     fn unreadable_file_is_a_read_error_without_position() {
         let factory = ActorFactory::<TestComponent>::new();
         let e = factory.load_file(Path::new("/nonexistent/a.ron"), &mut World::new()).expect_err("no such file");
-        assert!(matches!(e.kind, ActorErrorKind::Read(_)) && e.location.is_none(), "{e:?}");
+        assert!(matches!(e.kind(), ActorErrorKind::Read(_)) && e.location().is_none(), "{e:?}");
         assert!(e.to_string().starts_with("/nonexistent/a.ron: cannot read"), "{e}");
     }
 }

@@ -8,18 +8,18 @@
 //! [`World`], so a bad file inserts nothing and reports an [`ActorError`]
 //! with the file, line and column.
 
-mod actor;
 mod component;
 mod error;
 mod factory;
+mod id;
 mod siblings;
 #[cfg(test)]
 mod test_support;
 mod world;
 
-pub use actor::{Actor, ActorId};
 pub use component::{Component, ComponentDefinition, ComponentError};
 pub use error::{ActorError, ActorErrorKind};
 pub use factory::ActorFactory;
+pub use id::{Actor, ActorId};
 pub use siblings::Siblings;
 pub use world::World;
