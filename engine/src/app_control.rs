@@ -1,13 +1,13 @@
 //! The app-control system: turns key presses into [`AppQuit`], [`AppPause`]
 //! and [`AppStep`] events, with configurable keys.
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use crate::event::{AppPause, AppQuit, AppStep, EventManager, EventReader, KeyInput};
 use crate::input::{ButtonState, Key};
 
 /// Which keys control the app.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ControlKeys {
     /// Queues [`AppQuit`] (default Escape).

@@ -1,7 +1,7 @@
 //! The camera as written in an actor file, with its defaults and validation.
 
 use glam::Vec3;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use super::Camera;
 use super::pose::MAX_ELEVATION_DEGREES;
@@ -11,7 +11,7 @@ use crate::input::Key;
 /// A camera's data: its home pose (where `reset` returns), lens and speeds.
 /// Every field has a default, so `Camera()` is a valid component.
 /// See [`Camera`] for what each speed means exactly.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CameraDef {
     /// Where the camera starts (world units).
@@ -37,7 +37,7 @@ pub struct CameraDef {
 }
 
 /// The camera's keys; each must be different.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct KeyBindings {
     pub forward: Key,

@@ -1,0 +1,111 @@
+//! The game's components, as written in actor files: a closed, externally
+//! tagged enum ([`GameComponent`]) that the engine's actor factory reads.
+//!
+//! ```ron
+//! Actor(
+//!     name: "water",
+//!     components: [
+//!         WaterModel(scene: "data/scenes/dam_break.ron"),
+//!         WaterLogic(substeps_per_frame: 4),
+//!         WaterRender(color_field: Speed),
+//!     ],
+//! )
+//! ```
+
+mod water_logic;
+mod water_model;
+mod water_render;
+
+pub use water_logic::{WaterLogic, WaterLogicDef};
+pub use water_model::{WaterModel, WaterModelDef};
+pub use water_render::{ColorField, WaterRender, WaterRenderDef};
+
+use engine::actor::{ActorFactory, Component, ComponentDefinition, ComponentError};
+use engine::camera::CameraDef;
+use serde::Deserialize;
+
+/// Every component an actor file may name.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub enum GameComponent {
+    Camera(CameraDef),
+    WaterModel(WaterModelDef),
+    WaterLogic(WaterLogicDef),
+    WaterRender(WaterRenderDef),
+}
+
+/// The actor factory for the game's actor files.
+pub type GameActorFactory = ActorFactory<GameComponent>;
+
+impl ComponentDefinition for GameComponent {
+    fn name(&self) -> &'static str {
+        match self {
+            Self::Camera(_) => "Camera",
+            Self::WaterModel(_) => "WaterModel",
+            Self::WaterLogic(_) => "WaterLogic",
+            Self::WaterRender(_) => "WaterRender",
+        }
+    }
+
+    fn build(self) -> Result<Box<dyn Component>, ComponentError> {
+        Ok(match self {
+            Self::Camera(def) => Box::new(def.build()?),
+            Self::WaterModel(def) => Box::new(def.build()?),
+            Self::WaterLogic(def) => Box::new(def.build()?),
+            Self::WaterRender(def) => Box::new(def.build()?),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use engine::actor::World;
+    use engine::camera::Camera;
+    use std::path::Path;
+
+    fn parse(text: &str) -> GameComponent {
+        engine::data::parse_ron(Path::new("c.ron"), text).expect("valid component")
+    }
+
+    fn build_error(text: &str) -> ComponentError {
+        parse(text).build().err().expect("invalid component")
+    }
+
+    #[test]
+    fn definitions_fill_in_their_defaults() {
+        assert_eq!(parse("Camera()"), GameComponent::Camera(CameraDef::default()));
+        assert_eq!(parse("WaterRender()"), GameComponent::WaterRender(WaterRenderDef::default()));
+        let logic = WaterLogicDef { substeps_per_frame: 2, paused: false };
+        assert_eq!(parse("WaterLogic(substeps_per_frame: 2)"), GameComponent::WaterLogic(logic));
+    }
+
+    #[test]
+    fn names_match_the_variants_as_written() {
+        for text in ["Camera()", "WaterModel(scene: \"s.ron\")", "WaterLogic(substeps_per_frame: 1)", "WaterRender()"] {
+            assert!(text.starts_with(parse(text).name()), "{text}");
+        }
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        assert_eq!(build_error("WaterModel(scene: \" \")").field, "scene");
+        assert_eq!(build_error("WaterLogic(substeps_per_frame: 0)").field, "substeps_per_frame");
+        assert_eq!(build_error("WaterRender(particle_scale: 0.0)").field, "particle_scale");
+        assert_eq!(build_error("Camera(near: 2.0, far: 1.0)").field, "far");
+    }
+
+    #[test]
+    fn an_actor_file_builds_every_component() {
+        let mut world = World::new();
+        let text = "Actor(name: \"tank\", components: [Camera(), WaterModel(scene: \"s.ron\"), \
+                    WaterLogic(substeps_per_frame: 3, paused: true), WaterRender(color_field: Density)])";
+        let id = GameActorFactory::new().load_str(Path::new("a.ron"), text, &mut world).expect("valid actor");
+        assert!(world.get::<Camera>(id).is_some());
+        assert_eq!(world.get::<WaterModel>(id).map(WaterModel::scene), Some(Path::new("s.ron")));
+        assert_eq!(
+            world.get::<WaterLogic>(id).map(|l| l.settings().clone()),
+            Some(WaterLogicDef { substeps_per_frame: 3, paused: true })
+        );
+        assert_eq!(world.get::<WaterRender>(id).map(|r| r.settings().color_field), Some(ColorField::Density));
+    }
+}
