@@ -27,8 +27,9 @@
 //!   added, then makes the event visible to readers. Readers see the events
 //!   of their type in delivery order.
 //! - A delivered event stays readable until the second `update` after its
-//!   delivery begins (two frames), then it is dropped; a reader that does not
-//!   read for two updates misses events.
+//!   delivery drops it (each update first drops what the update before the
+//!   previous one delivered): a reader that reads once per frame sees every
+//!   event, one that skips two updates misses events.
 
 mod channel;
 mod engine_events;

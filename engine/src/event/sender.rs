@@ -61,6 +61,14 @@ mod tests {
     }
 
     #[test]
+    fn sender_and_manager_cross_threads() {
+        fn send_sync<T: Send + Sync>() {}
+        fn send<T: Send>() {}
+        send_sync::<EventSender>();
+        send::<EventManager>();
+    }
+
+    #[test]
     fn sending_to_a_dropped_manager_fails() {
         let sender = EventManager::new().sender();
         assert_eq!(sender.send(Loaded(1)), Err(ManagerGone));
