@@ -53,7 +53,8 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
         cl.finish()?;
         let wall_ms = started.elapsed().as_secs_f64() * 1e3 / args.steps as f64;
         let timings = sim.pipeline().timings().cloned().unwrap_or_default();
-        let mut line = format!("{:>9} {:>9} {:>9.5}", sim.fluid_count(), sim.particle_count() - sim.fluid_count(), spacing);
+        let mut line =
+            format!("{:>9} {:>9} {:>9.5}", sim.fluid_count(), sim.particle_count() - sim.fluid_count(), spacing);
         for stage in Stage::ALL {
             line += &format!(" {:>9.3}", timings.per_step(stage));
         }

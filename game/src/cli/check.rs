@@ -26,7 +26,7 @@ pub fn check_file(file: &Path) -> Result<&'static str, DataError> {
     let text = data::read_text(file)?;
     match first_identifier(&text) {
         Some("Scene") => scene::parse_scene(file, &text).map(|_| "scene"),
-        //ACTOR Some("Actor") => crate::components::check_actor(file, &text).map(|_| "actor"),
+        Some("Actor") => crate::components::check_actor(file, &text).map(|_| "actor"),
         _ => Err(DataError::new(
             file,
             Some(data::Location { line: 1, col: 1 }),

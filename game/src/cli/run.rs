@@ -9,7 +9,7 @@ use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 
 use super::{CliError, default_format};
-use crate::output::{FrameFormat, OutputError, Outcome, Summary, write_preview};
+use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
 use crate::scene::{Scene, load_scene};
 use crate::sph::{Simulation, SimulationError, Stage};
 
@@ -81,7 +81,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let (steps, until) = match (args.steps, args.until) {
         (Some(n), _) => (Some(n), None),
         (None, Some(t)) if t > 0.0 && t.is_finite() => (None, Some(t)),
-        (None, Some(t)) => return Err(CliError::Usage(format!("--until must be a positive number of seconds, found {t}"))),
+        (None, Some(t)) => {
+            return Err(CliError::Usage(format!("--until must be a positive number of seconds, found {t}")));
+        }
         (None, None) => (None, Some(1.0)),
     };
     if !args.every.is_finite() || args.every < 0.0 {

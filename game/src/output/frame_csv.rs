@@ -18,7 +18,14 @@ pub fn write_csv(path: &Path, frame: &Frame) -> Result<(), OutputError> {
         writeln!(
             out,
             "{i},{},{},{},{},{},{},{},{}",
-            p[0] as f32, p[1] as f32, p[2] as f32, v[0] as f32, v[1] as f32, v[2] as f32, frame.density[i] as f32, frame.pressure[i] as f32
+            p[0] as f32,
+            p[1] as f32,
+            p[2] as f32,
+            v[0] as f32,
+            v[1] as f32,
+            v[2] as f32,
+            frame.density[i] as f32,
+            frame.pressure[i] as f32
         )
         .map_err(&err)?;
     }

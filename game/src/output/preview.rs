@@ -16,7 +16,9 @@ pub fn write_preview(path: &Path, frame: &Frame, domain: &Aabb, max_speed: f64) 
     let scale = (width - 20) as f64 / size[0];
     let height = ((size[1] * scale) as u32 + 20).clamp(40, 1600);
     let mut img = RgbImage::from_pixel(width, height, Rgb([250, 250, 250]));
-    let to_px = |x: f64, y: f64| ((10.0 + (x - domain.min[0]) * scale) as i64, (height as f64 - 10.0 - (y - domain.min[1]) * scale) as i64);
+    let to_px = |x: f64, y: f64| {
+        ((10.0 + (x - domain.min[0]) * scale) as i64, (height as f64 - 10.0 - (y - domain.min[1]) * scale) as i64)
+    };
     let (x0, y0) = to_px(domain.min[0], domain.min[1]);
     let (x1, y1) = to_px(domain.max[0], domain.max[1]);
     for x in x0..=x1 {
@@ -30,7 +32,11 @@ pub fn write_preview(path: &Path, frame: &Frame, domain: &Aabb, max_speed: f64) 
     for (p, v) in frame.position.iter().zip(&frame.velocity) {
         let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         let t = (speed / max_speed.max(1e-9)).clamp(0.0, 1.0);
-        let colour = Rgb([(40.0 + 215.0 * t) as u8, (90.0 + 60.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8, (230.0 * (1.0 - t)) as u8]);
+        let colour = Rgb([
+            (40.0 + 215.0 * t) as u8,
+            (90.0 + 60.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+            (230.0 * (1.0 - t)) as u8,
+        ]);
         let (px, py) = to_px(p[0], p[1]);
         for dy in -1..=1 {
             for dx in -1..=1 {

@@ -60,13 +60,28 @@ pub fn count_fluid(scene: &Scene) -> usize {
     n
 }
 
-/// The number of boundary particles, without allocating them.
+/// An upper bound of the fluid particle count, by arithmetic alone (the
+/// lattice points of every block, obstacles ignored), so absurd scenes are
+/// refused before anything is counted or allocated.
+pub fn fluid_upper_bound(scene: &Scene) -> f64 {
+    let per_axis = |min: f64, max: f64| ((max - min) / scene.spacing + 1e-9).floor().max(0.0);
+    scene.fluid.iter().map(|b| (0..3).map(|a| per_axis(b.min[a], b.max[a])).product::<f64>()).sum()
+}
+
+/// The number of boundary particles, by arithmetic (walls) and counting (obstacle shells).
 pub fn count_boundary(scene: &Scene) -> usize {
-    let mut n = 0;
-    if let Walls::BoundaryParticles { layers } = scene.physics.walls {
-        for_each_boundary(scene, layers, |_| n += 1);
-    }
-    n
+    let Walls::BoundaryParticles { layers } = scene.physics.walls else {
+        return 0;
+    };
+    let periodic = scene.periodic.axes();
+    let axes: Vec<Vec<(f64, bool)>> = (0..3)
+        .map(|a| wall_axis(scene.domain.min[a], scene.domain.max[a], scene.spacing, layers, periodic[a]))
+        .collect();
+    let all: usize = axes.iter().map(Vec::len).product();
+    let interior: usize = axes.iter().map(|axis| axis.iter().filter(|(_, wall)| !wall).count()).product();
+    let mut obstacle_shells = 0;
+    for_each_obstacle_shell(scene, layers, |_| obstacle_shells += 1);
+    all - interior + obstacle_shells
 }
 
 fn initial_velocity(velocity: InitialVelocity, p: Vec3) -> Vec3 {
@@ -139,6 +154,11 @@ fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
             }
         }
     }
+    for_each_obstacle_shell(scene, layers, f);
+}
+
+fn for_each_obstacle_shell(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
+    let dp = scene.spacing;
     let shell = layers as f64 * dp;
     for o in &scene.obstacles {
         for z in lattice(o.min[2], o.max[2], dp) {

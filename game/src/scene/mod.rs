@@ -8,12 +8,7 @@ use std::path::Path;
 
 use engine::data::{self, DataError};
 
-pub use layout::{Layout, ParticleKind, count_boundary, count_fluid};
-
-/// (fluid, boundary) particle counts of a scene, without allocating them.
-pub fn layout_counts(scene: &Scene) -> (usize, usize) {
-    (count_fluid(scene), count_boundary(scene))
-}
+pub use layout::{Layout, ParticleKind, count_boundary, count_fluid, fluid_upper_bound};
 pub use schema::*;
 pub use validate::SceneIssue;
 

@@ -44,6 +44,10 @@ fn check_box(path: &[&'static str], min: Vec3, max: Vec3) -> Result<(), SceneIss
 /// smoothing length in a big box is refused instead of exhausting memory.
 pub const MAX_GRID_CELLS: u64 = 1 << 27;
 
+/// The most particles a scene may have: indices are u32 on the device, and
+/// the neighbour map holds `neighbours_to_find` of them per particle.
+pub const MAX_PARTICLES: u64 = 1 << 28;
+
 impl Scene {
     /// Checks everything that can be checked without a device.
     pub fn validate(&self) -> Result<(), SceneIssue> {
@@ -87,6 +91,15 @@ impl Scene {
                     ),
                 ));
             }
+        }
+        let bound = layout::fluid_upper_bound(self);
+        if bound > MAX_PARTICLES as f64 {
+            return Err(issue(
+                &["spacing"],
+                format!(
+                    "the fluid blocks would hold about {bound:.3e} particles at this spacing (at most {MAX_PARTICLES})"
+                ),
+            ));
         }
         let cells = crate::sph::Grid::new(self).cell_count() as u64;
         if cells > MAX_GRID_CELLS {

@@ -256,7 +256,13 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         let label = format!("seed {seed}, {:?}", scene.physics.kernel);
         for i in 0..n {
             // f32 sums of ~100 terms: 1e-5 relative on density
-            assert!((got_density[i] as f64 - density[i]).abs() <= 1e-5 * density[i], "{label}: density {i}: {} vs {} boundary {}", got_density[i], density[i], sorted.boundary[i]);
+            assert!(
+                (got_density[i] as f64 - density[i]).abs() <= 1e-5 * density[i],
+                "{label}: density {i}: {} vs {} boundary {}",
+                got_density[i],
+                density[i],
+                sorted.boundary[i]
+            );
             // pressure amplifies density's rounding by up to gamma rho0/(rho - rho0)
             let scale = model.pressure(model.rest_density * 1.01).abs().max(1.0);
             assert!((got_pressure[i] as f64 - pressure[i]).abs() <= 1e-3 * scale, "{label}: pressure {i}");

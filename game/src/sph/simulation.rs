@@ -7,7 +7,7 @@ use thiserror::Error;
 use engine::compute::{ComputeError, OpenCLSystem};
 
 use super::{Health, Model, Pipeline, adaptive_dt};
-use crate::scene::{Layout, Scene, TimeStep, layout_counts};
+use crate::scene::{Layout, Scene, TimeStep, count_boundary, fluid_upper_bound};
 
 #[derive(Debug, Error)]
 pub enum SimulationError {
@@ -48,8 +48,8 @@ impl Simulation {
     /// builds the kernels for the scene's model and uploads the state.
     pub fn new(cl: &OpenCLSystem, scene: &Scene) -> Result<Self, SimulationError> {
         let model = Model::new(scene);
-        let (fluid, boundary) = layout_counts(scene);
-        check_fits(cl, &model, fluid + boundary)?;
+        let boundary = count_boundary(scene);
+        check_fits(cl, &model, fluid_upper_bound(scene) as usize + boundary)?;
         let layout = Layout::new(scene);
         let obstacles: Vec<Float4> = scene
             .obstacles

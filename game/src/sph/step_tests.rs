@@ -1,8 +1,8 @@
 //! Whole-step properties of the simulation on PoCL: rest, free fall,
 //! momentum in a periodic box, containment and mass.
 
-use super::pipeline_tests::opencl;
 use super::Simulation;
+use super::pipeline_tests::opencl;
 use crate::scene::*;
 
 fn base_scene() -> Scene {
@@ -47,7 +47,8 @@ fn a_free_particle_falls_as_g_t_squared_over_two() {
     let mut scene = base_scene();
     scene.physics.gravity = [0.0, -9.81, 0.0];
     scene.domain.max[1] = 2.0;
-    scene.fluid = vec![FluidBlock { min: [0.19, 1.89, 0.19], max: [0.21, 1.91, 0.21], velocity: InitialVelocity::Rest }];
+    scene.fluid =
+        vec![FluidBlock { min: [0.19, 1.89, 0.19], max: [0.21, 1.91, 0.21], velocity: InitialVelocity::Rest }];
     let dt = 1e-3;
     scene.physics.time_step = TimeStep::Fixed(dt);
     let mut sim = Simulation::new(opencl(), &scene).unwrap();

@@ -1,0 +1,105 @@
+//! Impossible scenes are refused before anything is allocated, with the
+//! file, line and column of the field at fault.
+
+use std::path::{Path, PathBuf};
+
+use engine::compute::OpenCLSystem;
+use game::scene::{load_scene, parse_scene};
+use game::sph::{Simulation, SimulationError};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/bad_scenes").join(format!("{name}.ron"))
+}
+
+/// Loads a fixture and returns (line, col, message).
+fn refused(name: &str) -> (usize, usize, String) {
+    let err = load_scene(&fixture(name)).expect_err(name);
+    let location = err.location.unwrap_or_else(|| panic!("{name}: no location in {err}"));
+    assert!(err.to_string().starts_with(&format!("{}:{}:{}: ", fixture(name).display(), location.line, location.col)));
+    (location.line, location.col, err.message)
+}
+
+#[test]
+fn zero_and_negative_spacing_name_the_field() {
+    for name in ["zero_spacing", "negative_spacing"] {
+        let (line, col, message) = refused(name);
+        assert_eq!((line, col), (7, 5), "{name}");
+        assert!(message.starts_with("spacing: must be a positive number"), "{name}: {message}");
+    }
+}
+
+#[test]
+fn fluid_outside_the_box() {
+    let (line, col, message) = refused("fluid_outside_box");
+    assert_eq!((line, col), (8, 5));
+    assert!(message.contains("outside the domain"), "{message}");
+}
+
+#[test]
+fn smoothing_length_below_the_spacing() {
+    let (line, col, message) = refused("smoothing_below_spacing");
+    assert_eq!((line, col), (13, 9));
+    assert!(message.starts_with("physics.smoothing_length: must not be smaller than the spacing"), "{message}");
+}
+
+#[test]
+fn typos_in_names_and_fields_list_what_was_expected() {
+    let (line, col, message) = refused("unknown_kernel");
+    assert_eq!((line, col), (14, 17));
+    assert!(message.contains("`Gaussian`") && message.contains("`Wendland`"), "{message}");
+    let (line, col, message) = refused("misspelt_eos_field");
+    assert_eq!((line, col), (15, 55));
+    assert!(message.contains("`gama`") && message.contains("`gamma`"), "{message}");
+}
+
+#[test]
+fn out_of_range_model_parameters() {
+    assert_eq!(refused("bad_cfl").2, "physics.cfl: must not exceed 1, found 1.5");
+    assert_eq!(refused("zero_layers").2, "physics.layers: must be between 1 and 8, found 0");
+    assert!(refused("inverted_domain").2.starts_with("domain: min must be below max"));
+}
+
+#[test]
+fn absurd_particle_counts_are_refused_by_arithmetic() {
+    let (line, col, message) = refused("too_many_particles");
+    assert_eq!((line, col), (7, 5));
+    assert!(message.starts_with("spacing: the fluid blocks would hold about"), "{message}");
+}
+
+#[test]
+fn a_scene_too_big_for_the_device_is_refused_before_allocation() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/hydrostatic_tank.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text
+        .replace("spacing: 0.025,", "spacing: 0.00135,")
+        .replace("neighbours_to_find: 96", "neighbours_to_find: 1024");
+    let scene = parse_scene(&path, &text).unwrap();
+    let cl = OpenCLSystem::new(None).unwrap();
+    match Simulation::new(&cl, &scene) {
+        Err(err @ SimulationError::TooLarge { .. }) => {
+            let text = err.to_string();
+            assert!(text.contains("MiB of device memory") && text.contains("neighbours_to_find"), "{text}");
+        }
+        Err(other) => panic!("expected TooLarge, got {other}"),
+        Ok(_) => panic!("a 5e7-particle scene with 1024 neighbours each was accepted"),
+    }
+}
+
+#[test]
+fn every_fixture_is_refused_without_panicking() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/bad_scenes");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let result = std::panic::catch_unwind(|| load_scene(&path));
+        assert!(matches!(result, Ok(Err(_))), "{} was not refused cleanly", path.display());
+    }
+}
+
+#[test]
+fn every_shipped_scene_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
