@@ -2,6 +2,10 @@
 //! components (WaterModel, WaterLogic, WaterRender and the engine's Camera)
 //! declared in actor files, and the `sph` command line.
 
+// The CPU reference and the host code index parallel arrays the way the
+// kernels do; iterator chains would hide that correspondence.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cli;
 pub mod components;
 pub mod output;

@@ -30,6 +30,8 @@ impl OutputError {
     }
 }
 
+type FrameWriter = fn(&Path, &Frame) -> Result<(), OutputError>;
+
 /// Frame file formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum FrameFormat {
@@ -40,7 +42,7 @@ pub enum FrameFormat {
 impl FrameFormat {
     /// Writes `frame` as `frame_NNNNN.csv` / `.vtk` in `dir`.
     pub fn write(self, dir: &Path, index: usize, frame: &Frame) -> Result<PathBuf, OutputError> {
-        let (ext, write): (&str, fn(&Path, &Frame) -> Result<(), OutputError>) = match self {
+        let (ext, write): (&str, FrameWriter) = match self {
             FrameFormat::Csv => ("csv", write_csv),
             FrameFormat::Vtk => ("vtk", write_vtk),
         };
