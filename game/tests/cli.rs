@@ -1,0 +1,109 @@
+//! Contracts of the `sph` binary: subcommands, exit codes and what a run writes.
+//! (Here rather than in tests/: Cargo hands the binary's path only to the
+//! integration tests of its own package.)
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn sph() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sph"));
+    command.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join(".."));
+    command
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sph-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn help_lists_every_planned_subcommand() {
+    let out = sph().arg("--help").output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    for sub in ["app", "run", "bench", "check", "devices", "validate", "study"] {
+        assert!(text.lines().any(|l| l.trim_start().starts_with(sub)), "`{sub}` missing from:\n{text}");
+    }
+}
+
+#[test]
+fn devices_lists_the_opencl_devices() {
+    let out = sph().arg("devices").output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("0: ") && text.contains(" / "), "{text}");
+}
+
+#[test]
+fn check_prints_compiler_style_errors_and_exits_1() {
+    let good = sph().args(["check", "data/scenes/dam_break_3d.ron", "data/actors/camera.ron"]).output().unwrap();
+    assert!(good.status.success(), "{}", String::from_utf8_lossy(&good.stdout));
+    let bad =
+        sph().args(["check", "data/actors/water.ron", "tests/fixtures/bad_scenes/zero_spacing.ron"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&bad.stdout);
+    assert!(text.contains("data/actors/water.ron: ok"), "{text}");
+    assert!(
+        text.contains("tests/fixtures/bad_scenes/zero_spacing.ron:7:5: spacing: must be a positive number"),
+        "{text}"
+    );
+}
+
+#[test]
+fn run_writes_frames_summary_and_preview() {
+    let dir = out_dir("run");
+    let out = sph()
+        .args(["run", "data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "6", "--spacing", "0.05"])
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("frame_00000.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("id,x,y,z,vx,vy,vz,density,pressure"));
+    assert_eq!(lines.next().unwrap().split(',').next(), Some("0"));
+    assert!(dir.join("frame_00001.csv").exists() && dir.join("preview.png").exists());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scene",
+        "device",
+        "particles",
+        "steps",
+        "simulated_seconds",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "max_density_error",
+        "escaped_particles",
+        "kernel_ms_per_step",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}: {summary}");
+    }
+    assert_eq!(summary["steps"], 6);
+    assert_eq!(summary["outcome"], "stable");
+    assert_eq!(summary["particles"], 1000);
+    assert!(summary["kernel_ms_per_step"]["neighbour_map"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn vtk_frames_open_as_legacy_poly_data() {
+    let dir = out_dir("vtk");
+    let out = sph()
+        .args(["run", "data/scenes/taylor_green.ron", "--headless", "--steps", "2", "--format", "vtk"])
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let vtk = std::fs::read_to_string(dir.join("frame_00000.vtk")).unwrap();
+    assert!(vtk.starts_with("# vtk DataFile Version 3.0\n") && vtk.contains("DATASET POLYDATA"));
+}
+
+#[test]
+fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
+    let out = sph().args(["run", "tests/fixtures/bad_scenes/fluid_outside_box.ron", "--headless"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert!(text.contains("fluid_outside_box.ron:8:5: fluid:"), "{text}");
+}
