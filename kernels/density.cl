@@ -1,4 +1,5 @@
-// Density by kernel summation and pressure by the equation of state.
+// Density (by kernel summation, or carried by the continuity equation) and
+// pressure by the equation of state.
 
 inline float equation_of_state(float rho) {
 #if EOS_LINEAR
@@ -16,18 +17,22 @@ inline float equation_of_state(float rho) {
 #endif
 }
 
-// rho_i = m_i W(0) + sum_j w_j W(|x_i - x_j|), w_j = m_j for fluid and
-// Psi_j = rho0 V_j for boundary neighbours (position.w holds it).
+// Summation: rho_i = m_i W(0) + sum_j w_j W(|x_i - x_j|), w_j = m_j for
+// fluid and Psi_j = rho0 V_j for boundary neighbours (position.w holds it).
+// Continuity: rho_i is the state; only the pressure is computed here.
 __kernel void compute_density_pressure(__global const float4* position, __global const float4* velocity,
                                        __global const uint* neighbours, __global const uint* neighbour_count,
                                        __global float* density, __global float* pressure, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
     if (IS_BOUNDARY(velocity[i])) {
+#if DENSITY_SUMMATION
         density[i] = REST_DENSITY;
+#endif
         pressure[i] = 0.0f;
         return;
     }
+#if DENSITY_SUMMATION
     float4 p = position[i];
     float rho = p.w * kernel_w(0.0f);
     uint count = neighbour_count[i];
@@ -36,6 +41,9 @@ __kernel void compute_density_pressure(__global const float4* position, __global
         rho += q.w * kernel_w(length(displacement(p, q)));
     }
     density[i] = rho;
+#else
+    float rho = density[i];
+#endif
     pressure[i] = equation_of_state(rho);
 }
 

@@ -7,15 +7,26 @@
 //     a_p = -sum_b Psi_b p_i / rho_i^2 grad W
 //   Viscosity: Mueller's Laplacian  a_v = mu / rho_i sum_j m_j (v_j - v_i) / rho_j lap W_visc,
 //     or Monaghan's artificial viscosity  a_v = -sum_j m_j Pi_ij grad W.
+// With the continuity equation the same loop gives the density rate
+//     d rho_i/dt = sum_j w_j (v_i - v_j) . grad W_ij (v_b = 0 for boundary particles)
+//   plus Molteni & Colagrossi's (2009) diffusion over fluid neighbours
+//     delta h c0 sum_j 2 (rho_ji - rho_ji^H) (x_j - x_i) . grad W_ij / (r^2 + 0.01 h^2) m_j / rho_j
+//   where rho_ji^H = rho0 g . (x_j - x_i) / c0^2 is the hydrostatic part of the
+//   density difference, which is not diffused (Fourtakas et al. 2019, linearised):
+//   without it the diffusion drains the hydrostatic density gradient.
 __kernel void compute_acceleration(__global const float4* position, __global const float4* velocity,
                                    __global const float* density, __global const float* pressure,
                                    __global const uint* neighbours, __global const uint* neighbour_count,
-                                   __global float4* acceleration, uint particle_count) {
+                                   __global float4* acceleration, __global float* density_rate,
+                                   uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
     float4 vi = velocity[i];
     if (IS_BOUNDARY(vi)) {
         acceleration[i] = (float4)(0.0f);
+#if DENSITY_CONTINUITY
+        density_rate[i] = 0.0f;
+#endif
         return;
     }
     float4 pi = position[i];
@@ -23,6 +34,7 @@ __kernel void compute_acceleration(__global const float4* position, __global con
     float p_i = pressure[i];
     float p_over_rho2 = p_i / (rho_i * rho_i);
     float3 a = (float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z);
+    float drho = 0.0f;
     uint count = neighbour_count[i];
     for (uint k = 0; k < count; ++k) {
         uint j = neighbours[i * NEIGHBOURS_TO_FIND + k];
@@ -31,12 +43,21 @@ __kernel void compute_acceleration(__global const float4* position, __global con
         float3 d = displacement(pi, pj);
         float r = length(d);
         float3 grad = kernel_grad(d, r);
+#if DENSITY_CONTINUITY
+        drho += pj.w * dot(vi.xyz - (IS_BOUNDARY(vj) ? (float3)(0.0f) : vj.xyz), grad);
+#endif
         if (IS_BOUNDARY(vj)) {
             a -= (pj.w * p_over_rho2) * grad;
             continue;
         }
         float rho_j = density[j];
         float p_j = pressure[j];
+#if DENSITY_DIFFUSION
+        float hydrostatic = REST_DENSITY * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d)
+                            / (SPEED_OF_SOUND * SPEED_OF_SOUND);
+        drho += DIFFUSION_DELTA * SMOOTHING_LENGTH * SPEED_OF_SOUND * 2.0f * (rho_j - rho_i - hydrostatic)
+                * dot(-d, grad) / (r * r + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH) * pj.w / rho_j;
+#endif
 #if KERNEL_MUELLER
         a -= (pj.w * (p_i + p_j) / (2.0f * rho_j * rho_i)) * grad;
 #else
@@ -54,4 +75,7 @@ __kernel void compute_acceleration(__global const float4* position, __global con
 #endif
     }
     acceleration[i] = (float4)(a, 0.0f);
+#if DENSITY_CONTINUITY
+    density_rate[i] = drho;
+#endif
 }

@@ -47,17 +47,22 @@ __kernel void hash_particles(__global const float4* position, __global uint* par
     particle_index[i] = i;
 }
 
-// Gathers the particle state into the sorted order.
+// Gathers the particle state into the sorted order (density too when the
+// continuity equation carries it from step to step).
 __kernel void sort_post_pass(__global const uint* particle_index, __global const float4* position,
                              __global const float4* velocity, __global const uint* particle_id,
-                             __global float4* sorted_position, __global float4* sorted_velocity,
-                             __global uint* sorted_particle_id, uint particle_count) {
+                             __global const float* density, __global float4* sorted_position,
+                             __global float4* sorted_velocity, __global uint* sorted_particle_id,
+                             __global float* sorted_density, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
     uint from = particle_index[i];
     sorted_position[i] = position[from];
     sorted_velocity[i] = velocity[from];
     sorted_particle_id[i] = particle_id[from];
+#if DENSITY_CONTINUITY
+    sorted_density[i] = density[from];
+#endif
 }
 
 #define EMPTY_CELL 0xffffffffu

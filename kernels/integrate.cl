@@ -1,4 +1,5 @@
-// Semi-implicit Euler: v += a dt, x += v dt (fluid particles only).
+// Semi-implicit Euler: v += a dt, x += v dt (fluid particles only), and
+// rho += d rho/dt dt with the continuity equation.
 // Periodic axes wrap. On wall axes a particle that leaves [WALL_MIN, WALL_MAX]
 // is reflected: its position mirrored at the wall and its normal velocity
 // reversed and scaled by RESTITUTION (the thesis). With boundary-particle
@@ -20,6 +21,7 @@ inline float wrap(float x, float lo, float size) {
 }
 
 __kernel void integrate(__global float4* position, __global float4* velocity, __global const float4* acceleration,
+                        __global float* density, __global const float* density_rate,
                         __global const float4* obstacles, uint obstacle_count, float dt, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
@@ -27,6 +29,9 @@ __kernel void integrate(__global float4* position, __global float4* velocity, __
     if (IS_BOUNDARY(v)) return;
     float4 p = position[i];
     v.xyz += acceleration[i].xyz * dt;
+#if DENSITY_CONTINUITY
+    density[i] += density_rate[i] * dt;
+#endif
     p.xyz += v.xyz * dt;
 #if PERIODIC_X
     p.x = wrap(p.x, GRID_MIN_X, DOMAIN_SIZE_X);

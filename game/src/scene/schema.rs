@@ -106,6 +106,9 @@ pub struct Physics {
     pub smoothing_length: SmoothingLength,
     #[serde(default)]
     pub kernel: KernelChoice,
+    /// How density is found: by summation (the thesis) or by the continuity equation.
+    #[serde(default)]
+    pub density: DensityMethod,
     pub equation_of_state: EquationOfState,
     #[serde(default)]
     pub viscosity: Viscosity,
@@ -157,6 +160,22 @@ impl KernelChoice {
             KernelChoice::Wendland | KernelChoice::CubicSpline => 2.0,
         }
     }
+}
+
+/// How particle densities are obtained.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum DensityMethod {
+    /// rho_i = sum_j m_j W_ij each step (the thesis).
+    #[default]
+    Summation,
+    /// d rho_i / dt = sum_j m_j v_ij . grad W_ij, integrated in time (Monaghan
+    /// 1992), with the density diffusion term of Molteni & Colagrossi (2009)
+    /// scaled by `diffusion` (delta, typically 0.1; 0 turns it off).
+    Continuity {
+        #[serde(default)]
+        diffusion: f64,
+    },
 }
 
 /// Pressure from density.

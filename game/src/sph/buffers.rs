@@ -12,11 +12,19 @@ pub struct ParticleState {
     pub position: Buffer<Float4>,
     pub velocity: Buffer<Float4>,
     pub particle_id: Buffer<u32>,
+    /// Recomputed each step by summation; carried (and sorted) with the
+    /// continuity equation.
+    pub density: Buffer<f32>,
 }
 
 impl ParticleState {
     fn new(queue: &Queue, len: usize) -> Result<Self, ComputeError> {
-        Ok(Self { position: buffer(queue, len)?, velocity: buffer(queue, len)?, particle_id: buffer(queue, len)? })
+        Ok(Self {
+            position: buffer(queue, len)?,
+            velocity: buffer(queue, len)?,
+            particle_id: buffer(queue, len)?,
+            density: buffer(queue, len)?,
+        })
     }
 }
 
@@ -26,7 +34,8 @@ pub struct Buffers {
     pub state: ParticleState,
     pub sorted: ParticleState,
     pub acceleration: Buffer<Float4>,
-    pub density: Buffer<f32>,
+    /// d rho / dt of the continuity equation (unused with summation).
+    pub density_rate: Buffer<f32>,
     pub pressure: Buffer<f32>,
     pub particle_cell: Buffer<u32>,
     pub particle_index: Buffer<u32>,
@@ -59,7 +68,7 @@ impl Buffers {
             state: ParticleState::new(queue, particles)?,
             sorted: ParticleState::new(queue, particles)?,
             acceleration: buffer(queue, particles)?,
-            density: buffer(queue, particles)?,
+            density_rate: buffer(queue, particles)?,
             pressure: buffer(queue, particles)?,
             particle_cell: buffer(queue, particles)?,
             particle_index: buffer(queue, particles)?,

@@ -4,7 +4,7 @@
 use engine::compute::Defines;
 
 use super::{Grid, SmoothingKernel};
-use crate::scene::{EquationOfState, KernelChoice, Scene, TimeStep, Viscosity, Walls};
+use crate::scene::{DensityMethod, EquationOfState, KernelChoice, Scene, TimeStep, Viscosity, Walls};
 
 /// Everything the step needs to know about the physics of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,6 +15,7 @@ pub struct Model {
     pub particle_mass: f64,
     pub rest_density: f64,
     pub gravity: [f64; 3],
+    pub density: DensityMethod,
     pub equation_of_state: EquationOfState,
     pub viscosity: Viscosity,
     pub walls: Walls,
@@ -42,6 +43,7 @@ impl Model {
             particle_mass: physics.rest_density * scene.spacing.powi(3),
             rest_density: physics.rest_density,
             gravity: physics.gravity,
+            density: physics.density,
             equation_of_state: physics.equation_of_state,
             viscosity: physics.viscosity,
             walls: physics.walls,
@@ -79,10 +81,22 @@ impl Model {
         }
     }
 
+    /// The density whose pressure is `pressure` (the inverse of the equation
+    /// of state), for starting the continuity equation at rest.
+    pub fn density_at(&self, pressure: f64) -> f64 {
+        match self.equation_of_state {
+            EquationOfState::Linear { stiffness } => self.rest_density + pressure / stiffness,
+            EquationOfState::Tait { gamma, background_pressure, .. } => {
+                let ratio = ((pressure - background_pressure) / self.tait_b() + 1.0).max(0.0);
+                self.rest_density * ratio.powf(1.0 / gamma)
+            }
+        }
+    }
+
     /// Device memory the particles and the grid need, in bytes.
     pub fn device_bytes(&self, particles: usize) -> u64 {
-        let per_particle = 2 * (16 + 16 + 4) // position, velocity, id, twice (sort ping-pong)
-            + 16 + 4 + 4 // acceleration, density, pressure
+        let per_particle = 2 * (16 + 16 + 4 + 4) // position, velocity, id, density, twice (sort ping-pong)
+            + 16 + 4 + 4 // acceleration, density rate, pressure
             + 4 * 4 // cell, index (and the sort's scratch twins)
             + 4 + 4 * self.neighbours_to_find as u64; // neighbour count and map
         let per_cell = 4 + 64 * 4; // cell_start, voxel neighbours
@@ -119,6 +133,17 @@ impl Model {
             }
         }
         d.set_float("REST_DENSITY", self.rest_density);
+        match self.density {
+            DensityMethod::Summation => {
+                d.flag("DENSITY_SUMMATION");
+            }
+            DensityMethod::Continuity { diffusion } => {
+                d.flag("DENSITY_CONTINUITY");
+                if diffusion > 0.0 {
+                    d.flag("DENSITY_DIFFUSION").set_float("DIFFUSION_DELTA", diffusion);
+                }
+            }
+        }
         d.set_float("SPEED_OF_SOUND", self.speed_of_sound());
         match self.equation_of_state {
             EquationOfState::Linear { stiffness } => {

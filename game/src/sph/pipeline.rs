@@ -127,8 +127,10 @@ impl Pipeline {
         position: &[Float4],
         velocity: &[Float4],
         particle_id: &[u32],
+        density: &[f32],
     ) -> Result<(), ComputeError> {
         let state = &self.buffers.state;
+        state.density.write(density).enq().map_err(ocl_err("uploading densities"))?;
         state.position.write(position).enq().map_err(ocl_err("uploading positions"))?;
         state.velocity.write(velocity).enq().map_err(ocl_err("uploading velocities"))?;
         state.particle_id.write(particle_id).enq().map_err(ocl_err("uploading particle ids"))?;
@@ -240,11 +242,17 @@ impl Pipeline {
     /// Points every kernel that reads the state at the current buffers.
     fn bind_state(&self) -> Result<(), ComputeError> {
         let k = &self.kernels;
-        let ParticleState { position, velocity, particle_id } = &self.buffers.state;
+        let ParticleState { position, velocity, particle_id, density } = &self.buffers.state;
         let sorted = &self.buffers.sorted;
         let bind = |kernel: &Kernel, name: &'static str, buffer: &ocl::Buffer<Float4>| {
             kernel.set_arg(name, buffer).map_err(ocl_err("binding the particle state"))
         };
+        let bind_density = |kernel: &Kernel, name: &'static str, buffer: &ocl::Buffer<f32>| {
+            kernel.set_arg(name, buffer).map_err(ocl_err("binding the particle state"))
+        };
+        for kernel in [&k.compute_density_pressure, &k.compute_acceleration, &k.integrate, &k.reduce_health] {
+            bind_density(kernel, "density", density)?;
+        }
         bind(&k.hash_particles, "position", position)?;
         for kernel in [
             &k.neighbour_map,
@@ -264,6 +272,8 @@ impl Pipeline {
         bind(post, "sorted_velocity", &sorted.velocity)?;
         post.set_arg("particle_id", particle_id).map_err(ocl_err("binding the particle state"))?;
         post.set_arg("sorted_particle_id", &sorted.particle_id).map_err(ocl_err("binding the particle state"))?;
+        bind_density(post, "density", density)?;
+        bind_density(post, "sorted_density", &sorted.density)?;
         Ok(())
     }
 
@@ -338,9 +348,11 @@ impl Kernels {
                 "position" => &s.position,
                 "velocity" => &s.velocity,
                 "particle_id" => &s.particle_id,
+                "density" => &s.density,
                 "sorted_position" => &t.position,
                 "sorted_velocity" => &t.velocity,
                 "sorted_particle_id" => &t.particle_id,
+                "sorted_density" => &t.density,
                 "particle_count" => n,
             ),
             find_index: kernel!("find_index",
@@ -369,7 +381,7 @@ impl Kernels {
                 "velocity" => &s.velocity,
                 "neighbours" => &b.neighbours,
                 "neighbour_count" => &b.neighbour_count,
-                "density" => &b.density,
+                "density" => &s.density,
                 "pressure" => &b.pressure,
                 "particle_count" => n,
             ),
@@ -383,17 +395,20 @@ impl Kernels {
             compute_acceleration: kernel!("compute_acceleration",
                 "position" => &s.position,
                 "velocity" => &s.velocity,
-                "density" => &b.density,
+                "density" => &s.density,
                 "pressure" => &b.pressure,
                 "neighbours" => &b.neighbours,
                 "neighbour_count" => &b.neighbour_count,
                 "acceleration" => &b.acceleration,
+                "density_rate" => &b.density_rate,
                 "particle_count" => n,
             ),
             integrate: kernel!("integrate",
                 "position" => &s.position,
                 "velocity" => &s.velocity,
                 "acceleration" => &b.acceleration,
+                "density" => &s.density,
+                "density_rate" => &b.density_rate,
                 "obstacles" => &b.obstacles,
                 "obstacle_count" => obstacle_count,
                 "dt" => 0.0f32,
@@ -403,7 +418,7 @@ impl Kernels {
                 "position" => &s.position,
                 "velocity" => &s.velocity,
                 "acceleration" => &b.acceleration,
-                "density" => &b.density,
+                "density" => &s.density,
                 "partial" => &b.health,
                 "particle_count" => n,
             ),

@@ -38,6 +38,7 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
             rest_density: 1000.0,
             smoothing_length: SmoothingLength::Metres(if kernel == KernelChoice::Mueller { 0.1 } else { 0.05 }),
             kernel,
+            density: DensityMethod::Summation,
             equation_of_state: eos,
             viscosity,
             walls: Walls::Reflect { restitution: 0.4 },
@@ -64,6 +65,14 @@ fn models() -> Vec<Scene> {
             Periodic { x: false, y: false, z: true },
         ),
         scene(KernelChoice::CubicSpline, tait, Viscosity::None, Periodic::default()),
+        Scene {
+            physics: Physics {
+                density: DensityMethod::Continuity { diffusion: 0.1 },
+                ..scene(KernelChoice::Wendland, tait, Viscosity::Artificial { alpha: 0.05 }, Periodic::default())
+                    .physics
+            },
+            ..scene(KernelChoice::Wendland, tait, Viscosity::None, Periodic { x: false, y: true, z: false })
+        },
     ]
 }
 
@@ -97,6 +106,7 @@ fn random_particles(rng: &mut StdRng, scene: &Scene, model: &Model, n: usize) ->
         let boundary = i % 11 == 3;
         p.boundary.push(boundary);
         p.weight.push(if boundary { model.particle_mass * rng.random_range(0.5..1.5) } else { model.particle_mass });
+        p.density.push(model.rest_density * rng.random_range(0.98..1.03));
     }
     // leave the upper part of the box empty so the grid has runs of empty cells
     for x in &mut p.position {
@@ -111,7 +121,8 @@ fn upload(pipeline: &mut Pipeline, p: &Particles) {
     let velocity: Vec<Float4> =
         p.velocity.iter().zip(&p.boundary).map(|(&v, &b)| f4(v, if b { 1.0 } else { 0.0 })).collect();
     let ids: Vec<u32> = (0..p.position.len() as u32).collect();
-    pipeline.upload(&position, &velocity, &ids).unwrap();
+    let density: Vec<f32> = p.density.iter().map(|&d| d as f32).collect();
+    pipeline.upload(&position, &velocity, &ids, &density).unwrap();
 }
 
 /// The reference particles in the device's sorted order (f32-rounded, as uploaded).
@@ -124,6 +135,7 @@ fn sorted_reference(p: &Particles, ids: &[u32]) -> Particles {
         out.velocity.push(r(p.velocity[i]));
         out.weight.push(p.weight[i] as f32 as f64);
         out.boundary.push(p.boundary[i]);
+        out.density.push(p.density[i] as f32 as f64);
     }
     out
 }
@@ -239,6 +251,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
                     let boundary = y == 0;
                     p.boundary.push(boundary);
                     p.weight.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });
+                    p.density.push(model.rest_density * rng.random_range(0.98..1.03));
                 }
             }
         }
@@ -251,7 +264,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         let sorted = sorted_reference(&p, &ids);
         let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
         let (density, pressure) = reference::density_pressure(&model, &sorted, &neighbours);
-        let got_density = pipeline.read(|b| &b.density).unwrap();
+        let got_density = pipeline.read(|b| &b.state.density).unwrap();
         let got_pressure = pipeline.read(|b| &b.pressure).unwrap();
         let label = format!("seed {seed}, {:?}", scene.physics.kernel);
         for i in 0..n {
@@ -278,11 +291,31 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         // pressure differences of nearly equal f32 pressures: 1e-3 of the RMS
         assert!(err < 1e-3, "{label}: acceleration error {err}");
 
+        let want_rate = reference::density_rate(&model, &sorted, &neighbours, &density);
+        let got_rate: Vec<f64> = pipeline.read(|b| &b.density_rate).unwrap().iter().map(|&r| r as f64).collect();
+        if let DensityMethod::Continuity { .. } = model.density {
+            let rms = (want_rate.iter().map(|r| r * r).sum::<f64>() / n as f64).sqrt();
+            for i in 0..n {
+                // f32 sums of ~70 terms of both signs: 1e-3 of the RMS rate
+                assert!((got_rate[i] - want_rate[i]).abs() < 1e-3 * rms, "{label}: density rate {i}");
+            }
+        }
+
         let dt = 2e-3;
         pipeline.integrate(dt).unwrap();
         let state = pipeline.read_state().unwrap();
         let mut moved = sorted.clone();
-        reference::integrate(&model, &mut moved, &got, dt, &[]);
+        reference::integrate(&model, &mut moved, &got, &got_rate, dt, &[]);
+        if let DensityMethod::Continuity { .. } = model.density {
+            let density_after = pipeline.read(|b| &b.state.density).unwrap();
+            for i in 0..n {
+                let tolerance = 1e-6 * moved.density[i] + 1e-3 * (want_rate[i] * dt).abs();
+                assert!(
+                    (density_after[i] as f64 - moved.density[i]).abs() <= tolerance.max(2e-4),
+                    "{label}: density after {i}"
+                );
+            }
+        }
         for i in 0..n {
             for a in 0..3 {
                 let x = state.position[i][a] as f64;

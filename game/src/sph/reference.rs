@@ -3,7 +3,7 @@
 //! tests compare each kernel's output with these functions.
 
 use super::{Grid, Model};
-use crate::scene::{KernelChoice, Viscosity, Walls};
+use crate::scene::{DensityMethod, KernelChoice, Viscosity, Walls};
 
 /// Particles as the reference sees them (the same layout as the device:
 /// `weight` is the mass or the boundary weight Psi_b).
@@ -13,6 +13,8 @@ pub struct Particles {
     pub velocity: Vec<[f64; 3]>,
     pub weight: Vec<f64>,
     pub boundary: Vec<bool>,
+    /// The carried density (continuity equation); ignored by summation.
+    pub density: Vec<f64>,
 }
 
 /// `find_voxel_neighbours`: per cell and octant the 8 cells to search, -1 outside.
@@ -73,11 +75,16 @@ pub fn neighbours(grid: &Grid, position: &[[f64; 3]], radius: f64) -> Vec<Vec<us
         .collect()
 }
 
-/// `compute_density_pressure`: (density, pressure); boundary particles get rho0 and 0.
+/// `compute_density_pressure`: (density, pressure). Summation gives boundary
+/// particles rho0; the continuity equation keeps the carried density. Their
+/// pressure is 0 (the fluid's own pressure is mirrored onto them).
 pub fn density_pressure(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f64>, Vec<f64>) {
     let k = &model.kernel;
     let density: Vec<f64> = (0..p.position.len())
         .map(|i| {
+            if let DensityMethod::Continuity { .. } = model.density {
+                return p.density[i];
+            }
             if p.boundary[i] {
                 return model.rest_density;
             }
@@ -171,9 +178,52 @@ pub fn acceleration(
         .collect()
 }
 
+/// The density rate of the continuity equation with Molteni & Colagrossi's
+/// diffusion (see kernels/forces.cl), computed by `compute_acceleration`.
+pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>], density: &[f64]) -> Vec<f64> {
+    let DensityMethod::Continuity { diffusion } = model.density else {
+        return vec![0.0; p.position.len()];
+    };
+    let k = &model.kernel;
+    let h = k.smoothing_length;
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return 0.0;
+            }
+            neighbours[i]
+                .iter()
+                .map(|&j| {
+                    let d = model.grid.displacement(p.position[i], p.position[j]);
+                    let grad = k.gradient(d);
+                    let v_j = if p.boundary[j] { [0.0; 3] } else { p.velocity[j] };
+                    let mut rate = p.weight[j] * dot(sub(p.velocity[i], v_j), grad);
+                    if !p.boundary[j] {
+                        let r2 = dot(d, d);
+                        let c0 = model.speed_of_sound();
+                        let hydrostatic = -model.rest_density * dot(model.gravity, d) / (c0 * c0);
+                        rate += diffusion * h * c0 * 2.0 * (density[j] - density[i] - hydrostatic) * -dot(d, grad)
+                            / (r2 + 0.01 * h * h)
+                            * p.weight[j]
+                            / density[j];
+                    }
+                    rate
+                })
+                .sum()
+        })
+        .collect()
+}
+
 /// `integrate`: semi-implicit Euler with periodic wrap, wall reflection and
 /// box obstacles (`obstacles` as (min, max) pairs).
-pub fn integrate(model: &Model, p: &mut Particles, acceleration: &[[f64; 3]], dt: f64, obstacles: &[[[f64; 3]; 2]]) {
+pub fn integrate(
+    model: &Model,
+    p: &mut Particles,
+    acceleration: &[[f64; 3]],
+    density_rate: &[f64],
+    dt: f64,
+    obstacles: &[[[f64; 3]; 2]],
+) {
     let restitution = match model.walls {
         Walls::Reflect { restitution } => restitution,
         Walls::BoundaryParticles { .. } => 0.0,
@@ -183,6 +233,7 @@ pub fn integrate(model: &Model, p: &mut Particles, acceleration: &[[f64; 3]], dt
         if p.boundary[i] {
             continue;
         }
+        p.density[i] += density_rate[i] * dt;
         let (x, v) = (&mut p.position[i], &mut p.velocity[i]);
         for a in 0..3 {
             v[a] += acceleration[i][a] * dt;

@@ -7,7 +7,7 @@ use thiserror::Error;
 use engine::compute::{ComputeError, OpenCLSystem};
 
 use super::{Health, Model, Pipeline, adaptive_dt};
-use crate::scene::{Layout, Scene, TimeStep, count_boundary, fluid_upper_bound};
+use crate::scene::{DensityMethod, Layout, Scene, TimeStep, count_boundary, fluid_upper_bound};
 
 #[derive(Debug, Error)]
 pub enum SimulationError {
@@ -62,7 +62,8 @@ impl Simulation {
         let mut pipeline = Pipeline::new(cl, &model, layout.len(), &obstacles)?;
         let (position, velocity) = initial_state(&layout, model.particle_mass);
         let ids: Vec<u32> = (0..layout.len() as u32).collect();
-        pipeline.upload(&position, &velocity, &ids)?;
+        let density = initial_density(scene, &model, &layout);
+        pipeline.upload(&position, &velocity, &ids, &density)?;
         if boundary > 0 {
             pipeline.compute_boundary_volume()?;
         }
@@ -151,7 +152,7 @@ impl Simulation {
     /// are those of the last step's force computation.
     pub fn frame(&self) -> Result<Frame, SimulationError> {
         let state = self.pipeline.read_state()?;
-        let density = self.pipeline.read(|b| &b.density)?;
+        let density = self.pipeline.read(|b| &b.state.density)?;
         let pressure = self.pipeline.read(|b| &b.pressure)?;
         let n = self.fluid_count;
         let mut frame = Frame {
@@ -185,6 +186,40 @@ impl Simulation {
             .filter(|p| (0..3).any(|a| !periodic[a] && (p[a] < d.min[a] - margin || p[a] > d.max[a] + margin)))
             .count()
     }
+}
+
+/// The continuity equation starts each fluid particle at the density of the
+/// hydrostatic pressure under the top of its block, rho0 |g| (top - y) along
+/// gravity, so a column at rest starts in equilibrium; boundary particles
+/// (and summation density, which recomputes it) start at rho0.
+fn initial_density(scene: &Scene, model: &Model, layout: &Layout) -> Vec<f32> {
+    let rest = model.rest_density as f32;
+    if model.density == DensityMethod::Summation {
+        return vec![rest; layout.len()];
+    }
+    let g = model.gravity;
+    let g_norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut density = vec![rest; layout.len()];
+    if g_norm == 0.0 {
+        return density;
+    }
+    let down = g.map(|x| x / g_norm);
+    let mut index = 0;
+    for block in &scene.fluid {
+        // the block's highest point along -g
+        let top = (0..3).map(|a| if down[a] < 0.0 { block.max[a] } else { block.min[a] } * -down[a]).sum::<f64>();
+        for p in layout.positions[..layout.fluid_count].iter().skip(index) {
+            let inside = (0..3).all(|a| p[a] >= block.min[a] && p[a] <= block.max[a]);
+            if !inside {
+                break;
+            }
+            let height = -(0..3).map(|a| p[a] * down[a]).sum::<f64>();
+            let pressure = model.rest_density * g_norm * (top - height).max(0.0);
+            density[index] = model.density_at(pressure) as f32;
+            index += 1;
+        }
+    }
+    density
 }
 
 /// Positions carry the particle's weight in w (its mass for fluid; the
