@@ -162,10 +162,10 @@ impl Physics {
                 non_negative(&["physics", "background_pressure"], background_pressure)?;
             }
         }
-        if let DensityMethod::Continuity { diffusion } = self.density {
-            if !(diffusion.is_finite() && (0.0..=1.0).contains(&diffusion)) {
-                return Err(issue(&["physics", "diffusion"], format!("must be in [0, 1], found {diffusion}")));
-            }
+        if let DensityMethod::Continuity { diffusion } = self.density
+            && !(diffusion.is_finite() && (0.0..=1.0).contains(&diffusion))
+        {
+            return Err(issue(&["physics", "diffusion"], format!("must be in [0, 1], found {diffusion}")));
         }
         match self.viscosity {
             Viscosity::None => {}
