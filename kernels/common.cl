@@ -11,6 +11,10 @@
 
 #define IS_BOUNDARY(velocity) ((velocity).w > 0.5f)
 #define CELL_COUNT (GRID_CELLS_X * GRID_CELLS_Y * GRID_CELLS_Z)
+// A particle searches the 2^D cells towards its octant (quadrant in 2D);
+// the voxel-neighbour table holds 2^D of them for each of the 2^D octants.
+#define SEARCH_CELLS (1 << DIMENSIONS)
+#define SEARCH_TABLE (SEARCH_CELLS * SEARCH_CELLS)
 
 // The integer cell of a position, clamped into the grid.
 inline int4 cell_of(float4 p) {

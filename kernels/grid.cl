@@ -1,12 +1,13 @@
 // The uniform grid of the neighbour search (the thesis's voxel grid).
 // Cells are at least twice the support radius wide, so a particle finds all
-// its neighbours in the 2 x 2 x 2 cells towards the octant of its cell it
-// lies in.
+// its neighbours in the 2 x 2 x 2 cells (2 x 2 in 2D) towards the octant of
+// its cell it lies in.
 
-// For each cell and each of its 8 octants, the 8 cells (itself included) a
-// particle in that octant searches; -1 where the grid ends on a wall axis.
-// Periodic axes wrap. Entry [cell * 64 + octant * 8 + k], octant bit 0 = x
-// upper half, bit 1 = y, bit 2 = z.
+// For each cell and each of its 2^D octants, the 2^D cells (itself
+// included) a particle in that octant searches; -1 where the grid ends on a
+// wall axis. Periodic axes wrap. Entry [cell * SEARCH_TABLE + octant *
+// SEARCH_CELLS + k] (64 per cell in 3D, 16 in 2D), octant bit 0 = x upper
+// half, bit 1 = y, bit 2 = z.
 __kernel void find_voxel_neighbours(__global int* voxel_neighbours) {
     int cell = get_global_id(0);
     if (cell >= CELL_COUNT) return;
@@ -16,11 +17,11 @@ __kernel void find_voxel_neighbours(__global int* voxel_neighbours) {
     int periodic[3] = {PERIODIC_X, PERIODIC_Y, PERIODIC_Z};
     int cells[3] = {GRID_CELLS_X, GRID_CELLS_Y, GRID_CELLS_Z};
     int here[3] = {cx, cy, cz};
-    for (int octant = 0; octant < 8; ++octant) {
-        for (int k = 0; k < 8; ++k) {
-            int c[3];
+    for (int octant = 0; octant < SEARCH_CELLS; ++octant) {
+        for (int k = 0; k < SEARCH_CELLS; ++k) {
+            int c[3] = {cx, cy, cz};
             int valid = 1;
-            for (int a = 0; a < 3; ++a) {
+            for (int a = 0; a < DIMENSIONS; ++a) {
                 int upper = (octant >> a) & 1;
                 int step = ((k >> a) & 1) ? (upper ? 1 : -1) : 0;
                 int v = here[a] + step;
@@ -32,7 +33,7 @@ __kernel void find_voxel_neighbours(__global int* voxel_neighbours) {
                 if (step != 0 && v == here[a]) valid = 0;
                 c[a] = v;
             }
-            voxel_neighbours[cell * 64 + octant * 8 + k] =
+            voxel_neighbours[cell * SEARCH_TABLE + octant * SEARCH_CELLS + k] =
                 valid ? c[0] + GRID_CELLS_X * (c[1] + GRID_CELLS_Y * c[2]) : -1;
         }
     }

@@ -47,7 +47,9 @@ __kernel void integrate(__global float4* position, __global float4* velocity, __
     p.y = ry.x;
     v.y = ry.y;
 #endif
-#if PERIODIC_Z
+#if DIMENSIONS == 2
+    // the plane z = 0: nothing moves out of it
+#elif PERIODIC_Z
     p.z = wrap(p.z, GRID_MIN_Z, DOMAIN_SIZE_Z);
 #else
     float2 rz = reflect_axis((float2)(p.z, v.z), WALL_MIN_Z, WALL_MAX_Z);

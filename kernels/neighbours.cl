@@ -1,6 +1,6 @@
 // The neighbour map of the thesis: up to NEIGHBOURS_TO_FIND neighbours of
 // each particle within the support radius, in sorted-index order, from the
-// 8 cells of its octant. Particles with more neighbours than fit are
+// 2^D cells of its octant. Particles with more neighbours than fit are
 // counted in `overflow` (and keep the first ones found). Boundary particles
 // get lists only when `boundary_lists` is set (once, for their volumes):
 // the step never reads them.
@@ -19,10 +19,13 @@ __kernel void neighbour_map(__global const float4* position, __global const floa
     int cell = cell_index(c);
     int octant = ((p.x - GRID_MIN_X - c.x * CELL_SIZE_X) >= 0.5f * CELL_SIZE_X ? 1 : 0)
                | ((p.y - GRID_MIN_Y - c.y * CELL_SIZE_Y) >= 0.5f * CELL_SIZE_Y ? 2 : 0)
-               | ((p.z - GRID_MIN_Z - c.z * CELL_SIZE_Z) >= 0.5f * CELL_SIZE_Z ? 4 : 0);
+#if DIMENSIONS == 3
+               | ((p.z - GRID_MIN_Z - c.z * CELL_SIZE_Z) >= 0.5f * CELL_SIZE_Z ? 4 : 0)
+#endif
+               ;
     uint found = 0;
-    for (int k = 0; k < 8; ++k) {
-        int other = voxel_neighbours[cell * 64 + octant * 8 + k];
+    for (int k = 0; k < SEARCH_CELLS; ++k) {
+        int other = voxel_neighbours[cell * SEARCH_TABLE + octant * SEARCH_CELLS + k];
         if (other < 0) continue;
         uint end = cell_start[other + 1];
         for (uint j = cell_start[other]; j < end; ++j) {

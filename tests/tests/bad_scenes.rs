@@ -68,10 +68,11 @@ fn absurd_particle_counts_are_refused_by_arithmetic() {
 
 #[test]
 fn a_scene_too_big_for_the_device_is_refused_before_allocation() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/hydrostatic_tank.ron");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_3d.ron");
     let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("spacing: 0.02,") && text.contains("neighbours_to_find: 96"));
     let text = text
-        .replace("spacing: 0.025,", "spacing: 0.00135,")
+        .replace("spacing: 0.02,", "spacing: 0.00135,")
         .replace("neighbours_to_find: 96", "neighbours_to_find: 1024");
     let scene = parse_scene(&path, &text).unwrap();
     let cl = OpenCLSystem::new(None).unwrap();
@@ -81,7 +82,7 @@ fn a_scene_too_big_for_the_device_is_refused_before_allocation() {
             assert!(text.contains("MiB of device memory") && text.contains("neighbours_to_find"), "{text}");
         }
         Err(other) => panic!("expected TooLarge, got {other}"),
-        Ok(_) => panic!("a 5e7-particle scene with 1024 neighbours each was accepted"),
+        Ok(_) => panic!("a 1e8-particle scene with 1024 neighbours each was accepted"),
     }
 }
 

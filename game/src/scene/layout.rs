@@ -1,6 +1,7 @@
-//! The initial particles of a scene: fluid blocks on a cubic lattice of the
-//! spacing, and (with boundary-particle walls) layers of static particles
-//! behind each wall and inside each obstacle's shell.
+//! The initial particles of a scene: fluid blocks on a cubic (square, in 2D)
+//! lattice of the spacing, and (with boundary-particle walls) layers of
+//! static particles behind each wall and inside each obstacle's shell.
+//! Two-dimensional scenes put every particle at z = 0.
 
 use std::f64::consts::PI;
 
@@ -65,7 +66,8 @@ pub fn count_fluid(scene: &Scene) -> usize {
 /// refused before anything is counted or allocated.
 pub fn fluid_upper_bound(scene: &Scene) -> f64 {
     let per_axis = |min: f64, max: f64| ((max - min) / scene.spacing + 1e-9).floor().max(0.0);
-    scene.fluid.iter().map(|b| (0..3).map(|a| per_axis(b.min[a], b.max[a])).product::<f64>()).sum()
+    let dims = scene.dimensions as usize;
+    scene.fluid.iter().map(|b| (0..dims).map(|a| per_axis(b.min[a], b.max[a])).product::<f64>()).sum()
 }
 
 /// The number of boundary particles, by arithmetic (walls) and counting (obstacle shells).
@@ -73,10 +75,7 @@ pub fn count_boundary(scene: &Scene) -> usize {
     let Walls::BoundaryParticles { layers } = scene.physics.walls else {
         return 0;
     };
-    let periodic = scene.periodic.axes();
-    let axes: Vec<Vec<(f64, bool)>> = (0..3)
-        .map(|a| wall_axis(scene.domain.min[a], scene.domain.max[a], scene.spacing, layers, periodic[a]))
-        .collect();
+    let axes = wall_axes(scene, layers);
     let all: usize = axes.iter().map(Vec::len).product();
     let interior: usize = axes.iter().map(|axis| axis.iter().filter(|(_, wall)| !wall).count()).product();
     let mut obstacle_shells = 0;
@@ -101,6 +100,11 @@ fn lattice(min: f64, max: f64, dp: f64) -> impl Iterator<Item = f64> {
     (0..n).map(move |i| min + (i as f64 + 0.5) * dp)
 }
 
+/// The lattice coordinates along z: the 3D lattice, or the plane z = 0.
+fn lattice_z(scene: &Scene, min: f64, max: f64) -> Vec<f64> {
+    if scene.dimensions == 2 { vec![0.0] } else { lattice(min, max, scene.spacing).collect() }
+}
+
 fn for_each_fluid(scene: &Scene, mut f: impl FnMut(Vec3, &FluidBlock)) {
     let dp = scene.spacing;
     let margin = match scene.physics.walls {
@@ -108,14 +112,15 @@ fn for_each_fluid(scene: &Scene, mut f: impl FnMut(Vec3, &FluidBlock)) {
         Walls::Reflect { .. } => 0.0,
     };
     for block in &scene.fluid {
-        for z in lattice(block.min[2], block.max[2], dp) {
+        for z in lattice_z(scene, block.min[2], block.max[2]) {
             for y in lattice(block.min[1], block.max[1], dp) {
                 for x in lattice(block.min[0], block.max[0], dp) {
                     let p = [x, y, z];
+                    let dims = scene.dimensions as usize;
                     let blocked = scene
                         .obstacles
                         .iter()
-                        .any(|o| (0..3).all(|a| p[a] > o.min[a] - margin && p[a] < o.max[a] + margin));
+                        .any(|o| (0..dims).all(|a| p[a] > o.min[a] - margin && p[a] < o.max[a] + margin));
                     if !blocked {
                         f(p, block);
                     }
@@ -140,11 +145,20 @@ fn wall_axis(min: f64, max: f64, dp: f64, layers: u32, periodic: bool) -> Vec<(f
     below.chain(interior).chain(above).collect()
 }
 
-fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
-    let dp = scene.spacing;
+/// The wall coordinates of the three axes; in 2D the z "axis" is the plane z = 0.
+fn wall_axes(scene: &Scene, layers: u32) -> Vec<Vec<(f64, bool)>> {
     let periodic = scene.periodic.axes();
-    let axes: Vec<Vec<(f64, bool)>> =
-        (0..3).map(|a| wall_axis(scene.domain.min[a], scene.domain.max[a], dp, layers, periodic[a])).collect();
+    let d = &scene.domain;
+    let mut axes: Vec<Vec<(f64, bool)>> =
+        (0..3).map(|a| wall_axis(d.min[a], d.max[a], scene.spacing, layers, periodic[a])).collect();
+    if scene.dimensions == 2 {
+        axes[2] = vec![(0.0, false)];
+    }
+    axes
+}
+
+fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
+    let axes = wall_axes(scene, layers);
     for &(z, wz) in &axes[2] {
         for &(y, wy) in &axes[1] {
             for &(x, wx) in &axes[0] {
@@ -160,12 +174,13 @@ fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
 fn for_each_obstacle_shell(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3)) {
     let dp = scene.spacing;
     let shell = layers as f64 * dp;
+    let dims = scene.dimensions as usize;
     for o in &scene.obstacles {
-        for z in lattice(o.min[2], o.max[2], dp) {
+        for z in lattice_z(scene, o.min[2], o.max[2]) {
             for y in lattice(o.min[1], o.max[1], dp) {
                 for x in lattice(o.min[0], o.max[0], dp) {
                     let p = [x, y, z];
-                    let deep = (0..3).all(|a| p[a] > o.min[a] + shell && p[a] < o.max[a] - shell);
+                    let deep = (0..dims).all(|a| p[a] > o.min[a] + shell && p[a] < o.max[a] - shell);
                     if !deep {
                         f(p);
                     }

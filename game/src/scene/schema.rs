@@ -13,6 +13,10 @@ pub struct Scene {
     pub name: String,
     #[serde(default)]
     pub description: String,
+    /// 2 (particles in the x-y plane, z = 0) or 3. Chosen when the kernels
+    /// are built: a planar flow pays for no third dimension.
+    #[serde(default = "default_dimensions")]
+    pub dimensions: u32,
     /// The fluid's container: an axis-aligned box (interior, in metres).
     pub domain: Aabb,
     /// Axes on which the domain wraps around instead of having walls.
@@ -41,12 +45,9 @@ impl Aabb {
         [self.max[0] - self.min[0], self.max[1] - self.min[1], self.max[2] - self.min[2]]
     }
 
-    pub fn contains(&self, p: Vec3) -> bool {
-        (0..3).all(|a| p[a] >= self.min[a] && p[a] <= self.max[a])
-    }
-
-    pub fn contains_box(&self, other: &Aabb) -> bool {
-        self.contains(other.min) && self.contains(other.max)
+    /// Whether `other` lies inside on the first `dimensions` axes.
+    pub fn contains_box_in(&self, other: &Aabb, dimensions: usize) -> bool {
+        (0..dimensions).all(|a| other.min[a] >= self.min[a] && other.max[a] <= self.max[a])
     }
 }
 
@@ -118,6 +119,10 @@ pub struct Physics {
     /// The most neighbours a particle stores (`neighbours_to_find` of the thesis).
     #[serde(default = "default_neighbours")]
     pub neighbours_to_find: u32,
+}
+
+fn default_dimensions() -> u32 {
+    3
 }
 
 fn default_gravity() -> Vec3 {

@@ -31,8 +31,9 @@ fn non_negative(path: &[&'static str], value: f64) -> Result<(), SceneIssue> {
     }
 }
 
-fn check_box(path: &[&'static str], min: Vec3, max: Vec3) -> Result<(), SceneIssue> {
-    for a in 0..3 {
+/// Checks min < max on the scene's axes (x and y in 2D, where z is ignored).
+fn check_box(path: &[&'static str], min: Vec3, max: Vec3, dimensions: usize) -> Result<(), SceneIssue> {
+    for a in 0..dimensions {
         if !(min[a].is_finite() && max[a].is_finite() && min[a] < max[a]) {
             return Err(issue(path, format!("min must be below max on every axis, found min {min:?} max {max:?}")));
         }
@@ -54,11 +55,26 @@ impl Scene {
         if self.name.trim().is_empty() {
             return Err(issue(&["name"], "must not be empty"));
         }
+        if !(self.dimensions == 2 || self.dimensions == 3) {
+            return Err(issue(&["dimensions"], format!("must be 2 or 3, found {}", self.dimensions)));
+        }
+        if self.dimensions == 2 {
+            if self.periodic.z {
+                return Err(issue(&["periodic", "z"], "a two-dimensional scene has no z axis to wrap"));
+            }
+            if self.physics.gravity[2] != 0.0 {
+                return Err(issue(
+                    &["physics", "gravity"],
+                    "a two-dimensional scene needs gravity in the x-y plane (z = 0)",
+                ));
+            }
+        }
+        let dims = self.dimensions as usize;
         positive(&["spacing"], self.spacing)?;
-        check_box(&["domain"], self.domain.min, self.domain.max)?;
+        check_box(&["domain"], self.domain.min, self.domain.max, dims)?;
         for block in &self.fluid {
-            check_box(&["fluid"], block.min, block.max)?;
-            if !self.domain.contains_box(&Aabb { min: block.min, max: block.max }) {
+            check_box(&["fluid"], block.min, block.max, dims)?;
+            if !self.domain.contains_box_in(&Aabb { min: block.min, max: block.max }, dims) {
                 return Err(issue(
                     &["fluid"],
                     format!(
@@ -73,14 +89,14 @@ impl Scene {
             }
         }
         for obstacle in &self.obstacles {
-            check_box(&["obstacles"], obstacle.min, obstacle.max)?;
-            if !self.domain.contains_box(obstacle) {
+            check_box(&["obstacles"], obstacle.min, obstacle.max, dims)?;
+            if !self.domain.contains_box_in(obstacle, dims) {
                 return Err(issue(&["obstacles"], "obstacle lies (partly) outside the domain"));
             }
         }
         self.physics.validate(self.spacing)?;
         let support = self.support_radius();
-        for (a, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        for (a, axis) in ["x", "y", "z"].into_iter().enumerate().take(dims) {
             let length = self.domain.size()[a];
             if self.periodic.axes()[a] && length < 2.0 * support {
                 return Err(issue(
@@ -110,7 +126,8 @@ impl Scene {
                 ),
             ));
         }
-        if layout::count_fluid(self) == 0 {
+        // counting is only needed when obstacles may take the whole lattice
+        if bound == 0.0 || (!self.obstacles.is_empty() && layout::count_fluid(self) == 0) {
             return Err(issue(&["fluid"], "the fluid blocks hold no particle at this spacing"));
         }
         Ok(())

@@ -4,9 +4,11 @@
 use crate::scene::{Scene, Walls};
 
 /// Cells at least twice the support radius wide, covering the domain and,
-/// with boundary-particle walls, the boundary layers behind it.
+/// with boundary-particle walls, the boundary layers behind it. A 2D grid
+/// has one layer of cells around the plane z = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
+    pub dimensions: usize,
     pub min: [f64; 3],
     pub size: [f64; 3],
     pub cells: [usize; 3],
@@ -22,8 +24,10 @@ impl Grid {
             Walls::Reflect { .. } => 0.0,
         };
         let support = scene.support_radius();
-        let mut grid = Grid { min: [0.0; 3], size: [0.0; 3], cells: [1; 3], cell_size: [0.0; 3], periodic };
-        for a in 0..3 {
+        let dimensions = scene.dimensions as usize;
+        let mut grid =
+            Grid { dimensions, min: [-0.5; 3], size: [1.0; 3], cells: [1; 3], cell_size: [1.0; 3], periodic };
+        for a in 0..dimensions {
             let pad = if periodic[a] { 0.0 } else { pad };
             grid.min[a] = scene.domain.min[a] - pad;
             grid.size[a] = scene.domain.max[a] - scene.domain.min[a] + 2.0 * pad;
@@ -36,6 +40,17 @@ impl Grid {
 
     pub fn cell_count(&self) -> usize {
         self.cells.iter().product()
+    }
+
+    /// Cells a particle searches: the 2^D cells towards its octant (quadrant in 2D).
+    pub fn search_cells(&self) -> usize {
+        1 << self.dimensions
+    }
+
+    /// Entries of the voxel-neighbour table per cell: 2^D octants of 2^D cells
+    /// (64 in 3D, 16 in 2D).
+    pub fn search_table(&self) -> usize {
+        self.search_cells() * self.search_cells()
     }
 
     /// Bits needed for a cell index (the sort's key width).

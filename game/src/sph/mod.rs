@@ -2,6 +2,7 @@
 //! the kernel pipeline, the time-step control and the CPU reference.
 
 mod buffers;
+mod front;
 mod grid;
 mod kernel;
 mod model;
@@ -12,6 +13,7 @@ mod stage;
 mod timestep;
 
 pub use buffers::{Buffers, ParticleState};
+pub use front::surge_front;
 pub use grid::Grid;
 pub use kernel::SmoothingKernel;
 pub use model::Model;

@@ -11,7 +11,7 @@ use crate::scene::{DensityMethod, EquationOfState, KernelChoice, Scene, TimeStep
 pub struct Model {
     pub grid: Grid,
     pub kernel: SmoothingKernel,
-    /// Mass of a fluid particle: rho0 dp^3.
+    /// Mass of a fluid particle: rho0 dp^D, so the lattice starts at rest density.
     pub particle_mass: f64,
     pub rest_density: f64,
     pub gravity: [f64; 3],
@@ -39,8 +39,8 @@ impl Model {
         let physics = &scene.physics;
         Model {
             grid,
-            kernel: SmoothingKernel::new(physics.kernel, scene.smoothing_length()),
-            particle_mass: physics.rest_density * scene.spacing.powi(3),
+            kernel: SmoothingKernel::new(physics.kernel, scene.smoothing_length(), scene.dimensions as usize),
+            particle_mass: physics.rest_density * scene.spacing.powi(scene.dimensions as i32),
             rest_density: physics.rest_density,
             gravity: physics.gravity,
             density: physics.density,
@@ -99,7 +99,7 @@ impl Model {
             + 16 + 4 + 4 // acceleration, density rate, pressure
             + 4 * 4 // cell, index (and the sort's scratch twins)
             + 4 + 4 * self.neighbours_to_find as u64; // neighbour count and map
-        let per_cell = 4 + 64 * 4; // cell_start, voxel neighbours
+        let per_cell = 4 + 4 * self.grid.search_table() as u64; // cell_start, voxel neighbours
         particles as u64 * per_particle + self.grid.cell_count() as u64 * per_cell
     }
 
@@ -107,6 +107,7 @@ impl Model {
     pub fn defines(&self) -> Defines {
         let mut d = Defines::new();
         let g = &self.grid;
+        d.set("DIMENSIONS", g.dimensions);
         for (a, axis) in ["X", "Y", "Z"].iter().enumerate() {
             d.set(&format!("GRID_CELLS_{axis}"), g.cells[a]);
             d.set_float(&format!("GRID_MIN_{axis}"), g.min[a]);

@@ -87,8 +87,8 @@ impl Pipeline {
         let program = cl.build_program(&SOURCES, &model.defines())?;
         let cells = model.grid.cell_count();
         let k = model.neighbours_to_find as usize;
-        let buffers =
-            Buffers::new(cl.queue(), particle_count, cells, k, obstacles, particle_count.div_ceil(HEALTH_GROUP))?;
+        let groups = particle_count.div_ceil(HEALTH_GROUP);
+        let buffers = Buffers::new(cl.queue(), particle_count, cells, model.grid.search_table(), k, obstacles, groups)?;
         let kernels = Kernels::new(&program, cl, &buffers, particle_count as u32, (obstacles.len() / 2) as u32)?;
         let mut pipeline = Self {
             cl: cl.clone(),

@@ -28,6 +28,7 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
     Scene {
         name: "random".into(),
         description: String::new(),
+        dimensions: 3,
         domain: Aabb { min: [0.0, 0.0, 0.0], max: [1.0, 0.6, 0.5] },
         periodic,
         spacing: 0.03,
@@ -73,6 +74,20 @@ fn models() -> Vec<Scene> {
             },
             ..scene(KernelChoice::Wendland, tait, Viscosity::None, Periodic { x: false, y: true, z: false })
         },
+        // two-dimensional: quadrant search, 2D normalisations
+        Scene {
+            dimensions: 2,
+            ..scene(
+                KernelChoice::Mueller,
+                EquationOfState::Linear { stiffness: 3.0 },
+                Viscosity::Laplacian { dynamic_viscosity: 0.5 },
+                Periodic { x: true, y: false, z: false },
+            )
+        },
+        Scene {
+            dimensions: 2,
+            ..scene(KernelChoice::CubicSpline, tait, Viscosity::Artificial { alpha: 0.1 }, Periodic::default())
+        },
     ]
 }
 
@@ -101,8 +116,13 @@ fn random_particles(rng: &mut StdRng, scene: &Scene, model: &Model, n: usize) ->
                 _ => d.min[a] + u * size[a] * 0.999,
             };
         }
+        let planar = scene.dimensions == 2;
+        if planar {
+            x[2] = 0.0;
+        }
         p.position.push(x);
-        p.velocity.push([rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)]);
+        let vz = if planar { 0.0 } else { rng.random_range(-1.0..1.0) };
+        p.velocity.push([rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), vz]);
         let boundary = i % 11 == 3;
         p.boundary.push(boundary);
         p.weight.push(if boundary { model.particle_mass * rng.random_range(0.5..1.5) } else { model.particle_mass });
@@ -237,7 +257,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         // a jittered lattice (realistic neighbour counts and densities)
         let mut p = Particles::default();
         let dp = scene.spacing;
-        for z in 0..8 {
+        for z in 0..(if scene.dimensions == 2 { 1 } else { 8 }) {
             for y in 0..8 {
                 for x in 0..10 {
                     let mut jitter = || rng.random_range(-0.2..0.2) * dp;
@@ -246,8 +266,14 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
                         0.02 + y as f64 * dp + jitter(),
                         0.01 + z as f64 * dp + jitter(),
                     ];
-                    p.position.push(pos.map(|c| c.max(0.0)));
-                    p.velocity.push([0.0; 3].map(|_| rng.random_range(-0.5..0.5)));
+                    let mut pos = pos.map(|c| c.max(0.0));
+                    let mut vel = [0.0; 3].map(|_| rng.random_range(-0.5..0.5));
+                    if scene.dimensions == 2 {
+                        pos[2] = 0.0;
+                        vel[2] = 0.0;
+                    }
+                    p.position.push(pos);
+                    p.velocity.push(vel);
                     let boundary = y == 0;
                     p.boundary.push(boundary);
                     p.weight.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });

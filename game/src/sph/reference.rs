@@ -17,17 +17,19 @@ pub struct Particles {
     pub density: Vec<f64>,
 }
 
-/// `find_voxel_neighbours`: per cell and octant the 8 cells to search, -1 outside.
+/// `find_voxel_neighbours`: per cell and octant (quadrant in 2D) the 2^D
+/// cells to search, -1 outside.
 pub fn voxel_neighbours(grid: &Grid) -> Vec<i32> {
-    let mut out = Vec::with_capacity(grid.cell_count() * 64);
+    let search = grid.search_cells();
+    let mut out = Vec::with_capacity(grid.cell_count() * grid.search_table());
     for cell in 0..grid.cell_count() {
         let here =
             [cell % grid.cells[0], (cell / grid.cells[0]) % grid.cells[1], cell / (grid.cells[0] * grid.cells[1])];
-        for octant in 0..8 {
-            for k in 0..8 {
-                let mut c = [0usize; 3];
+        for octant in 0..search {
+            for k in 0..search {
+                let mut c = here;
                 let mut valid = true;
-                for a in 0..3 {
+                for a in 0..grid.dimensions {
                     let step: i64 = if (k >> a) & 1 == 1 { if (octant >> a) & 1 == 1 { 1 } else { -1 } } else { 0 };
                     let n = grid.cells[a] as i64;
                     let mut v = here[a] as i64 + step;
@@ -235,7 +237,7 @@ pub fn integrate(
         }
         p.density[i] += density_rate[i] * dt;
         let (x, v) = (&mut p.position[i], &mut p.velocity[i]);
-        for a in 0..3 {
+        for a in 0..g.dimensions {
             v[a] += acceleration[i][a] * dt;
             x[a] += v[a] * dt;
             if g.periodic[a] {

@@ -54,7 +54,11 @@ impl Simulation {
         let obstacles: Vec<Float4> = scene
             .obstacles
             .iter()
-            .flat_map(|o| [o.min, o.max])
+            .flat_map(|o| match scene.dimensions {
+                // a 2D obstacle spans the plane z = 0
+                2 => [[o.min[0], o.min[1], -1.0], [o.max[0], o.max[1], 1.0]],
+                _ => [o.min, o.max],
+            })
             .map(|p| Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, 0.0))
             .collect();
         let obstacles =
@@ -180,10 +184,11 @@ impl Simulation {
         let d = &self.scene.domain;
         let margin = 0.5 * self.scene.spacing;
         let periodic = self.scene.periodic.axes();
+        let dims = self.scene.dimensions as usize;
         frame
             .position
             .iter()
-            .filter(|p| (0..3).any(|a| !periodic[a] && (p[a] < d.min[a] - margin || p[a] > d.max[a] + margin)))
+            .filter(|p| (0..dims).any(|a| !periodic[a] && (p[a] < d.min[a] - margin || p[a] > d.max[a] + margin)))
             .count()
     }
 }

@@ -1,8 +1,8 @@
 //! Whole-step properties of the simulation on PoCL: rest, free fall,
 //! momentum in a periodic box, containment and mass.
 
-use super::Simulation;
 use super::pipeline_tests::opencl;
+use super::{Simulation, surge_front};
 use crate::scene::*;
 
 fn base_scene() -> Scene {
@@ -109,4 +109,70 @@ fn no_particle_leaves_the_box_and_mass_is_constant() {
         assert_eq!(mass_before, mass_after, "{walls:?}");
         assert_eq!(frame.position.len(), sim.fluid_count());
     }
+}
+
+/// A lattice filling a fully periodic box (no free surface) at `spacing`.
+fn periodic_lattice(dimensions: u32, kernel: KernelChoice, smoothing: f64) -> Scene {
+    let mut scene = base_scene();
+    scene.dimensions = dimensions;
+    scene.periodic = Periodic { x: true, y: true, z: dimensions == 3 };
+    scene.fluid = vec![FluidBlock { min: [0.0; 3], max: [0.4; 3], velocity: InitialVelocity::Rest }];
+    scene.physics.kernel = kernel;
+    scene.physics.smoothing_length = SmoothingLength::Spacings(smoothing);
+    scene.physics.neighbours_to_find = 256;
+    scene
+}
+
+#[test]
+fn a_lattice_at_rest_density_sums_to_rest_density_in_2d_and_3d() {
+    // Mueller's support is h itself, so it needs a longer h for as many
+    // neighbours; Wendland C2 over-counts its own weight at short h (a lattice
+    // at h = 1.3 dp sums to +1.05% in 2D, +0.95% in 3D), hence 1.5 dp in 2D.
+    for (kernel, smoothing, dimensions) in [
+        (KernelChoice::Mueller, 2.6, 2),
+        (KernelChoice::Mueller, 2.6, 3),
+        (KernelChoice::Wendland, 1.5, 2),
+        (KernelChoice::Wendland, 1.3, 3),
+        (KernelChoice::CubicSpline, 1.3, 2),
+        (KernelChoice::CubicSpline, 1.3, 3),
+    ] {
+        let scene = periodic_lattice(dimensions, kernel, smoothing);
+        let mut sim = Simulation::new(opencl(), &scene).unwrap();
+        sim.step().unwrap();
+        let frame = sim.frame().unwrap();
+        let worst = frame.density.iter().map(|rho| (rho / 1000.0 - 1.0).abs()).fold(0.0, f64::max);
+        assert!(worst < 0.01, "{kernel:?} {dimensions}D h = {smoothing} dp: density off rest by {:.2}%", 100.0 * worst);
+    }
+}
+
+#[test]
+fn the_2d_dam_break_and_the_slab_agree_on_the_surge_front() {
+    let load = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes").join(name);
+        let mut scene = load_scene(&path).unwrap();
+        // coarse: a / dp = 10 (a = 0.5 m), and a shorter tank
+        scene.spacing = 0.05;
+        scene.domain.max[0] = 2.0;
+        if scene.dimensions == 3 {
+            scene.domain.max[2] = 0.3;
+            scene.fluid[0].max[2] = 0.3;
+        }
+        scene
+    };
+    let a = 0.5;
+    let t_end = 1.5 * (a / (2.0 * 9.81f64)).sqrt(); // T = t sqrt(2g/a) = 1.5
+    let mut fronts = Vec::new();
+    for name in ["dam_break_2d.ron", "dam_break_slab.ron"] {
+        let scene = load(name);
+        let mut sim = Simulation::new(opencl(), &scene).unwrap();
+        while sim.time() < t_end {
+            sim.step().unwrap();
+        }
+        fronts.push(surge_front(&sim.frame().unwrap(), scene.spacing, 3) / a);
+    }
+    // Z = front / a at T = 1.5 (Martin & Moyce: about 1.8). The models differ
+    // by the kernel's dimension only; at this coarse a / dp = 10 the slab ran
+    // 5.9% ahead (Z 2.35 vs 2.48), so the stated tolerance is 10% of Z.
+    assert!(fronts[0] > 1.3 && fronts[0] < 2.8, "2D front Z = {}", fronts[0]);
+    assert!((fronts[0] - fronts[1]).abs() < 0.10 * fronts[0], "2D Z = {} vs slab Z = {}", fronts[0], fronts[1]);
 }
