@@ -12,6 +12,8 @@ mod system;
 mod test_rng;
 mod work_group;
 
+pub use work_group::fitting_work_group_size;
+
 pub use device::{DeviceEntry, DeviceKind, list_devices};
 pub use error::ComputeError;
 pub use program::{Defines, KernelSource};

@@ -48,6 +48,23 @@ pub(crate) fn build_with_local_size(
     }
 }
 
+/// The largest power of two, at most `at_most` (and 256), that the device and
+/// each of `kernel_names` of a built program allow. Launching with an explicit
+/// work-group size matters: left to choose, NVIDIA's driver picks a divisor of
+/// the global size, which for sizes like 2 x prime is a handful of work-items.
+pub fn fitting_work_group_size(
+    cl: &OpenCLSystem,
+    program: &Program,
+    kernel_names: &[&str],
+    at_most: usize,
+) -> Result<usize, ComputeError> {
+    let mut allowed = cl.device().max_work_group_size.min(at_most);
+    for name in kernel_names {
+        allowed = allowed.min(kernel_work_group_size(cl, program, name)?);
+    }
+    Ok(local_size_within(allowed))
+}
+
 fn kernel_work_group_size(cl: &OpenCLSystem, program: &Program, name: &str) -> Result<usize, ComputeError> {
     let doing = || format!("querying the work-group size of kernel `{name}`");
     let kernel = core::create_kernel(program, name).map_err(|e| ComputeError::ocl(doing(), e))?;

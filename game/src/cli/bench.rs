@@ -5,6 +5,7 @@ use engine::compute::OpenCLSystem;
 
 use super::CliError;
 use super::run::scene_with_spacing;
+use crate::scene::SmoothingLength;
 use crate::sph::{Simulation, Stage};
 
 #[derive(Debug, clap::Args)]
@@ -18,9 +19,18 @@ pub struct BenchArgs {
     /// Target fluid particle counts.
     #[arg(long, value_delimiter = ',', default_values_t = [16_000usize, 130_000, 1_000_000])]
     pub sizes: Vec<usize>,
-    /// Timed steps per size (after 3 warm-up steps).
+    /// Timed steps per size.
     #[arg(long, default_value_t = 20)]
     pub steps: u64,
+    /// Untimed steps before timing (lets a GPU reach its clocks).
+    #[arg(long, default_value_t = 3)]
+    pub warmup: u64,
+    /// Override the smoothing length, in spacings (e.g. 2.0 to match DualSPHysics's h = 2 dp).
+    #[arg(long)]
+    pub smoothing: Option<f64>,
+    /// Override neighbours_to_find (raise it with the smoothing length).
+    #[arg(long)]
+    pub neighbours: Option<u32>,
 }
 
 /// `sph bench`: ms per step per kernel and particle-steps per second at
@@ -30,7 +40,7 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
     let base = scene_with_spacing(&args.scene, None)?;
     let volume: f64 = base.fluid.iter().map(|b| (0..3).map(|a| b.max[a] - b.min[a]).product::<f64>()).sum();
     println!("device: {}", cl.device().label());
-    println!("scene: {} ({} timed steps after 3 warm-up steps)", base.name, args.steps);
+    println!("scene: {} ({} timed steps after {} warm-up steps)", base.name, args.steps, args.warmup);
     let mut header = format!("{:>9} {:>9} {:>9}", "fluid", "boundary", "spacing");
     for stage in Stage::ALL {
         header += &format!(" {:>9}", short(stage));
@@ -39,9 +49,16 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
     println!("{header}");
     for &target in &args.sizes {
         let spacing = (volume / target as f64).cbrt();
-        let scene = scene_with_spacing(&args.scene, Some(spacing))?;
+        let mut scene = scene_with_spacing(&args.scene, Some(spacing))?;
+        if let Some(k) = args.smoothing {
+            scene.physics.smoothing_length = SmoothingLength::Spacings(k);
+        }
+        if let Some(n) = args.neighbours {
+            scene.physics.neighbours_to_find = n;
+        }
+        scene.validate().map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
         let mut sim = Simulation::new(&cl, &scene)?;
-        for _ in 0..3 {
+        for _ in 0..args.warmup {
             sim.step()?;
         }
         cl.finish()?;
@@ -61,6 +78,10 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
         let rate = sim.fluid_count() as f64 / (wall_ms * 1e-3);
         line += &format!(" {:>9.3} {:>11.3} {:>11.3e}", timings.total_per_step(), wall_ms, rate);
         println!("{line}");
+        let overflow = sim.pipeline().overflow()?;
+        if overflow > 0 {
+            println!("          ({overflow} particles hit neighbours_to_find = {})", scene.physics.neighbours_to_find);
+        }
     }
     println!("(per-kernel columns: device ms per step from profiling events; sort: host-timed around its kernels)");
     Ok(ExitCode::SUCCESS)

@@ -7,7 +7,7 @@ use ocl::enums::{ProfilingInfo, ProfilingInfoResult};
 use ocl::prm::Float4;
 use ocl::{Event, Kernel, Program};
 
-use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort};
+use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitting_work_group_size};
 
 use super::buffers::{Buffers, ParticleState};
 use super::{Model, Stage, StageTimings};
@@ -26,6 +26,24 @@ pub const SOURCES: [KernelSource; 8] = [
 
 /// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
 const HEALTH_GROUP: usize = 64;
+
+/// The work-group size the other kernels are launched with (or the largest
+/// power of two below it that the device allows).
+const WORK_GROUP: usize = 128;
+
+/// Every kernel launched with [`WORK_GROUP`].
+const KERNEL_NAMES: [&str; 10] = [
+    "find_voxel_neighbours",
+    "hash_particles",
+    "sort_post_pass",
+    "find_index",
+    "index_post_pass",
+    "neighbour_map",
+    "compute_density_pressure",
+    "compute_boundary_volume",
+    "compute_acceleration",
+    "integrate",
+];
 
 /// The largest values over the fluid found by `reduce_health`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -69,6 +87,7 @@ pub struct Pipeline {
     kernels: Kernels,
     timings: Option<StageTimings>,
     pending: Vec<(Stage, Event)>,
+    work_group: usize,
 }
 
 fn ocl_err<E: std::fmt::Display>(doing: &'static str) -> impl Fn(E) -> ComputeError {
@@ -85,6 +104,7 @@ impl Pipeline {
         obstacles: &[Float4],
     ) -> Result<Self, ComputeError> {
         let program = cl.build_program(&SOURCES, &model.defines())?;
+        let work_group = fitting_work_group_size(cl, &program, &KERNEL_NAMES, WORK_GROUP)?;
         let cells = model.grid.cell_count();
         let k = model.neighbours_to_find as usize;
         let groups = particle_count.div_ceil(HEALTH_GROUP);
@@ -99,6 +119,7 @@ impl Pipeline {
             kernels,
             timings: None,
             pending: Vec::new(),
+            work_group,
         };
         pipeline.launch(None, |k| &k.find_voxel_neighbours, cells)?;
         Ok(pipeline)
@@ -283,7 +304,8 @@ impl Pipeline {
         pick: fn(&Kernels) -> &Kernel,
         global: usize,
     ) -> Result<(), ComputeError> {
-        let cmd = pick(&self.kernels).cmd().global_work_size(global.max(1));
+        let global = global.max(1).next_multiple_of(self.work_group);
+        let cmd = pick(&self.kernels).cmd().global_work_size(global).local_work_size(self.work_group);
         match (stage, self.timings.is_some()) {
             (Some(stage), true) => {
                 let mut event = Event::empty();
