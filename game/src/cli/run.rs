@@ -151,6 +151,12 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         frames,
         args.out.display()
     );
+    if summary.neighbour_overflow > 0 {
+        eprintln!(
+            "warning: {} particles had more neighbours than neighbours_to_find = {} in the last step; raise it in the scene",
+            summary.neighbour_overflow, scene.physics.neighbours_to_find
+        );
+    }
     match outcome {
         Outcome::Stable => Ok(ExitCode::SUCCESS),
         Outcome::Unstable { step, time, cause } => {

@@ -94,7 +94,7 @@ impl Scene {
                 return Err(issue(&["obstacles"], "obstacle lies (partly) outside the domain"));
             }
         }
-        self.physics.validate(self.spacing)?;
+        self.physics.validate(self.spacing, dims)?;
         let support = self.support_radius();
         for (a, axis) in ["x", "y", "z"].into_iter().enumerate().take(dims) {
             let length = self.domain.size()[a];
@@ -147,8 +147,28 @@ impl Scene {
     }
 }
 
+/// Neighbours within `support` spacings of a lattice point (itself excluded),
+/// on the square (2D) or cubic (3D) lattice: 80 at 2.6 spacings in 3D, 24 at
+/// 3 spacings in 2D.
+pub fn lattice_neighbours(dimensions: usize, support: f64) -> usize {
+    let n = support.ceil() as i64;
+    let range = || -n..=n;
+    let mut count = 0;
+    for i in range() {
+        for j in range() {
+            for k in if dimensions == 3 { range() } else { 0..=0 } {
+                let r2 = (i * i + j * j + k * k) as f64;
+                if r2 > 0.0 && r2 < support * support {
+                    count += 1;
+                }
+            }
+        }
+    }
+    count
+}
+
 impl Physics {
-    fn validate(&self, spacing: f64) -> Result<(), SceneIssue> {
+    fn validate(&self, spacing: f64, dimensions: usize) -> Result<(), SceneIssue> {
         for (a, g) in self.gravity.iter().enumerate() {
             if !g.is_finite() {
                 return Err(issue(&["physics", "gravity"], format!("component {a} is not a finite number")));
@@ -168,6 +188,19 @@ impl Physics {
         }
         if !(1..=1024).contains(&self.neighbours_to_find) {
             return Err(issue(&["physics", "neighbours_to_find"], "must be between 1 and 1024"));
+        }
+        // compression and disorder add neighbours: ask for 20% over the lattice
+        let lattice = lattice_neighbours(dimensions, self.kernel.support_factor() * h / spacing);
+        let needed = (lattice as f64 * 1.2).ceil() as usize;
+        if (self.neighbours_to_find as usize) < needed {
+            return Err(issue(
+                &["physics", "neighbours_to_find"],
+                format!(
+                    "{} leaves too little room: a particle has {lattice} neighbours on the initial lattice at this \
+                     smoothing length, and a truncated list biases density and forces (use at least {needed})",
+                    self.neighbours_to_find
+                ),
+            ));
         }
         match self.equation_of_state {
             EquationOfState::Linear { stiffness } => positive(&["physics", "stiffness"], stiffness)?,
@@ -214,5 +247,18 @@ impl Physics {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lattice_neighbours;
+
+    #[test]
+    fn lattice_neighbour_counts() {
+        assert_eq!(lattice_neighbours(3, 2.6), 80);
+        assert_eq!(lattice_neighbours(3, 3.0), 92);
+        assert_eq!(lattice_neighbours(2, 3.0), 24);
+        assert_eq!(lattice_neighbours(2, 1.5), 8);
     }
 }
