@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds the simulator and runs it: the sample app in a window when there is
-# a display, else a headless run of the default scene with a PNG preview.
-# Arguments go to `sph` (e.g. `./run.sh --device pocl`).
+# Builds the simulator and runs the default scene headless, writing frames,
+# summary.json and a PNG preview (the windowed app comes with the rendering
+# work). Arguments go to `sph run` (e.g. `./run.sh --device pocl`).
 set -euo pipefail
 cd "$(dirname "$0")"
 
