@@ -16,6 +16,16 @@
 #define SEARCH_CELLS (1 << DIMENSIONS)
 #define SEARCH_TABLE (SEARCH_CELLS * SEARCH_CELLS)
 
+// Where the k-th neighbour of particle i is stored in the neighbour map.
+// Interleaved (k-major) on GPUs, so the work-items of a group read
+// consecutive entries; particle-major on CPUs, where one work-item's list
+// then sits in one cache line run. Every kernel using it has `particle_count`.
+#if NEIGHBOURS_INTERLEAVED
+#define NEIGHBOUR_SLOT(i, k) ((k) * particle_count + (i))
+#else
+#define NEIGHBOUR_SLOT(i, k) ((i) * NEIGHBOURS_TO_FIND + (k))
+#endif
+
 // The integer cell of a position, clamped into the grid.
 inline int4 cell_of(float4 p) {
     int cx = (int)floor((p.x - GRID_MIN_X) / CELL_SIZE_X);

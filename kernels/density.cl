@@ -37,7 +37,7 @@ __kernel void compute_density_pressure(__global const float4* position, __global
     float rho = p.w * kernel_w(0.0f);
     uint count = neighbour_count[i];
     for (uint k = 0; k < count; ++k) {
-        float4 q = position[neighbours[i * NEIGHBOURS_TO_FIND + k]];
+        float4 q = position[neighbours[NEIGHBOUR_SLOT(i, k)]];
         rho += q.w * kernel_w(length(displacement(p, q)));
     }
     density[i] = rho;
@@ -59,7 +59,7 @@ __kernel void compute_boundary_volume(__global float4* position, __global const 
     float sum = kernel_w(0.0f);
     uint count = neighbour_count[i];
     for (uint k = 0; k < count; ++k) {
-        uint j = neighbours[i * NEIGHBOURS_TO_FIND + k];
+        uint j = neighbours[NEIGHBOUR_SLOT(i, k)];
         if (IS_BOUNDARY(velocity[j])) sum += kernel_w(length(displacement(p, position[j])));
     }
     position[i].w = REST_DENSITY / sum;

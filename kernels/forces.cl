@@ -37,7 +37,7 @@ __kernel void compute_acceleration(__global const float4* position, __global con
     float drho = 0.0f;
     uint count = neighbour_count[i];
     for (uint k = 0; k < count; ++k) {
-        uint j = neighbours[i * NEIGHBOURS_TO_FIND + k];
+        uint j = neighbours[NEIGHBOUR_SLOT(i, k)];
         float4 pj = position[j];
         float4 vj = velocity[j];
         float3 d = displacement(pi, pj);

@@ -32,7 +32,7 @@ __kernel void neighbour_map(__global const float4* position, __global const floa
             if (j == i) continue;
             float3 d = displacement(p, position[j]);
             if (dot(d, d) < SUPPORT_RADIUS * SUPPORT_RADIUS) {
-                if (found < NEIGHBOURS_TO_FIND) neighbours[i * NEIGHBOURS_TO_FIND + found] = j;
+                if (found < NEIGHBOURS_TO_FIND) neighbours[NEIGHBOUR_SLOT(i, found)] = j;
                 ++found;
             }
         }

@@ -10,7 +10,7 @@ use engine::data::{self, DataError};
 
 pub use layout::{Layout, ParticleKind, count_boundary, count_fluid, fluid_upper_bound};
 pub use schema::*;
-pub use validate::SceneIssue;
+pub use validate::{SceneIssue, lattice_neighbours};
 
 /// Loads and validates a scene file. Every error names the file, the line
 /// and the column (of the offending field for validation errors).

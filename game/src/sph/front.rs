@@ -3,12 +3,17 @@
 use std::collections::HashMap;
 
 use super::Frame;
+use crate::scene::lattice_neighbours;
 
-/// The largest x of a fluid particle that has at least `min_neighbours`
-/// other fluid particles within two spacings, so a lone splash ahead of the
-/// front does not count (Martin & Moyce measured the front of the water
-/// body). Found with a hash grid of cells two spacings wide: O(N).
-pub fn surge_front(frame: &Frame, spacing: f64, min_neighbours: usize) -> f64 {
+/// The largest x of a fluid particle that has at least a quarter of the
+/// lattice's neighbours within two spacings (2 in 2D, 8 in 3D), so a lone
+/// splash or a film thinner than about a spacing ahead of the body does not
+/// count (Martin & Moyce measured the front of the water body). Scaling the
+/// threshold with the dimension makes a 2D run and a periodic slab of the
+/// same flow measure the same front. Found with a hash grid of cells two
+/// spacings wide: O(N).
+pub fn surge_front(frame: &Frame, spacing: f64, dimensions: usize) -> f64 {
+    let min_neighbours = lattice_neighbours(dimensions, 2.0) / 4;
     let radius = 2.0 * spacing;
     let cell = |p: &[f64; 3]| [0, 1, 2].map(|a| (p[a] / radius).floor() as i64);
     let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
@@ -59,6 +64,6 @@ mod tests {
         }
         frame.position.push([5.0, 0.0, 0.0]);
         frame.position.push([5.05, 0.0, 0.0]);
-        assert!((surge_front(&frame, 0.1, 3) - 1.9).abs() < 1e-12);
+        assert!((surge_front(&frame, 0.1, 2) - 1.9).abs() < 1e-12);
     }
 }

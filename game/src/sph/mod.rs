@@ -11,6 +11,7 @@ pub mod reference;
 mod simulation;
 mod stage;
 mod timestep;
+mod tuning;
 
 pub use buffers::{Buffers, ParticleState};
 pub use front::surge_front;
@@ -21,6 +22,7 @@ pub use pipeline::{DeviceParticles, Health, Pipeline, SOURCES};
 pub use simulation::{Frame, Simulation, SimulationError};
 pub use stage::{Stage, StageTimings};
 pub use timestep::adaptive_dt;
+pub use tuning::Tuning;
 #[cfg(test)]
 mod pipeline_tests;
 #[cfg(test)]

@@ -10,7 +10,7 @@ use ocl::{Event, Kernel, Program};
 use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitting_work_group_size};
 
 use super::buffers::{Buffers, ParticleState};
-use super::{Model, Stage, StageTimings};
+use super::{Model, Stage, StageTimings, Tuning};
 
 /// The OpenCL C sources of the step, in build order.
 pub const SOURCES: [KernelSource; 8] = [
@@ -27,11 +27,7 @@ pub const SOURCES: [KernelSource; 8] = [
 /// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
 const HEALTH_GROUP: usize = 64;
 
-/// The work-group size the other kernels are launched with (or the largest
-/// power of two below it that the device allows).
-const WORK_GROUP: usize = 128;
-
-/// Every kernel launched with [`WORK_GROUP`].
+/// Every kernel launched with the tuned work-group size.
 const KERNEL_NAMES: [&str; 10] = [
     "find_voxel_neighbours",
     "hash_particles",
@@ -88,6 +84,7 @@ pub struct Pipeline {
     timings: Option<StageTimings>,
     pending: Vec<(Stage, Event)>,
     work_group: usize,
+    interleaved: bool,
 }
 
 fn ocl_err<E: std::fmt::Display>(doing: &'static str) -> impl Fn(E) -> ComputeError {
@@ -102,9 +99,12 @@ impl Pipeline {
         model: &Model,
         particle_count: usize,
         obstacles: &[Float4],
+        tuning: Tuning,
     ) -> Result<Self, ComputeError> {
-        let program = cl.build_program(&SOURCES, &model.defines())?;
-        let work_group = fitting_work_group_size(cl, &program, &KERNEL_NAMES, WORK_GROUP)?;
+        let mut defines = model.defines();
+        defines.set("NEIGHBOURS_INTERLEAVED", tuning.interleaved_neighbours as u32);
+        let program = cl.build_program(&SOURCES, &defines)?;
+        let work_group = fitting_work_group_size(cl, &program, &KERNEL_NAMES, tuning.work_group)?;
         let cells = model.grid.cell_count();
         let k = model.neighbours_to_find as usize;
         let groups = particle_count.div_ceil(HEALTH_GROUP);
@@ -120,6 +120,7 @@ impl Pipeline {
             timings: None,
             pending: Vec::new(),
             work_group,
+            interleaved: tuning.interleaved_neighbours,
         };
         pipeline.launch(None, |k| &k.find_voxel_neighbours, cells)?;
         Ok(pipeline)
@@ -236,6 +237,15 @@ impl Pipeline {
         state.particle_id.read(&mut particle_id).enq().map_err(ocl_err("reading particle ids"))?;
         let plain = |v: &Vec<Float4>| v.iter().map(|f| [f[0], f[1], f[2], f[3]]).collect();
         Ok(DeviceParticles { position: plain(&position), velocity: plain(&velocity), particle_id })
+    }
+
+    /// The neighbour list of every particle (sorted order), whatever the map's layout.
+    pub fn neighbour_lists(&self) -> Result<Vec<Vec<u32>>, ComputeError> {
+        let map = self.read(|b| &b.neighbours)?;
+        let counts = self.read(|b| &b.neighbour_count)?;
+        let (n, k) = (self.particle_count, self.model.neighbours_to_find as usize);
+        let slot = |i: usize, j: usize| if self.interleaved { j * n + i } else { i * k + j };
+        Ok((0..n).map(|i| (0..counts[i] as usize).map(|j| map[slot(i, j)]).collect()).collect())
     }
 
     /// Reads one device buffer of the pipeline (for diagnostics and tests).

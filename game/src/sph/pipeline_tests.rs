@@ -10,12 +10,16 @@ use rand::{Rng, SeedableRng};
 use engine::compute::OpenCLSystem;
 
 use super::reference::{self, Particles};
-use super::{Model, Pipeline};
+use super::{Model, Pipeline, Tuning};
 use crate::scene::*;
 
 pub(crate) fn opencl() -> &'static OpenCLSystem {
     static CL: OnceLock<OpenCLSystem> = OnceLock::new();
     CL.get_or_init(|| OpenCLSystem::new(None).expect("an OpenCL device (PoCL in CI)"))
+}
+
+fn tuning() -> Tuning {
+    Tuning::for_device(opencl().device())
 }
 
 fn seeded() -> (StdRng, u64) {
@@ -164,7 +168,7 @@ fn sorted_reference(p: &Particles, ids: &[u32]) -> Particles {
 fn voxel_neighbours_match_the_reference() {
     for scene in models() {
         let model = Model::new(&scene);
-        let pipeline = Pipeline::new(opencl(), &model, 10, &[]).unwrap();
+        let pipeline = Pipeline::new(opencl(), &model, 10, &[], tuning()).unwrap();
         let device = pipeline.read(|b| &b.voxel_neighbours).unwrap();
         assert_eq!(device, reference::voxel_neighbours(&model.grid), "{:?} grid {:?}", scene.periodic, model.grid);
     }
@@ -173,11 +177,13 @@ fn voxel_neighbours_match_the_reference() {
 #[test]
 fn grid_sort_and_neighbour_map_match_the_reference() {
     let (mut rng, seed) = seeded();
-    for scene in models() {
+    // the two neighbour-map layouts take turns
+    for (index, scene) in models().into_iter().enumerate() {
+        let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
         let model = Model::new(&scene);
         let n = 1500;
         let p = random_particles(&mut rng, &scene, &model, n);
-        let mut pipeline = Pipeline::new(opencl(), &model, n, &[]).unwrap();
+        let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning).unwrap();
         upload(&mut pipeline, &p);
         pipeline.find_neighbours().unwrap();
         let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
@@ -200,12 +206,10 @@ fn grid_sort_and_neighbour_map_match_the_reference() {
                 list.clear();
             }
         }
-        let counts = pipeline.read(|b| &b.neighbour_count).unwrap();
-        let map = pipeline.read(|b| &b.neighbours).unwrap();
-        let k = model.neighbours_to_find as usize;
+        let lists = pipeline.neighbour_lists().unwrap();
         let radius = model.kernel.support_radius;
         for i in 0..n {
-            let mut found: Vec<usize> = map[i * k..i * k + counts[i] as usize].iter().map(|&j| j as usize).collect();
+            let mut found: Vec<usize> = lists[i].iter().map(|&j| j as usize).collect();
             found.sort();
             // pairs within 1e-5 R of the support radius may fall either way in f32
             let borderline = |j: &usize| {
@@ -227,7 +231,7 @@ fn neighbour_cap_overflow_is_counted() {
     let model = Model::new(&scene);
     let n = 800;
     let p = random_particles(&mut rng, &scene, &model, n);
-    let mut pipeline = Pipeline::new(opencl(), &model, n, &[]).unwrap();
+    let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning()).unwrap();
     upload(&mut pipeline, &p);
     pipeline.find_neighbours().unwrap();
     let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
@@ -252,7 +256,9 @@ fn worst_error(got: &[[f64; 3]], want: &[[f64; 3]]) -> f64 {
 #[test]
 fn density_pressure_acceleration_and_integration_match_the_reference() {
     let (mut rng, seed) = seeded();
-    for scene in models() {
+    // the two neighbour-map layouts take turns
+    for (index, scene) in models().into_iter().enumerate() {
+        let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
         let model = Model::new(&scene);
         // a jittered lattice (realistic neighbour counts and densities)
         let mut p = Particles::default();
@@ -282,7 +288,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
             }
         }
         let n = p.position.len();
-        let mut pipeline = Pipeline::new(opencl(), &model, n, &[]).unwrap();
+        let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning).unwrap();
         upload(&mut pipeline, &p);
         pipeline.find_neighbours().unwrap();
         pipeline.compute_forces().unwrap();

@@ -6,7 +6,7 @@ use thiserror::Error;
 
 use engine::compute::{ComputeError, OpenCLSystem};
 
-use super::{Health, Model, Pipeline, adaptive_dt};
+use super::{Health, Model, Pipeline, Tuning, adaptive_dt};
 use crate::scene::{DensityMethod, Layout, Scene, TimeStep, count_boundary, fluid_upper_bound};
 
 #[derive(Debug, Error)]
@@ -47,6 +47,11 @@ impl Simulation {
     /// Checks that the scene fits the device, lays out the particles,
     /// builds the kernels for the scene's model and uploads the state.
     pub fn new(cl: &OpenCLSystem, scene: &Scene) -> Result<Self, SimulationError> {
+        Self::with_tuning(cl, scene, Tuning::for_device(cl.device()))
+    }
+
+    /// As [`Simulation::new`], with the device launch choices given.
+    pub fn with_tuning(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
         let model = Model::new(scene);
         let boundary = count_boundary(scene);
         check_fits(cl, &model, fluid_upper_bound(scene) as usize + boundary)?;
@@ -63,7 +68,7 @@ impl Simulation {
             .collect();
         let obstacles =
             if matches!(scene.physics.walls, crate::scene::Walls::Reflect { .. }) { obstacles } else { vec![] };
-        let mut pipeline = Pipeline::new(cl, &model, layout.len(), &obstacles)?;
+        let mut pipeline = Pipeline::new(cl, &model, layout.len(), &obstacles, tuning)?;
         let (position, velocity) = initial_state(&layout, model.particle_mass);
         let ids: Vec<u32> = (0..layout.len() as u32).collect();
         let density = initial_density(scene, &model, &layout);

@@ -168,11 +168,13 @@ fn the_2d_dam_break_and_the_slab_agree_on_the_surge_front() {
         while sim.time() < t_end {
             sim.step().unwrap();
         }
-        fronts.push(surge_front(&sim.frame().unwrap(), scene.spacing, 3) / a);
+        fronts.push(surge_front(&sim.frame().unwrap(), scene.spacing, scene.dimensions as usize) / a);
+        eprintln!("{name}: Z = {}", fronts.last().unwrap());
     }
     // Z = front / a at T = 1.5 (Martin & Moyce: about 1.8). The models differ
     // by the kernel's dimension only; at this coarse a / dp = 10 the slab ran
-    // 5.9% ahead (Z 2.35 vs 2.48), so the stated tolerance is 10% of Z.
+    // 3.7% ahead (Z 2.56 vs 2.66; at a / dp = 25 they agree within 2.7% up to
+    // T = 6, BENCHMARKS.md), so the stated tolerance is 10% of Z.
     assert!(fronts[0] > 1.3 && fronts[0] < 2.8, "2D front Z = {}", fronts[0]);
     assert!((fronts[0] - fronts[1]).abs() < 0.10 * fronts[0], "2D Z = {} vs slab Z = {}", fronts[0], fronts[1]);
 }
