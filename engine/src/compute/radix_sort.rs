@@ -105,8 +105,9 @@ impl RadixSort {
     /// by key, in place: afterwards both buffers hold the sorted pairs, and
     /// pairs with equal keys are in their input order. Keys must be below
     /// `2^key_bits` (keys are ordered by their low `key_bits` bits only);
-    /// the sort takes `ceil(key_bits / 4)` passes. Nothing is read back; the
-    /// pairs are sorted when the queue reaches the end of the sort.
+    /// the sort takes `ceil(key_bits / 4)` passes. `keys` and `values` must be
+    /// distinct buffers. Nothing is read back; the pairs are sorted when the
+    /// queue reaches the end of the sort.
     ///
     /// # Panics
     /// If `key_bits > 32`, either buffer is shorter than `len`, or `len`
