@@ -6,7 +6,7 @@ use engine::compute::OpenCLSystem;
 use super::CliError;
 use super::run::scene_with_spacing;
 use crate::scene::SmoothingLength;
-use crate::sph::{Simulation, Stage};
+use crate::sph::{Simulation, Stage, Tuning};
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -31,6 +31,12 @@ pub struct BenchArgs {
     /// Override neighbours_to_find (raise it with the smoothing length).
     #[arg(long)]
     pub neighbours: Option<u32>,
+    /// Work-group size of the particle kernels (default: per device kind).
+    #[arg(long)]
+    pub work_group: Option<usize>,
+    /// Neighbour map layout: k-major (`true`) or particle-major (`false`); default per device kind.
+    #[arg(long)]
+    pub interleaved: Option<bool>,
 }
 
 /// `sph bench`: ms per step per kernel and particle-steps per second at
@@ -41,6 +47,12 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
     let volume: f64 = base.fluid.iter().map(|b| (0..3).map(|a| b.max[a] - b.min[a]).product::<f64>()).sum();
     println!("device: {}", cl.device().label());
     println!("scene: {} ({} timed steps after {} warm-up steps)", base.name, args.steps, args.warmup);
+    let default = Tuning::for_device(cl.device());
+    println!(
+        "work group {}, neighbour map {}",
+        args.work_group.unwrap_or(default.work_group),
+        if args.interleaved.unwrap_or(default.interleaved_neighbours) { "k-major" } else { "particle-major" }
+    );
     let mut header = format!("{:>9} {:>9} {:>9}", "fluid", "boundary", "spacing");
     for stage in Stage::ALL {
         header += &format!(" {:>9}", short(stage));
@@ -57,7 +69,12 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
             scene.physics.neighbours_to_find = n;
         }
         scene.validate().map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
-        let mut sim = Simulation::new(&cl, &scene)?;
+        let default = Tuning::for_device(cl.device());
+        let tuning = Tuning {
+            work_group: args.work_group.unwrap_or(default.work_group),
+            interleaved_neighbours: args.interleaved.unwrap_or(default.interleaved_neighbours),
+        };
+        let mut sim = Simulation::with_tuning(&cl, &scene, tuning)?;
         for _ in 0..args.warmup {
             sim.step()?;
         }
