@@ -256,12 +256,13 @@ fn check_fits(cl: &OpenCLSystem, model: &Model, particles: usize) -> Result<(), 
         let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
         let hint = if largest > device.max_allocation_bytes {
             format!(
-                " (the neighbour map alone is {:.0} MiB, over the device's largest allocation of {:.0} MiB; lower neighbours_to_find or coarsen the spacing)",
+                " (the neighbour map alone is {:.0} MiB, over the device's largest allocation of {:.0} MiB); \
+                 coarsen `spacing` or lower `physics.neighbours_to_find`",
                 mib(largest),
                 mib(device.max_allocation_bytes)
             )
         } else {
-            String::new()
+            "; coarsen `spacing` or lower `physics.neighbours_to_find`".to_string()
         };
         return Err(SimulationError::TooLarge {
             particles,
