@@ -107,3 +107,29 @@ fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
     let text = String::from_utf8_lossy(&out.stderr);
     assert!(text.contains("fluid_outside_box.ron:8:5: fluid:"), "{text}");
 }
+
+#[test]
+fn a_time_step_far_too_long_is_reported_unstable_with_exit_2() {
+    let dir = out_dir("unstable");
+    let out = sph()
+        .args(["run", "data/scenes/dam_break_2d.ron", "--headless", "--dt", "0.004", "--until", "0.5"])
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert!(text.lines().any(|l| l.starts_with("unstable at step ")), "{text}");
+    let json = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    assert!(!json.contains("NaN") && !json.contains("null"), "{json}");
+    let summary: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(summary["outcome"], "unstable");
+    assert!(summary["step"].as_u64().is_some() && summary["cause"].as_str().is_some(), "{summary}");
+}
+
+#[test]
+fn cfl_needs_an_adaptive_scene() {
+    let out = sph().args(["run", "data/scenes/thesis_default.ron", "--headless", "--cfl", "0.3"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--cfl needs a scene with an adaptive time step"));
+}

@@ -10,7 +10,7 @@ use engine::data::DataError;
 
 use super::{CliError, default_format};
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
-use crate::scene::{Scene, load_scene};
+use crate::scene::{Scene, TimeStep, load_scene};
 use crate::sph::{Simulation, SimulationError, Stage};
 
 /// The scene `sph` runs when given no command and no window can be opened.
@@ -44,6 +44,12 @@ pub struct RunArgs {
     /// Override the scene's particle spacing (metres).
     #[arg(long)]
     pub spacing: Option<f64>,
+    /// Force a fixed time step of this many seconds.
+    #[arg(long, conflicts_with = "cfl")]
+    pub dt: Option<f64>,
+    /// Override the CFL number of an adaptive time step.
+    #[arg(long)]
+    pub cfl: Option<f64>,
 }
 
 /// `sph` with no command: a headless run of the default scene (the window
@@ -60,6 +66,8 @@ pub fn run_default() -> Result<ExitCode, CliError> {
         every: 0.1,
         format: FrameFormat::Csv,
         spacing: None,
+        dt: None,
+        cfl: None,
     })
 }
 
@@ -75,9 +83,29 @@ pub fn scene_with_spacing(path: &Path, spacing: Option<f64>) -> Result<Scene, Cl
     Ok(scene)
 }
 
+/// Applies `--dt` / `--cfl` to the scene's time step and validates the result.
+fn with_time_step(mut scene: Scene, path: &Path, dt: Option<f64>, cfl: Option<f64>) -> Result<Scene, CliError> {
+    match (dt, cfl, &mut scene.physics.time_step) {
+        (Some(dt), _, step) => *step = TimeStep::Fixed(dt),
+        (None, Some(cfl), TimeStep::Adaptive { cfl: c, .. }) => *c = cfl,
+        (None, Some(_), TimeStep::Fixed(_)) => {
+            return Err(CliError::Usage(format!(
+                "--cfl needs a scene with an adaptive time step; {} has a fixed one",
+                path.display()
+            )));
+        }
+        (None, None, _) => return Ok(scene),
+    }
+    scene.validate().map_err(|issue| {
+        DataError::new(path, None, format!("with --dt/--cfl: {}: {}", issue.path.join("."), issue.message))
+    })?;
+    Ok(scene)
+}
+
 /// `sph run SCENE --headless ...`.
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let scene = scene_with_spacing(&args.scene, args.spacing)?;
+    let scene = with_time_step(scene, &args.scene, args.dt, args.cfl)?;
     let (steps, until) = match (args.steps, args.until) {
         (Some(n), _) => (Some(n), None),
         (None, Some(t)) if t > 0.0 && t.is_finite() => (None, Some(t)),
@@ -189,8 +217,10 @@ fn preview_speed(scene: &Scene) -> f64 {
 pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, CliError> {
     let frame = sim.frame()?;
     let rho0 = sim.model().rest_density;
-    let max_density_error = frame.density.iter().map(|rho| (rho / rho0 - 1.0).abs()).fold(0.0, f64::max);
-    let max_compression = frame.density.iter().map(|rho| rho / rho0 - 1.0).fold(0.0, f64::max);
+    // non-finite values (an unstable end) are left out: no NaN reaches summary.json
+    let finite = || frame.density.iter().filter(|rho| rho.is_finite());
+    let max_density_error = finite().map(|rho| (rho / rho0 - 1.0).abs()).fold(0.0, f64::max);
+    let max_compression = finite().map(|rho| rho / rho0 - 1.0).fold(0.0, f64::max);
     let mut kernel_ms_per_step = BTreeMap::new();
     if let Some(t) = sim.pipeline().timings() {
         for stage in Stage::ALL {
@@ -209,7 +239,7 @@ pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcom
         particle_steps_per_second: sim.fluid_count() as f64 * sim.steps() as f64 / wall.max(1e-9),
         max_density_error,
         max_compression,
-        escaped_particles: sim.escaped(&frame),
+        escaped_particles: sim.health().escaped as usize,
         neighbour_overflow: sim.pipeline().overflow().map_err(SimulationError::from)?,
         last_dt: sim.last_dt(),
         kernel_ms_per_step,

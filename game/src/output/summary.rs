@@ -31,6 +31,7 @@ pub struct Summary {
     /// max(rho/rho0 - 1) over the fluid at the end: the compression, without
     /// the free surface's density deficit of summation SPH.
     pub max_compression: f64,
+    /// Fluid particles outside the domain at the last step's check.
     pub escaped_particles: usize,
     /// Particles whose neighbours did not all fit the neighbour map (last step).
     pub neighbour_overflow: u32,

@@ -79,7 +79,7 @@ impl Buffers {
             neighbour_count: buffer(queue, particles)?,
             overflow: buffer(queue, 1)?,
             obstacles: obstacle_buffer,
-            health: buffer(queue, health_groups)?,
+            health: buffer(queue, 2 * health_groups)?,
         })
     }
 }

@@ -25,6 +25,9 @@ pub struct Model {
     /// the outside of the boundary layers for boundary particles.
     pub wall_min: [f64; 3],
     pub wall_max: [f64; 3],
+    /// Beyond these a fluid particle has left the domain (half a spacing out).
+    pub escape_min: [f64; 3],
+    pub escape_max: [f64; 3],
 }
 
 impl Model {
@@ -51,6 +54,8 @@ impl Model {
             neighbours_to_find: physics.neighbours_to_find,
             wall_min,
             wall_max,
+            escape_min: scene.domain.min.map(|x| x - 0.5 * scene.spacing),
+            escape_max: scene.domain.max.map(|x| x + 0.5 * scene.spacing),
         }
     }
 
@@ -116,6 +121,8 @@ impl Model {
             d.set(&format!("PERIODIC_{axis}"), g.periodic[a] as u32);
             d.set_float(&format!("WALL_MIN_{axis}"), self.wall_min[a]);
             d.set_float(&format!("WALL_MAX_{axis}"), self.wall_max[a]);
+            d.set_float(&format!("ESCAPE_MIN_{axis}"), self.escape_min[a]);
+            d.set_float(&format!("ESCAPE_MAX_{axis}"), self.escape_max[a]);
             d.set_float(&format!("GRAVITY_{axis}"), self.gravity[a]);
         }
         let k = &self.kernel;

@@ -46,9 +46,12 @@ const KERNEL_NAMES: [&str; 10] = [
 pub struct Health {
     pub max_speed: f64,
     pub max_acceleration: f64,
-    pub max_density_error: f64,
+    /// max(rho/rho0 - 1): compression, without the free surface's deficit.
+    pub max_compression: f64,
     /// Fluid particles holding a NaN or an infinity.
     pub non_finite: u64,
+    /// Fluid particles more than half a spacing outside the domain.
+    pub escaped: u64,
 }
 
 /// The particle state read back, indexed by sorted position.
@@ -201,13 +204,17 @@ impl Pipeline {
         let cmd = kernel.cmd().global_work_size(groups * HEALTH_GROUP).local_work_size(HEALTH_GROUP);
         unsafe { cmd.enew(&mut event).enq() }.map_err(ocl_err("running reduce_health"))?;
         self.pending.push((Stage::Health, event));
-        let mut partial = vec![Float4::new(0.0, 0.0, 0.0, 0.0); groups];
+        let mut partial = vec![Float4::new(0.0, 0.0, 0.0, 0.0); 2 * groups];
         self.buffers.health.read(&mut partial).enq().map_err(ocl_err("reading the health reduction"))?;
-        Ok(partial.iter().fold(Health::default(), |h, p| Health {
-            max_speed: h.max_speed.max(p[0] as f64),
-            max_acceleration: h.max_acceleration.max(p[1] as f64),
-            max_density_error: h.max_density_error.max(p[2] as f64),
-            non_finite: h.non_finite + p[3] as u64,
+        Ok(partial.chunks_exact(2).fold(Health::default(), |h, pair| {
+            let (m, lost) = (pair[0], pair[1]);
+            Health {
+                max_speed: h.max_speed.max(m[0] as f64),
+                max_acceleration: h.max_acceleration.max(m[1] as f64),
+                max_compression: h.max_compression.max(m[2] as f64),
+                non_finite: h.non_finite + m[3] as u64,
+                escaped: h.escaped + lost[0] as u64,
+            }
         }))
     }
 

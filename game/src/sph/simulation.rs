@@ -31,6 +31,11 @@ pub struct Frame {
     pub pressure: Vec<f64>,
 }
 
+/// Compression (rho/rho0 - 1) beyond which a run counts as a density
+/// runaway: weakly compressible scenes stay near 1%, and the thesis's soft
+/// linear equation of state reaches about 40% in its default scene.
+pub const MAX_COMPRESSION: f64 = 1.0;
+
 /// One SPH simulation of one scene on one device.
 pub struct Simulation {
     scene: Scene,
@@ -92,18 +97,30 @@ impl Simulation {
         })
     }
 
-    /// Advances by one time step. A NaN or infinity in the fluid stops the
-    /// run with the step and time, before anything non-finite is written out.
+    /// Advances by one time step. Every step is watched before it moves
+    /// anything: a NaN or infinity, a density runaway (compression over
+    /// [`MAX_COMPRESSION`]) or fluid outside the domain stops the run with
+    /// the step, the time and the cause, before anything bad is written out.
     pub fn step(&mut self) -> Result<(), SimulationError> {
         self.pipeline.find_neighbours()?;
         self.pipeline.compute_forces()?;
         self.health = self.pipeline.health()?;
-        if self.health.non_finite > 0 {
-            return Err(SimulationError::Unstable {
-                step: self.steps,
-                time: self.time,
-                cause: format!("{} fluid particles hold NaN or infinite values", self.health.non_finite),
-            });
+        let h = &self.health;
+        let cause = if h.non_finite > 0 {
+            Some(format!("{} fluid particles hold NaN or infinite values", h.non_finite))
+        } else if h.max_compression > MAX_COMPRESSION {
+            Some(format!(
+                "density runaway: a fluid particle is compressed {:.0}% over rest density (the bound is {:.0}%)",
+                100.0 * h.max_compression,
+                100.0 * MAX_COMPRESSION
+            ))
+        } else if h.escaped > 0 {
+            Some(format!("{} fluid particles left the domain (through a wall)", h.escaped))
+        } else {
+            None
+        };
+        if let Some(cause) = cause {
+            return Err(SimulationError::Unstable { step: self.steps, time: self.time, cause });
         }
         let dt = match self.model.time_step {
             TimeStep::Fixed(dt) => dt,
@@ -182,19 +199,6 @@ impl Simulation {
             }
         }
         Ok(frame)
-    }
-
-    /// Fluid particles further than half a spacing outside the domain on a wall axis.
-    pub fn escaped(&self, frame: &Frame) -> usize {
-        let d = &self.scene.domain;
-        let margin = 0.5 * self.scene.spacing;
-        let periodic = self.scene.periodic.axes();
-        let dims = self.scene.dimensions as usize;
-        frame
-            .position
-            .iter()
-            .filter(|p| (0..dims).any(|a| !periodic[a] && (p[a] < d.min[a] - margin || p[a] > d.max[a] + margin)))
-            .count()
     }
 }
 
