@@ -10,3 +10,4 @@ pub mod compute;
 pub mod data;
 pub mod event;
 pub mod input;
+pub mod render;

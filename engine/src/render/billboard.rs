@@ -1,0 +1,153 @@
+//! Particles drawn as sphere impostors: one point per particle, a quad per
+//! point from the geometry shader, a ray-cast sphere with its true depth in
+//! the fragment shader (`shaders/billboard.*`).
+
+use glam::{Mat4, Vec3};
+use glium::backend::Facade;
+use glium::index::{NoIndices, PrimitiveType};
+use glium::program::ProgramCreationInput;
+use glium::texture::Texture1d;
+use glium::uniforms::{MagnifySamplerFilter, MinifySamplerFilter, SamplerWrapFunction};
+use glium::{Depth, DepthTest, DrawParameters, Program, Surface, VertexBuffer, implement_vertex, uniform};
+
+use super::{ColorMap, RenderError};
+
+const VERTEX_SHADER: &str = include_str!("../../../shaders/billboard.vert");
+const GEOMETRY_SHADER: &str = include_str!("../../../shaders/billboard.geom");
+const FRAGMENT_SHADER: &str = include_str!("../../../shaders/billboard.frag");
+
+/// The particles of one draw, as plain data.
+#[derive(Debug, Clone, Copy)]
+pub struct Particles<'a> {
+    /// Centres, world units.
+    pub positions: &'a [[f32; 3]],
+    /// One scalar per particle, coloured through the [`ColorMap`].
+    pub values: &'a [f32],
+    /// The scalars at the map's blue and red ends; values outside are clamped.
+    pub value_range: [f32; 2],
+    /// Sphere radius, world units, > 0.
+    pub radius: f32,
+}
+
+/// Ambient + diffuse lighting from one directional light fixed to the camera.
+/// A pixel's colour is `map colour * (ambient + diffuse * max(n . l, 0))`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lighting {
+    /// Towards the light, in view space (+Z points at the viewer); normalised on use.
+    pub direction: Vec3,
+    pub ambient: f32,
+    pub diffuse: f32,
+}
+
+impl Default for Lighting {
+    /// A light above, right of and behind the viewer.
+    fn default() -> Self {
+        Self { direction: Vec3::new(0.3, 0.5, 1.0), ambient: 0.25, diffuse: 0.75 }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ParticleVertex {
+    position: [f32; 3],
+    value: f32,
+}
+implement_vertex!(ParticleVertex, position, value);
+
+/// Draws [`Particles`] as lit spheres; keeps the shaders, the colour map
+/// texture and the uploaded particles.
+pub struct BillboardRenderer {
+    program: Program,
+    color_map: Texture1d,
+    lighting: Lighting,
+    vertices: Option<VertexBuffer<ParticleVertex>>,
+    value_range: [f32; 2],
+    radius: f32,
+}
+
+impl BillboardRenderer {
+    /// Builds the shaders and the colour map texture.
+    pub fn new(facade: &impl Facade, lighting: Lighting) -> Result<Self, RenderError> {
+        let source = ProgramCreationInput::SourceCode {
+            vertex_shader: VERTEX_SHADER,
+            tessellation_control_shader: None,
+            tessellation_evaluation_shader: None,
+            geometry_shader: Some(GEOMETRY_SHADER),
+            fragment_shader: FRAGMENT_SHADER,
+            transform_feedback_varyings: None,
+            // The target is linear RGBA8: write the shader's values unchanged.
+            outputs_srgb: true,
+            uses_point_size: false,
+        };
+        Ok(Self {
+            program: Program::new(facade, source)?,
+            color_map: ColorMap.texture(facade)?,
+            lighting,
+            vertices: None,
+            value_range: [0.0, 1.0],
+            radius: 1.0,
+        })
+    }
+
+    /// The lighting it shades with.
+    pub fn lighting(&self) -> Lighting {
+        self.lighting
+    }
+
+    /// Copies the particles to the GPU for the next draws (the buffer is
+    /// reused while the count stays the same).
+    pub fn upload(&mut self, facade: &impl Facade, particles: &Particles) -> Result<(), RenderError> {
+        if particles.positions.len() != particles.values.len() {
+            return Err(RenderError::InvalidInput(format!(
+                "{} particle positions but {} values",
+                particles.positions.len(),
+                particles.values.len()
+            )));
+        }
+        if !(particles.radius > 0.0 && particles.radius.is_finite()) {
+            return Err(RenderError::InvalidInput(format!("particle radius must be > 0 (got {})", particles.radius)));
+        }
+        let data: Vec<ParticleVertex> = particles
+            .positions
+            .iter()
+            .zip(particles.values)
+            .map(|(&position, &value)| ParticleVertex { position, value })
+            .collect();
+        match &mut self.vertices {
+            Some(buffer) if buffer.len() == data.len() => buffer.write(&data),
+            _ => self.vertices = Some(VertexBuffer::dynamic(facade, &data)?),
+        }
+        self.value_range = particles.value_range;
+        self.radius = particles.radius;
+        Ok(())
+    }
+
+    /// Draws the uploaded particles into `surface` (depth-tested, so clear
+    /// its depth first) with the given world-to-view and projection matrices.
+    pub fn draw(&self, surface: &mut impl Surface, view: Mat4, projection: Mat4) -> Result<(), RenderError> {
+        let Some(vertices) = &self.vertices else {
+            return Ok(());
+        };
+        let color_map = self
+            .color_map
+            .sampled()
+            .wrap_function(SamplerWrapFunction::Clamp)
+            .magnify_filter(MagnifySamplerFilter::Linear)
+            .minify_filter(MinifySamplerFilter::Linear);
+        let uniforms = uniform! {
+            view: view.to_cols_array_2d(),
+            projection: projection.to_cols_array_2d(),
+            value_range: self.value_range,
+            color_map: color_map,
+            radius: self.radius,
+            light_direction: self.lighting.direction.normalize_or(Vec3::Z).to_array(),
+            ambient: self.lighting.ambient,
+            diffuse: self.lighting.diffuse,
+        };
+        let parameters = DrawParameters {
+            depth: Depth { test: DepthTest::IfLess, write: true, ..Depth::default() },
+            ..DrawParameters::default()
+        };
+        surface.draw(vertices, NoIndices(PrimitiveType::Points), &self.program, &uniforms, &parameters)?;
+        Ok(())
+    }
+}
