@@ -4,11 +4,10 @@
 
 use std::path::PathBuf;
 
-use engine::render::{BillboardRenderer, ColorMap, HeadlessContext, Lighting, OffscreenTarget, Particles};
+use engine::render::{ColorMap, Lighting, OffscreenRenderer, Particles};
 use glam::camera::rh::proj::opengl;
 use glam::camera::rh::view::look_at_mat4;
 use glam::{Mat4, Vec3};
-use glium::Surface;
 use image::{Rgba, RgbaImage};
 
 const BACKGROUND: [u8; 4] = [20, 30, 40, 255];
@@ -21,15 +20,10 @@ fn orthographic_view(half: f32) -> (Mat4, Mat4) {
 
 /// Draws the particles into a `size` x `size` target and reads it back.
 fn render(size: u32, particles: &Particles, (view, projection): (Mat4, Mat4)) -> (RgbaImage, Lighting) {
-    let context = HeadlessContext::new().expect("a headless EGL context (Mesa)");
-    let target = OffscreenTarget::new(&context, size, size).expect("offscreen target");
-    let mut renderer = BillboardRenderer::new(&context, Lighting::default()).expect("billboard shaders");
-    renderer.upload(&context, particles).expect("upload");
-    let mut frame = target.frame(&context).expect("framebuffer");
-    let [r, g, b, a] = BACKGROUND.map(|c| c as f32 / 255.0);
-    frame.clear_color_and_depth((r, g, b, a), 1.0);
-    renderer.draw(&mut frame, view, projection).expect("draw");
-    (target.read_rgba(), renderer.lighting())
+    let mut renderer = OffscreenRenderer::new(size, size, Lighting::default()).expect("a headless EGL context (Mesa)");
+    renderer.upload(particles).expect("upload");
+    renderer.draw(view, projection, BACKGROUND.map(|c| c as f32 / 255.0)).expect("draw");
+    (renderer.read_rgba(), renderer.lighting())
 }
 
 /// Panics with `problems` after saving the image where a person can look

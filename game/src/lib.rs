@@ -9,5 +9,6 @@
 pub mod cli;
 pub mod components;
 pub mod output;
+pub mod render;
 pub mod scene;
 pub mod sph;

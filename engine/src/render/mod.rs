@@ -5,6 +5,7 @@
 mod billboard;
 mod color_map;
 mod headless;
+mod offscreen;
 mod target;
 
 use std::path::PathBuf;
@@ -12,6 +13,7 @@ use std::path::PathBuf;
 pub use billboard::{BillboardRenderer, Lighting, Particles};
 pub use color_map::ColorMap;
 pub use headless::HeadlessContext;
+pub use offscreen::OffscreenRenderer;
 pub use target::OffscreenTarget;
 
 /// What can go wrong while setting up OpenGL or drawing.

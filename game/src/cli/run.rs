@@ -137,7 +137,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let summary = summarise(&sim, &cl, wall, outcome.clone())?;
     summary.write(&args.out.join("summary.json"))?;
     if outcome == Outcome::Stable {
-        write_preview(&args.out.join("preview.png"), &sim.frame()?, &scene.domain, preview_speed(&scene))?;
+        write_preview(&args.out.join("preview.png"), &sim.frame()?, &scene.domain, scene.reference_speed())?;
     }
     eprintln!(
         "{} steps, {:.3} s simulated in {:.1} s ({:.3e} particle-steps/s), max density error {:.2}% (compression {:.2}%), {} escaped; wrote {} frames to {}",
@@ -178,12 +178,6 @@ fn progress_bar(steps: Option<u64>, until: Option<f64>) -> ProgressBar {
         bar.set_style(style);
     }
     bar
-}
-
-/// A colour scale for the preview: the free-fall speed over the domain height.
-fn preview_speed(scene: &Scene) -> f64 {
-    let g = scene.physics.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
-    (2.0 * g * scene.domain.size()[1]).sqrt().max(1.0)
 }
 
 pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, CliError> {

@@ -145,6 +145,23 @@ impl Scene {
     pub fn support_radius(&self) -> f64 {
         self.physics.kernel.support_factor() * self.smoothing_length()
     }
+
+    /// A scale for colouring speeds: the free-fall speed over the domain
+    /// height, sqrt(2 |g| H), but at least 1 m/s (so scenes without gravity
+    /// get a usable scale).
+    pub fn reference_speed(&self) -> f64 {
+        (2.0 * self.gravity_magnitude() * self.domain.size()[1]).sqrt().max(1.0)
+    }
+
+    /// A scale for colouring pressures: the hydrostatic pressure at the
+    /// bottom of a full domain, rest density * |g| * H, but at least 1 Pa.
+    pub fn reference_pressure(&self) -> f64 {
+        (self.physics.rest_density * self.gravity_magnitude() * self.domain.size()[1]).max(1.0)
+    }
+
+    fn gravity_magnitude(&self) -> f64 {
+        self.physics.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
+    }
 }
 
 /// Neighbours within `support` spacings of a lattice point (itself excluded),

@@ -1,0 +1,113 @@
+//! A camera that shows the whole scene, for snapshots without a camera actor.
+
+use glam::camera::rh::proj::opengl;
+use glam::camera::rh::view::look_at_mat4;
+use glam::{Mat4, Vec3};
+
+use crate::scene::Scene;
+
+/// Room left around the domain, as a fraction of its size.
+const MARGIN: f32 = 0.05;
+/// Vertical field of view of the 3D overview.
+const FOV_DEGREES: f32 = 45.0;
+
+/// View and projection matrices that frame a scene's domain.
+///
+/// 2D (`dimensions == 2`): orthographic, looking down -Z at the z = 0 plane,
+/// the domain's x-y rectangle fitted to the viewport with a 5% margin.
+/// 3D: perspective from the front (+Z), a little above, at the distance
+/// where the domain's bounding sphere fits the narrower field of view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overview {
+    pub view: Mat4,
+    pub projection: Mat4,
+}
+
+impl Overview {
+    /// For a viewport of `aspect` = width / height.
+    pub fn new(scene: &Scene, aspect: f32) -> Self {
+        let min = Vec3::from_array(scene.domain.min.map(|x| x as f32));
+        let max = Vec3::from_array(scene.domain.max.map(|x| x as f32));
+        let centre = 0.5 * (min + max);
+        let size = (max - min).max(Vec3::splat(scene.spacing as f32));
+        if scene.dimensions == 2 {
+            let half_height = 0.5 * (1.0 + 2.0 * MARGIN) * size.y.max(size.x / aspect);
+            let half_width = half_height * aspect;
+            let distance = size.max_element();
+            let view = look_at_mat4(centre + Vec3::Z * distance, centre, Vec3::Y);
+            let projection = opengl::orthographic(
+                -half_width,
+                half_width,
+                -half_height,
+                half_height,
+                0.5 * distance,
+                1.5 * distance,
+            );
+            return Self { view, projection };
+        }
+        let radius = 0.5 * size.length() * (1.0 + MARGIN);
+        let fov = FOV_DEGREES.to_radians();
+        let narrower = if aspect < 1.0 { 2.0 * ((0.5 * fov).tan() * aspect).atan() } else { fov };
+        let distance = radius / (0.5 * narrower).sin();
+        let eye = centre + distance * Vec3::new(0.0, 0.35, 1.0).normalize();
+        let view = look_at_mat4(eye, centre, Vec3::Y);
+        let projection = opengl::perspective(fov, aspect, (distance - radius).max(0.01 * distance), distance + radius);
+        Self { view, projection }
+    }
+
+    /// Where a world point lands in normalised device coordinates.
+    pub fn project(&self, point: Vec3) -> Vec3 {
+        (self.projection * self.view).project_point3(point)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::parse_scene;
+    use std::path::Path;
+
+    fn load(name: &str, text: &str) -> Scene {
+        parse_scene(Path::new(name), text).expect("scene parses")
+    }
+
+    fn corners(scene: &Scene) -> Vec<Vec3> {
+        let (min, max) = (scene.domain.min, scene.domain.max);
+        (0..8)
+            .map(|i| {
+                let pick = |axis: usize| if i >> axis & 1 == 0 { min[axis] } else { max[axis] } as f32;
+                Vec3::new(pick(0), pick(1), pick(2))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_whole_domain_is_in_view_in_2d_and_3d() {
+        let scenes = [
+            load("dam_break_2d.ron", include_str!("../../../data/scenes/dam_break_2d.ron")),
+            load("dam_break_3d.ron", include_str!("../../../data/scenes/dam_break_3d.ron")),
+        ];
+        for scene in &scenes {
+            for aspect in [16.0 / 9.0, 1.0, 0.5] {
+                let overview = Overview::new(scene, aspect);
+                for corner in corners(scene) {
+                    let ndc = overview.project(corner);
+                    assert!(
+                        ndc.abs().max_element() < 1.0,
+                        "{}: corner {corner} at {ndc} (aspect {aspect})",
+                        scene.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_2d_scene_is_seen_face_on_with_an_orthographic_lens() {
+        let scene = load("dam_break_2d.ron", include_str!("../../../data/scenes/dam_break_2d.ron"));
+        let overview = Overview::new(&scene, 16.0 / 9.0);
+        assert_eq!(overview.projection.w_axis.w, 1.0, "orthographic");
+        let forward = overview.view.inverse().transform_vector3(-Vec3::Z);
+        assert!(forward.abs_diff_eq(-Vec3::Z, 1e-6), "looks down -Z: {forward}");
+    }
+}

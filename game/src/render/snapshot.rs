@@ -1,0 +1,87 @@
+//! One rendered picture of a frame, written as a PNG.
+
+use std::path::Path;
+
+use engine::render::{Lighting, OffscreenRenderer, RenderError};
+
+use super::{Overview, WaterParticles};
+use crate::components::WaterRenderDef;
+use crate::scene::Scene;
+use crate::sph::Frame;
+
+/// Width and height of a snapshot, pixels.
+pub const SNAPSHOT_SIZE: (u32, u32) = (1280, 720);
+
+/// The dark blue-grey behind the fluid (linear RGBA), so white particles show.
+const BACKGROUND: [f32; 4] = [0.08, 0.09, 0.11, 1.0];
+
+/// Renders `frame` offscreen (headless EGL) as `settings` asks, framed by
+/// [`Overview`], and writes it to `path`. Returns the GL renderer's name.
+pub fn save_snapshot(
+    path: &Path,
+    frame: &Frame,
+    scene: &Scene,
+    settings: &WaterRenderDef,
+    (width, height): (u32, u32),
+) -> Result<String, RenderError> {
+    let mut renderer = OffscreenRenderer::new(width, height, Lighting::default())?;
+    renderer.upload(&WaterParticles::new(frame, scene, settings).particles())?;
+    let overview = Overview::new(scene, renderer.target().aspect());
+    renderer.draw(overview.view, overview.projection, BACKGROUND)?;
+    renderer.save_png(path)?;
+    Ok(renderer.renderer().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::components::ColorField;
+    use crate::scene::parse_scene;
+    use glam::Vec3;
+    use image::RgbaImage;
+
+    #[test]
+    fn a_2d_snapshot_draws_each_particle_where_the_overview_puts_it() {
+        let text = include_str!("../../../data/scenes/dam_break_2d.ron");
+        let scene = parse_scene(Path::new("dam_break_2d.ron"), text).expect("scene parses");
+        let frame = Frame {
+            time: 0.0,
+            position: vec![[1.0, 0.5, 0.0], [4.5, 1.0, 0.0]],
+            velocity: vec![[0.0; 3]; 2],
+            density: vec![scene.physics.rest_density; 2],
+            pressure: vec![0.0; 2],
+        };
+        let settings = WaterRenderDef { color_field: ColorField::Speed, particle_scale: 4.0, show_boundary: false };
+        let dir = std::env::temp_dir().join(format!("sph-snapshot-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp folder");
+        let path = dir.join("snapshot.png");
+        let size = (320, 180);
+        let renderer = save_snapshot(&path, &frame, &scene, &settings, size).expect("headless rendering (Mesa EGL)");
+        let image: RgbaImage = image::open(&path).expect("the PNG reads back").to_rgba8();
+
+        let overview = Overview::new(&scene, size.0 as f32 / size.1 as f32);
+        let to_pixel = |p: [f64; 3]| {
+            let ndc = overview.project(Vec3::from_array(p.map(|x| x as f32)));
+            let x = (0.5 * (ndc.x + 1.0) * size.0 as f32) as u32;
+            let y = (0.5 * (1.0 - ndc.y) * size.1 as f32) as u32;
+            (x, y)
+        };
+        let background = BACKGROUND.map(|c| (c * 255.0).round() as u8);
+        let mut problems = Vec::new();
+        for p in &frame.position {
+            let (x, y) = to_pixel(*p);
+            // Still water: the blue end of the speed map.
+            let pixel = image.get_pixel(x, y).0;
+            if !(pixel[2] > 100 && pixel[0] < 20) {
+                problems.push(format!("particle {p:?} at pixel ({x}, {y}) is {pixel:?}, not blue"));
+            }
+        }
+        for (x, y) in [(2, 2), (size.0 - 3, size.1 - 3), (size.0 / 2, 5)] {
+            if image.get_pixel(x, y).0 != background {
+                problems.push(format!("pixel ({x}, {y}) is {:?}, not the background", image.get_pixel(x, y).0));
+            }
+        }
+        assert!(problems.is_empty(), "{} (renderer {renderer}); image at {}", problems.join("; "), path.display());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -1,0 +1,117 @@
+//! A frame's fluid as the billboard renderer takes it: f32 positions, one
+//! scalar per particle with its colour range, and the sphere radius.
+
+use engine::render::Particles;
+
+use crate::components::{ColorField, WaterRenderDef};
+use crate::scene::Scene;
+use crate::sph::Frame;
+
+/// Density is coloured over rest density * (1 -/+ this): blue where the
+/// fluid is 2% expanded, white at rest, red at 2% compressed.
+pub const DENSITY_SPREAD: f64 = 0.02;
+
+/// The particles of one frame, coloured by a [`ColorField`]:
+///
+/// | field | value | blue .. white .. red |
+/// |---|---|---|
+/// | `Speed` | \|v\| | 0 .. [`Scene::reference_speed`] (white at half) |
+/// | `Density` | rho | rest density * (1 - [`DENSITY_SPREAD`] .. 1 .. 1 + [`DENSITY_SPREAD`]) |
+/// | `Pressure` | p | -[`Scene::reference_pressure`] .. 0 .. +[`Scene::reference_pressure`] |
+///
+/// Radius: half the particle spacing times `particle_scale`, so spheres of
+/// scale 1 just touch on the initial lattice. 2D scenes lie in z = 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaterParticles {
+    pub positions: Vec<[f32; 3]>,
+    pub values: Vec<f32>,
+    pub value_range: [f32; 2],
+    pub radius: f32,
+}
+
+impl WaterParticles {
+    pub fn new(frame: &Frame, scene: &Scene, settings: &WaterRenderDef) -> Self {
+        let positions = frame.position.iter().map(|p| p.map(|x| x as f32)).collect();
+        let values: Vec<f32> = match settings.color_field {
+            ColorField::Speed => {
+                frame.velocity.iter().map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt() as f32).collect()
+            }
+            ColorField::Density => frame.density.iter().map(|&rho| rho as f32).collect(),
+            ColorField::Pressure => frame.pressure.iter().map(|&p| p as f32).collect(),
+        };
+        let range = match settings.color_field {
+            ColorField::Speed => [0.0, scene.reference_speed()],
+            ColorField::Density => {
+                let rho0 = scene.physics.rest_density;
+                [rho0 * (1.0 - DENSITY_SPREAD), rho0 * (1.0 + DENSITY_SPREAD)]
+            }
+            ColorField::Pressure => [-scene.reference_pressure(), scene.reference_pressure()],
+        };
+        Self {
+            positions,
+            values,
+            value_range: range.map(|x| x as f32),
+            radius: (0.5 * scene.spacing * settings.particle_scale as f64) as f32,
+        }
+    }
+
+    /// Borrowed as the engine's plain particle data.
+    pub fn particles(&self) -> Particles<'_> {
+        Particles {
+            positions: &self.positions,
+            values: &self.values,
+            value_range: self.value_range,
+            radius: self.radius,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::parse_scene;
+    use std::path::Path;
+
+    fn scene() -> Scene {
+        parse_scene(Path::new("data/scenes/dam_break_2d.ron"), include_str!("../../../data/scenes/dam_break_2d.ron"))
+            .expect("the 2D dam break parses")
+    }
+
+    fn frame() -> Frame {
+        Frame {
+            time: 0.0,
+            position: vec![[0.5, 0.25, 0.0], [1.0, 0.5, 0.0]],
+            velocity: vec![[3.0, 4.0, 0.0], [0.0, 0.0, 0.0]],
+            density: vec![1000.0, 1010.0],
+            pressure: vec![-5.0, 2000.0],
+        }
+    }
+
+    #[test]
+    fn each_colour_field_picks_its_quantity_and_documented_range() {
+        let (scene, frame) = (scene(), frame());
+        let of =
+            |color_field| WaterParticles::new(&frame, &scene, &WaterRenderDef { color_field, ..Default::default() });
+        let speed = of(ColorField::Speed);
+        assert_eq!(speed.values, [5.0, 0.0]);
+        assert_eq!(speed.value_range, [0.0, scene.reference_speed() as f32]);
+        let density = of(ColorField::Density);
+        let rho0 = scene.physics.rest_density as f32;
+        assert_eq!(density.values, [1000.0, 1010.0]);
+        assert_eq!(density.value_range, [rho0 * 0.98, rho0 * 1.02]);
+        let pressure = of(ColorField::Pressure);
+        assert_eq!(pressure.values, [-5.0, 2000.0]);
+        let p_ref = scene.reference_pressure() as f32;
+        assert_eq!(pressure.value_range, [-p_ref, p_ref]);
+        assert_eq!(speed.positions, [[0.5, 0.25, 0.0], [1.0, 0.5, 0.0]]);
+    }
+
+    #[test]
+    fn radius_is_half_the_spacing_times_the_scale() {
+        let (scene, frame) = (scene(), frame());
+        let settings = WaterRenderDef { particle_scale: 1.5, ..Default::default() };
+        let particles = WaterParticles::new(&frame, &scene, &settings);
+        assert!((particles.radius as f64 - 0.5 * scene.spacing * 1.5).abs() < 1e-9);
+        assert_eq!(particles.particles().positions.len(), 2);
+    }
+}
