@@ -64,6 +64,10 @@ fn run_writes_frames_summary_and_preview() {
     assert_eq!(lines.next(), Some("id,x,y,z,vx,vy,vz,density,pressure"));
     assert_eq!(lines.next().unwrap().split(',').next(), Some("0"));
     assert!(dir.join("frame_00001.csv").exists() && dir.join("preview.png").exists());
+    // Rendered by OpenGL (1280x720) unless there was none, which the run says.
+    let preview = image::image_dimensions(dir.join("preview.png")).unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(preview == (1280, 720) || stderr.contains("preview.png drawn on the CPU"), "{preview:?}: {stderr}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     for key in [

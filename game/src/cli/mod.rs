@@ -13,6 +13,7 @@ use thiserror::Error;
 
 use engine::compute::ComputeError;
 use engine::data::DataError;
+use engine::render::RenderError;
 
 use crate::output::{FrameFormat, OutputError};
 use crate::sph::SimulationError;
@@ -57,6 +58,8 @@ pub enum CliError {
     Simulation(#[from] SimulationError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
     #[error("{0}")]
     Usage(String),
     #[error("`sph {0}` is not built yet (see the open issues)")]

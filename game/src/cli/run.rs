@@ -7,11 +7,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use engine::compute::OpenCLSystem;
 use engine::data::DataError;
+use engine::render::RenderError;
 
 use super::{CliError, default_format};
+use crate::components::WaterRenderDef;
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
+use crate::render::{SNAPSHOT_SIZE, save_snapshot};
 use crate::scene::{Scene, load_scene};
-use crate::sph::{Simulation, SimulationError, Stage};
+use crate::sph::{Frame, Simulation, SimulationError, Stage};
 
 /// The scene `sph` runs when given no command and no window can be opened.
 pub const DEFAULT_SCENE: &str = "data/scenes/thesis_default.ron";
@@ -137,7 +140,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let summary = summarise(&sim, &cl, wall, outcome.clone())?;
     summary.write(&args.out.join("summary.json"))?;
     if outcome == Outcome::Stable {
-        write_preview(&args.out.join("preview.png"), &sim.frame()?, &scene.domain, scene.reference_speed())?;
+        write_preview_png(&args.out.join("preview.png"), &sim.frame()?, &scene)?;
     }
     eprintln!(
         "{} steps, {:.3} s simulated in {:.1} s ({:.3e} particle-steps/s), max density error {:.2}% (compression {:.2}%), {} escaped; wrote {} frames to {}",
@@ -163,6 +166,20 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             eprintln!("unstable at step {step} (t = {time:.6} s): {cause}");
             Ok(ExitCode::from(2))
         }
+    }
+}
+
+/// `preview.png`: the fluid rendered by OpenGL (headless EGL, as the app's
+/// default WaterRender would draw it), or, where there is no OpenGL, the CPU
+/// preview with a one-line notice.
+fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), CliError> {
+    match save_snapshot(path, frame, scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
+        Ok(_) => Ok(()),
+        Err(e @ (RenderError::NoEglDevice(_) | RenderError::NoContext(_) | RenderError::Incompatible(_))) => {
+            eprintln!("note: preview.png drawn on the CPU: {e}");
+            Ok(write_preview(path, frame, &scene.domain, scene.reference_speed())?)
+        }
+        Err(e) => Err(e.into()),
     }
 }
 

@@ -8,8 +8,8 @@ use crate::sph::Frame;
 
 /// A quick look without a GPU window: the fluid seen along -z (x right,
 /// y up), each particle a dot coloured by speed from blue (still) to red
-/// (`max_speed` and above), the domain outlined. The GL renderer replaces
-/// this in the app; headless runs write it as `preview.png`.
+/// (`max_speed` and above), the domain outlined. Headless runs write it as
+/// `preview.png` where no OpenGL device exists (else the GL renderer does).
 pub fn write_preview(path: &Path, frame: &Frame, domain: &Aabb, max_speed: f64) -> Result<(), OutputError> {
     let size = domain.size();
     let width = 800u32;
