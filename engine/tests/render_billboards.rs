@@ -138,3 +138,33 @@ fn the_nearer_surface_wins_where_spheres_overlap() {
         check(name, &image, problems);
     }
 }
+
+#[test]
+fn threads_render_side_by_side_each_with_its_own_context() {
+    let threads: Vec<_> = (0..4)
+        .map(|i| {
+            std::thread::spawn(move || {
+                let value = i as f32 / 3.0;
+                let particles =
+                    Particles { positions: &[[0.0, 0.0, 0.0]], values: &[value], value_range: [0.0, 1.0], radius: 0.5 };
+                let (image, lighting) = render(33, &particles, orthographic_view(1.0));
+                let expected = facing_colour(value, lighting);
+                assert!(near(*image.get_pixel(16, 16), expected, 3), "thread {i}: {:?}", image.get_pixel(16, 16));
+            })
+        })
+        .collect();
+    for thread in threads {
+        thread.join().expect("a rendering thread panicked");
+    }
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_crash() {
+    let mut renderer = OffscreenRenderer::new(8, 8, Lighting::default()).expect("a headless EGL context (Mesa)");
+    let mismatched = Particles { positions: &[[0.0; 3]; 2], values: &[0.0], value_range: [0.0, 1.0], radius: 1.0 };
+    let error = renderer.upload(&mismatched).expect_err("2 positions, 1 value");
+    assert!(error.to_string().contains("2 particle positions but 1 values"), "{error}");
+    let flat = Particles { positions: &[[0.0; 3]], values: &[0.0], value_range: [0.0, 1.0], radius: 0.0 };
+    assert!(renderer.upload(&flat).expect_err("zero radius").to_string().contains("radius"));
+    assert!(OffscreenRenderer::new(0, 8, Lighting::default()).is_err(), "a 0x8 target");
+}
