@@ -111,3 +111,20 @@ fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
     let text = String::from_utf8_lossy(&out.stderr);
     assert!(text.contains("fluid_outside_box.ron:8:5: fluid:"), "{text}");
 }
+
+#[test]
+fn run_without_egl_draws_the_cpu_preview_and_says_so() {
+    let dir = out_dir("run_no_egl");
+    // glvnd's EGL with no vendor library finds no device.
+    let out = sph()
+        .args(["run", "data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "2", "--spacing", "0.05"])
+        .arg("--out")
+        .arg(&dir)
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", dir.join("no_such_vendor.json"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("note: preview.png drawn on the CPU: no EGL device"), "{stderr}");
+    assert_eq!(image::image_dimensions(dir.join("preview.png")).unwrap().0, 800, "the CPU preview is 800 wide");
+}
