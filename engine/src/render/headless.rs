@@ -69,10 +69,10 @@ impl Facade for HeadlessContext {
     }
 }
 
-/// The glue glium needs: the EGL context and its display.
+/// The glue glium needs: the EGL context and its display (dropped in that order).
 struct EglBackend {
-    display: Display,
     context: PossiblyCurrentContext,
+    display: Display,
 }
 
 impl EglBackend {
@@ -91,7 +91,7 @@ impl EglBackend {
             .build(None);
         // SAFETY: the config belongs to this display and no window is involved.
         let context = unsafe { display.create_context(&config, &attributes) }?.make_current_surfaceless()?;
-        Ok(Self { display, context })
+        Ok(Self { context, display })
     }
 }
 
