@@ -64,6 +64,10 @@ fn run_writes_frames_summary_and_preview() {
     assert_eq!(lines.next(), Some("id,x,y,z,vx,vy,vz,density,pressure"));
     assert_eq!(lines.next().unwrap().split(',').next(), Some("0"));
     assert!(dir.join("frame_00001.csv").exists() && dir.join("preview.png").exists());
+    // Rendered by OpenGL (1280x720) unless there was none, which the run says.
+    let preview = image::image_dimensions(dir.join("preview.png")).unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(preview == (1280, 720) || stderr.contains("preview.png drawn on the CPU"), "{preview:?}: {stderr}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     for key in [
@@ -132,4 +136,21 @@ fn cfl_needs_an_adaptive_scene() {
     let out = sph().args(["run", "data/scenes/thesis_default.ron", "--headless", "--cfl", "0.3"]).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--cfl needs a scene with an adaptive time step"));
+}
+
+#[test]
+fn run_without_egl_draws_the_cpu_preview_and_says_so() {
+    let dir = out_dir("run_no_egl");
+    // glvnd's EGL with no vendor library finds no device.
+    let out = sph()
+        .args(["run", "data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "2", "--spacing", "0.05"])
+        .arg("--out")
+        .arg(&dir)
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", dir.join("no_such_vendor.json"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("note: preview.png drawn on the CPU: no EGL device"), "{stderr}");
+    assert_eq!(image::image_dimensions(dir.join("preview.png")).unwrap().0, 800, "the CPU preview is 800 wide");
 }

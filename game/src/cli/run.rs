@@ -7,11 +7,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use engine::compute::OpenCLSystem;
 use engine::data::DataError;
+use engine::render::RenderError;
 
 use super::{CliError, default_format};
+use crate::components::WaterRenderDef;
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
+use crate::render::{SNAPSHOT_SIZE, save_snapshot};
 use crate::scene::{Scene, TimeStep, load_scene};
-use crate::sph::{Simulation, SimulationError, Stage};
+use crate::sph::{Frame, Simulation, SimulationError, Stage};
 
 /// The scene `sph` runs when given no command and no window can be opened.
 pub const DEFAULT_SCENE: &str = "data/scenes/thesis_default.ron";
@@ -165,7 +168,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let summary = summarise(&sim, &cl, wall, outcome.clone())?;
     summary.write(&args.out.join("summary.json"))?;
     if outcome == Outcome::Stable {
-        write_preview(&args.out.join("preview.png"), &sim.frame()?, &scene.domain, preview_speed(&scene))?;
+        write_preview_png(&args.out.join("preview.png"), &sim.frame()?, &scene)?;
     }
     eprintln!(
         "{} steps, {:.3} s simulated in {:.1} s ({:.3e} particle-steps/s), max density error {:.2}% (compression {:.2}%), {} escaped; wrote {} frames to {}",
@@ -194,6 +197,20 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
 }
 
+/// `preview.png`: the fluid rendered by OpenGL (headless EGL, as the app's
+/// default WaterRender would draw it), or, where there is no OpenGL, the CPU
+/// preview with a one-line notice.
+fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), CliError> {
+    match save_snapshot(path, frame, scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
+        Ok(_) => Ok(()),
+        Err(e @ (RenderError::NoEglDevice(_) | RenderError::NoContext(_) | RenderError::Incompatible(_))) => {
+            eprintln!("note: preview.png drawn on the CPU: {e}");
+            Ok(write_preview(path, frame, &scene.domain, scene.reference_speed())?)
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
 fn progress_bar(steps: Option<u64>, until: Option<f64>) -> ProgressBar {
     let (len, unit) = match (steps, until) {
         (Some(n), _) => (n, "steps"),
@@ -206,12 +223,6 @@ fn progress_bar(steps: Option<u64>, until: Option<f64>) -> ProgressBar {
         bar.set_style(style);
     }
     bar
-}
-
-/// A colour scale for the preview: the free-fall speed over the domain height.
-fn preview_speed(scene: &Scene) -> f64 {
-    let g = scene.physics.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
-    (2.0 * g * scene.domain.size()[1]).sqrt().max(1.0)
 }
 
 pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, CliError> {
