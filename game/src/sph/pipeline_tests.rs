@@ -392,3 +392,46 @@ fn boundary_weights_match_the_reference() {
         }
     }
 }
+
+#[test]
+fn health_reduction_matches_the_host_maxima() {
+    let (mut rng, seed) = seeded();
+    let scene = models().remove(2);
+    let model = Model::new(&scene);
+    let n = 1000;
+    let mut p = random_particles(&mut rng, &scene, &model, n);
+    // two fluid particles pushed out of the domain, one through each side
+    let fluid: Vec<usize> = (0..n).filter(|&i| !p.boundary[i]).collect();
+    p.position[fluid[0]][0] = scene.domain.max[0] + 0.1;
+    p.position[fluid[1]][1] = scene.domain.min[1] - 0.1;
+    let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning()).unwrap();
+    upload(&mut pipeline, &p);
+    pipeline.find_neighbours().unwrap();
+    pipeline.compute_forces().unwrap();
+    let health = pipeline.health().unwrap();
+    let velocity = pipeline.read(|b| &b.state.velocity).unwrap();
+    let acceleration = pipeline.read(|b| &b.acceleration).unwrap();
+    let density = pipeline.read(|b| &b.state.density).unwrap();
+    let norm = |v: &Float4| ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) as f64).sqrt();
+    let fluid_sorted: Vec<usize> = (0..n).filter(|&i| velocity[i][3] < 0.5).collect();
+    let max = |f: &dyn Fn(usize) -> f64| fluid_sorted.iter().map(|&i| f(i)).fold(0.0, f64::max);
+    let speed = max(&|i| norm(&velocity[i]));
+    let accel = max(&|i| norm(&acceleration[i]));
+    let compression = max(&|i| (density[i] as f64 / model.rest_density - 1.0).max(0.0));
+    // f32 lengths: 1e-6 relative
+    assert!((health.max_speed - speed).abs() <= 1e-6 * speed, "seed {seed}: speed {} vs {speed}", health.max_speed);
+    assert!(
+        (health.max_acceleration - accel).abs() <= 1e-6 * accel,
+        "seed {seed}: {} vs {accel}",
+        health.max_acceleration
+    );
+    assert!((health.max_compression - compression).abs() <= 1e-6, "seed {seed}");
+    assert_eq!((health.escaped, health.non_finite), (2, 0), "seed {seed}");
+
+    // a NaN velocity (this model has no viscosity, so it stays in one particle)
+    p.velocity[fluid[2]][0] = f64::NAN;
+    upload(&mut pipeline, &p);
+    pipeline.find_neighbours().unwrap();
+    pipeline.compute_forces().unwrap();
+    assert_eq!(pipeline.health().unwrap().non_finite, 1, "seed {seed}");
+}
