@@ -4,6 +4,7 @@
 //! It knows nothing about water; the game registers its components and events.
 
 pub mod actor;
+pub mod app;
 pub mod app_control;
 pub mod camera;
 pub mod compute;

@@ -1,20 +1,24 @@
 //! Rendering: a headless OpenGL context, an offscreen target to draw into
-//! and read back, and the sphere-impostor particle renderer. The windowed
-//! path comes with the app.
+//! and read back, the sphere-impostor particle renderer, and the app's
+//! window with the input manager that turns its events into engine events.
 
 mod billboard;
 mod color_map;
 mod headless;
+mod input_manager;
 mod offscreen;
 mod target;
+mod window;
 
 use std::path::PathBuf;
 
 pub use billboard::{BillboardRenderer, Lighting, Particles};
 pub use color_map::ColorMap;
 pub use headless::HeadlessContext;
+pub use input_manager::{InputManager, key_from_winit};
 pub use offscreen::OffscreenRenderer;
 pub use target::OffscreenTarget;
+pub use window::{AppWindow, WindowSettings};
 
 /// What can go wrong while setting up OpenGL or drawing.
 #[derive(Debug, thiserror::Error)]
@@ -37,6 +41,8 @@ pub enum RenderError {
     VertexBuffer(#[from] glium::vertex::BufferCreationError),
     #[error("could not draw: {0}")]
     Draw(#[from] glium::DrawError),
+    #[error("could not open the window: {0}")]
+    Window(String),
     #[error("{0}")]
     InvalidInput(String),
     #[error("{path}: {source}")]
