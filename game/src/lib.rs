@@ -1,11 +1,12 @@
 //! The fluid on the engine: scenes, the SPH step on the device, the water
 //! components (WaterModel, WaterLogic, WaterRender and the engine's Camera)
-//! declared in actor files, and the `sph` command line.
+//! declared in actor files, the windowed sample app and the `sph` command line.
 
 // The CPU reference and the host code index parallel arrays the way the
 // kernels do; iterator chains would hide that correspondence.
 #![allow(clippy::needless_range_loop)]
 
+pub mod app;
 pub mod cli;
 pub mod components;
 pub mod output;

@@ -41,6 +41,8 @@ pub enum RenderError {
     VertexBuffer(#[from] glium::vertex::BufferCreationError),
     #[error("could not draw: {0}")]
     Draw(#[from] glium::DrawError),
+    #[error("could not swap buffers: {0}")]
+    Swap(#[from] glium::SwapBuffersError),
     #[error("could not open the window: {0}")]
     Window(String),
     #[error("{0}")]

@@ -1,5 +1,6 @@
 //! The `sph` command line: one module per subcommand.
 
+mod app;
 mod bench;
 mod check;
 mod devices;
@@ -13,6 +14,7 @@ use thiserror::Error;
 
 use engine::compute::ComputeError;
 use engine::data::DataError;
+use engine::app::AppError;
 use engine::render::RenderError;
 
 use crate::output::{FrameFormat, OutputError};
@@ -28,8 +30,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// The sample app in a window (not yet: comes with the rendering issue).
-    App { scene: Option<PathBuf> },
+    /// The sample app in a window: the fluid stepped and drawn live.
+    App(app::AppArgs),
     /// Runs a scene without a window, writing frames and summary.json.
     Run(run::RunArgs),
     /// Times the step on the dam break at about 16k, 130k and 1M particles.
@@ -60,6 +62,8 @@ pub enum CliError {
     Output(#[from] OutputError),
     #[error(transparent)]
     Render(#[from] RenderError),
+    #[error("{0} (without a display, use `sph run SCENE --headless`)")]
+    App(#[from] AppError),
     #[error("{0}")]
     Usage(String),
     #[error("`sph {0}` is not built yet (see the open issues)")]
@@ -69,7 +73,7 @@ pub enum CliError {
 pub fn run_cli(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         None => run::run_default(),
-        Some(Command::App { .. }) => Err(CliError::NotYet("app")),
+        Some(Command::App(args)) => app::app(&args),
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
         Some(Command::Check { files }) => Ok(check::check(&files)),

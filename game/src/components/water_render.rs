@@ -1,5 +1,5 @@
-//! WaterRender: how the particles are drawn. For now it holds the validated
-//! data; the renderer is wired in later.
+//! WaterRender: how the particles are drawn (which field colours them, how
+//! big the spheres are); the app reads it each frame.
 
 use engine::actor::{Component, ComponentError};
 use serde::Deserialize;
@@ -11,6 +11,17 @@ pub enum ColorField {
     Speed,
     Density,
     Pressure,
+}
+
+impl ColorField {
+    /// The next field in the order Speed, Density, Pressure, Speed, ...
+    pub fn next(self) -> Self {
+        match self {
+            Self::Speed => Self::Density,
+            Self::Density => Self::Pressure,
+            Self::Pressure => Self::Speed,
+        }
+    }
 }
 
 /// `WaterRender(color_field: Density, particle_scale: 1.5, show_boundary: true)`;
@@ -54,6 +65,27 @@ impl WaterRender {
     pub fn settings(&self) -> &WaterRenderDef {
         &self.settings
     }
+
+    /// Colours by the next field (see [`ColorField::next`]).
+    pub fn cycle_color_field(&mut self) {
+        self.settings.color_field = self.settings.color_field.next();
+    }
 }
 
 impl Component for WaterRender {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cycling_visits_every_field_and_comes_back() {
+        let mut render = WaterRenderDef::default().build().expect("valid render settings");
+        let mut seen = Vec::new();
+        for _ in 0..3 {
+            render.cycle_color_field();
+            seen.push(render.settings().color_field);
+        }
+        assert_eq!(seen, [ColorField::Density, ColorField::Pressure, ColorField::Speed]);
+    }
+}

@@ -7,5 +7,5 @@ mod snapshot;
 mod water_particles;
 
 pub use overview::Overview;
-pub use snapshot::{SNAPSHOT_SIZE, save_snapshot};
+pub use snapshot::{BACKGROUND, SNAPSHOT_SIZE, save_snapshot};
 pub use water_particles::{DENSITY_SPREAD, WaterParticles};

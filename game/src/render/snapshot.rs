@@ -13,7 +13,7 @@ use crate::sph::Frame;
 pub const SNAPSHOT_SIZE: (u32, u32) = (1280, 720);
 
 /// The dark blue-grey behind the fluid (linear RGBA), so white particles show.
-const BACKGROUND: [f32; 4] = [0.08, 0.09, 0.11, 1.0];
+pub const BACKGROUND: [f32; 4] = [0.08, 0.09, 0.11, 1.0];
 
 /// Renders `frame` offscreen (headless EGL) as `settings` asks, framed by
 /// [`Overview`], and writes it to `path`. Returns the GL renderer's name.

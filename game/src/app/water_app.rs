@@ -1,0 +1,267 @@
+//! The sample app's logic: the fluid simulated on the OpenCL device and
+//! drawn in the window through the camera actor, driven by events only.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use engine::actor::{ActorId, World};
+use engine::app::{AppLogic, Flow};
+use engine::camera::Camera;
+use engine::compute::OpenCLSystem;
+use engine::event::{AppPause, EventManager, EventReader, KeyInput};
+use engine::input::ButtonState;
+use engine::render::{AppWindow, BillboardRenderer, Lighting, RenderError};
+use glam::Mat4;
+use glium::Surface;
+
+use super::{Capture, FrameStats, SceneInfo, SceneList, ViewerCommand};
+use crate::cli::CliError;
+use crate::components::{GameActorFactory, WaterLogic, WaterModel, WaterRender};
+use crate::render::{BACKGROUND, WaterParticles};
+use crate::scene::{Scene, load_scene};
+use crate::sph::{Simulation, SimulationError};
+
+/// Seconds between title updates.
+const TITLE_PERIOD: f64 = 0.25;
+
+/// What the app needs before the window opens.
+pub struct AppSetup {
+    /// `data/actors/`: camera.ron and water.ron.
+    pub actors_dir: PathBuf,
+    /// The scene to start with; `None`: the water actor's.
+    pub scene: Option<PathBuf>,
+    /// The folder whose sorted scenes keys 1-9 pick.
+    pub scenes_dir: PathBuf,
+    /// OpenCL device substring.
+    pub device: Option<String>,
+    /// Quit after this many frames.
+    pub frames: Option<u64>,
+    pub capture: Option<Capture>,
+}
+
+/// The live state, made once the window exists.
+struct Live {
+    // GL objects first: they drop before the window's context.
+    renderer: BillboardRenderer,
+    sim: Simulation,
+    cl: OpenCLSystem,
+}
+
+/// The fluid app: implements the engine's [`AppLogic`].
+pub struct WaterApp {
+    setup: AppSetup,
+    world: World,
+    camera: ActorId,
+    water: ActorId,
+    scene_path: PathBuf,
+    scene: Scene,
+    scenes: SceneList,
+    live: Option<Live>,
+    key_input: EventReader<KeyInput>,
+    stats: FrameStats,
+    frames_done: u64,
+    show_info: bool,
+    unstable: Option<String>,
+    last_title: Option<Instant>,
+}
+
+impl WaterApp {
+    /// Loads the camera and water actors and the scene (cheap checks, before any window or device).
+    pub fn new(setup: AppSetup) -> Result<Self, CliError> {
+        let factory = GameActorFactory::new();
+        let mut world = World::new();
+        let load = |name: &str, world: &mut World| factory.load_file(&setup.actors_dir.join(name), world);
+        let camera = load("camera.ron", &mut world).map_err(engine::data::DataError::from)?;
+        let water = load("water.ron", &mut world).map_err(engine::data::DataError::from)?;
+        let scene_path = match &setup.scene {
+            Some(path) => path.clone(),
+            None => world.get::<WaterModel>(water).map(|model| model.scene().to_path_buf()).unwrap_or_default(),
+        };
+        let scene = load_scene(&scene_path)?;
+        let scenes = SceneList::in_dir(&setup.scenes_dir);
+        Ok(Self {
+            setup,
+            world,
+            camera,
+            water,
+            scene_path,
+            scene,
+            scenes,
+            live: None,
+            key_input: EventReader::default(),
+            stats: FrameStats::default(),
+            frames_done: 0,
+            show_info: true,
+            unstable: None,
+            last_title: None,
+        })
+    }
+
+    /// Restarts the simulation on the scene at `path` (or reports why not and keeps the current one).
+    fn switch_to(&mut self, path: &Path) -> Result<(), CliError> {
+        let scene = match load_scene(path) {
+            Ok(scene) => scene,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return Ok(());
+            }
+        };
+        if let Some(live) = &mut self.live {
+            live.sim = Simulation::new(&live.cl, &scene)?;
+            eprintln!("{}: {} fluid particles", scene.name, live.sim.fluid_count());
+        }
+        self.scene = scene;
+        self.scene_path = path.to_path_buf();
+        self.unstable = None;
+        Ok(())
+    }
+
+    fn apply_viewer_keys(&mut self, events: &EventManager) -> Result<(), CliError> {
+        let commands: Vec<ViewerCommand> = self
+            .key_input
+            .read(events)
+            .filter(|input| input.state == ButtonState::Pressed)
+            .filter_map(|input| ViewerCommand::for_key(input.key))
+            .collect();
+        for command in commands {
+            match command {
+                ViewerCommand::ResetScene => self.switch_to(&self.scene_path.clone())?,
+                ViewerCommand::SwitchScene(index) => match self.scenes.get(index).map(Path::to_path_buf) {
+                    Some(path) => self.switch_to(&path)?,
+                    None => eprintln!("no scene {} in {}", index + 1, self.setup.scenes_dir.display()),
+                },
+                ViewerCommand::CycleColorField => {
+                    if let Some(render) = self.world.get_mut::<WaterRender>(self.water) {
+                        render.cycle_color_field();
+                    }
+                }
+                ViewerCommand::ToggleInfo => self.show_info = !self.show_info,
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the steps due this frame; returns the milliseconds spent.
+    fn simulate(&mut self) -> Result<f64, CliError> {
+        let due = self.world.get_mut::<WaterLogic>(self.water).map_or(0, WaterLogic::take_due_steps);
+        let Some(live) = &mut self.live else { return Ok(0.0) };
+        let started = Instant::now();
+        if self.unstable.is_none() {
+            for _ in 0..due {
+                match live.sim.step() {
+                    Ok(()) => {}
+                    Err(SimulationError::Unstable { step, time, cause }) => {
+                        eprintln!("unstable at step {step} (t = {time:.6} s): {cause}; Backspace restarts");
+                        self.unstable = Some(format!("unstable: {cause}"));
+                        break;
+                    }
+                    Err(e) => return Err(e.into()),
+                }
+            }
+        }
+        Ok(started.elapsed().as_secs_f64() * 1e3)
+    }
+
+    /// Copies the particles device -> host -> GL vertex buffer and draws them into the window
+    /// (and the capture target when this frame is saved).
+    fn draw(&mut self, window: &AppWindow) -> Result<(), CliError> {
+        let Some(live) = &mut self.live else { return Ok(()) };
+        let display = window.display();
+        let frame = live.sim.frame()?;
+        let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
+        live.renderer.upload(display, &WaterParticles::new(&frame, &self.scene, &settings).particles())?;
+        let size = window.size();
+        let (view, projection) = camera_matrices(&self.world, self.camera, size);
+        let [r, g, b, a] = BACKGROUND;
+        let mut target = display.draw();
+        target.clear_color_and_depth((r, g, b, a), 1.0);
+        let drawn = live.renderer.draw(&mut target, view, projection);
+        target.finish().map_err(RenderError::from)?;
+        drawn?;
+        if let Some(capture) = &mut self.setup.capture
+            && capture.wants(self.frames_done)
+        {
+            let offscreen = capture.target(display, size)?;
+            let mut framebuffer = offscreen.frame(display)?;
+            framebuffer.clear_color_and_depth((r, g, b, a), 1.0);
+            live.renderer.draw(&mut framebuffer, view, projection)?;
+            capture.save(self.frames_done)?;
+        }
+        Ok(())
+    }
+
+    fn update_title(&mut self, window: &AppWindow, paused: bool) {
+        let due = self.last_title.is_none_or(|last| last.elapsed().as_secs_f64() >= TITLE_PERIOD);
+        let Some(live) = &self.live else { return };
+        if !due {
+            return;
+        }
+        self.last_title = Some(Instant::now());
+        let device = live.cl.device().label();
+        let state = match (&self.unstable, paused) {
+            (Some(unstable), _) => unstable.as_str(),
+            (None, true) => "paused",
+            (None, false) => "",
+        };
+        let info = SceneInfo {
+            scene: &self.scene.name,
+            particles: live.sim.fluid_count(),
+            simulated_seconds: live.sim.time(),
+            device: &device,
+            state,
+        };
+        window.window().set_title(&self.stats.title(&info, self.show_info));
+    }
+}
+
+/// The camera actor's matrices for a viewport of `size`.
+fn camera_matrices(world: &World, camera: ActorId, (width, height): (u32, u32)) -> (Mat4, Mat4) {
+    match world.get::<Camera>(camera) {
+        Some(camera) => (camera.view_matrix(), camera.projection_matrix(width as f32 / height as f32)),
+        None => (Mat4::IDENTITY, Mat4::IDENTITY),
+    }
+}
+
+impl AppLogic for WaterApp {
+    type Error = CliError;
+
+    /// Chooses the device, builds the simulation and the renderer on the window's context.
+    fn start(&mut self, window: &AppWindow, events: &mut EventManager) -> Result<(), CliError> {
+        let cl = OpenCLSystem::new(self.setup.device.as_deref())?;
+        if let Some(notice) = cl.notice() {
+            eprintln!("note: {notice}");
+        }
+        let sim = Simulation::new(&cl, &self.scene)?;
+        let renderer = BillboardRenderer::new(window.display(), Lighting::default())?;
+        eprintln!(
+            "{}: {} fluid particles on {}; drawn by {}",
+            self.scene.name,
+            sim.fluid_count(),
+            cl.device().label(),
+            window.display().get_opengl_renderer_string()
+        );
+        let sharing = if cl.device().has_extension("cl_khr_gl_sharing") { "available but not used" } else { "absent" };
+        eprintln!("positions: device -> host -> GL vertex buffer once per frame (cl_khr_gl_sharing {sharing})");
+        if let Some(capture) = &self.setup.capture {
+            std::fs::create_dir_all(capture.dir()).map_err(crate::output::OutputError::at(capture.dir()))?;
+        }
+        if self.world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused) {
+            events.trigger(AppPause { paused: true });
+        }
+        self.live = Some(Live { renderer, sim, cl });
+        Ok(())
+    }
+
+    fn frame(&mut self, window: &AppWindow, events: &mut EventManager, dt: f64) -> Result<Flow, CliError> {
+        self.world.update(dt, events);
+        self.apply_viewer_keys(events)?;
+        let simulation_ms = self.simulate()?;
+        self.draw(window)?;
+        self.stats.record(dt, simulation_ms);
+        let paused = self.world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused);
+        self.update_title(window, paused);
+        self.frames_done += 1;
+        let done = self.setup.frames.is_some_and(|frames| self.frames_done >= frames);
+        Ok(if done { Flow::Quit } else { Flow::Continue })
+    }
+}

@@ -1,0 +1,51 @@
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use engine::app::run_app;
+use engine::app_control::ControlKeys;
+use engine::render::WindowSettings;
+
+use super::CliError;
+use crate::app::{AppSetup, Capture, CaptureSettings, WaterApp};
+
+#[derive(Debug, clap::Args)]
+pub struct AppArgs {
+    /// The scene file (default: the one data/actors/water.ron names).
+    pub scene: Option<PathBuf>,
+    /// OpenCL device: a substring of "platform / device" (see `sph devices`).
+    #[arg(long)]
+    pub device: Option<String>,
+    /// Quit after this many frames.
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// Save frames as PNG into this folder (frame_00000.png, ...).
+    #[arg(long)]
+    pub capture: Option<PathBuf>,
+    /// With --capture, save every this many frames.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub capture_every: u64,
+    /// Window size, pixels.
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Do not wait for the vertical blank (run as fast as possible).
+    #[arg(long)]
+    pub no_vsync: bool,
+}
+
+/// `sph app [SCENE] ...`.
+pub fn app(args: &AppArgs) -> Result<ExitCode, CliError> {
+    let setup = AppSetup {
+        actors_dir: "data/actors".into(),
+        scene: args.scene.clone(),
+        scenes_dir: "data/scenes".into(),
+        device: args.device.clone(),
+        frames: args.frames,
+        capture: args.capture.clone().map(|dir| Capture::new(CaptureSettings { dir, every: args.capture_every })),
+    };
+    let app = WaterApp::new(setup)?;
+    let window = WindowSettings { title: "sph".into(), width: args.width, height: args.height, vsync: !args.no_vsync };
+    run_app(window, ControlKeys::default(), app)?;
+    Ok(ExitCode::SUCCESS)
+}
