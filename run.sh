@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the simulator and runs the default scene headless, writing frames,
-# summary.json and a PNG preview (the windowed app comes with the rendering
-# work). Arguments go to `sph run` (e.g. `./run.sh --device pocl`).
+# summary.json and a PNG preview; with a display, then opens the sample app
+# (`sph app`) on it. Arguments go to `sph run` (e.g. `./run.sh --device pocl`).
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -9,10 +9,17 @@ tools/setup.sh
 cargo build --release -p game
 sph="${CARGO_TARGET_DIR:-target}/release/sph"
 
-# The windowed app (`sph app`) is not built yet: until it is, every machine
-# gets the headless run.
-echo "Running the default scene headless (the windowed app is not built yet)."
-"$sph" run data/scenes/thesis_default.ron --headless --until 1.0 --out out/default "$@"
+scene=data/scenes/thesis_default.ron
+echo "Running the default scene headless."
+"$sph" run "$scene" --headless --until 1.0 --out out/default "$@"
 echo
 echo "Preview: out/default/preview.png"
 echo "Summary: out/default/summary.json"
+
+if [[ -n "${DISPLAY:-}" ]]; then
+    echo
+    echo "Opening the sample app (Escape quits)."
+    "$sph" app "$scene"
+else
+    echo "No display: the sample app (sph app) needs one; the headless run above is the result."
+fi

@@ -240,8 +240,7 @@ mod tests {
     fn cursor_moves_carry_the_delta_from_the_previous_position() {
         let (mut input, mut events) = (InputManager::default(), EventManager::new());
         let mut moves = events.reader::<MouseMoved>();
-        // SAFETY: a placeholder id, only compared, never used with a window system.
-        let device_id = unsafe { DeviceId::dummy() };
+        let device_id = DeviceId::dummy();
         for (x, y) in [(10.0, 20.0), (15.0, 18.0)] {
             input.handle(&WindowEvent::CursorMoved { device_id, position: PhysicalPosition::new(x, y) }, &mut events);
         }
@@ -255,8 +254,7 @@ mod tests {
         let (mut input, mut events) = (InputManager::default(), EventManager::new());
         let (mut buttons, mut scrolls) = (events.reader::<MouseButtonInput>(), events.reader::<MouseScrolled>());
         let (mut resizes, mut closes) = (events.reader::<WindowResized>(), events.reader::<WindowClosed>());
-        // SAFETY: a placeholder id, only compared, never used with a window system.
-        let device_id = unsafe { DeviceId::dummy() };
+        let device_id = DeviceId::dummy();
         let button = winit::event::MouseButton::Right;
         input.handle(&WindowEvent::MouseInput { device_id, state: ElementState::Pressed, button }, &mut events);
         let wheel = |delta| WindowEvent::MouseWheel { device_id, delta, phase: TouchPhase::Moved };

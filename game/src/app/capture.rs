@@ -33,7 +33,7 @@ impl Capture {
 
     /// Whether frame number `frame` (0-based) is saved.
     pub fn wants(&self, frame: u64) -> bool {
-        frame % self.settings.every.max(1) == 0
+        frame.is_multiple_of(self.settings.every.max(1))
     }
 
     /// A target of `size`, reused while the size stays the same.

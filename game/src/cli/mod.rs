@@ -12,9 +12,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use thiserror::Error;
 
+use engine::app::AppError;
 use engine::compute::ComputeError;
 use engine::data::DataError;
-use engine::app::AppError;
 use engine::render::RenderError;
 
 use crate::output::{FrameFormat, OutputError};
