@@ -154,3 +154,18 @@ fn run_without_egl_draws_the_cpu_preview_and_says_so() {
     assert!(stderr.contains("note: preview.png drawn on the CPU: no EGL device"), "{stderr}");
     assert_eq!(image::image_dimensions(dir.join("preview.png")).unwrap().0, 800, "the CPU preview is 800 wide");
 }
+
+#[test]
+fn app_without_a_display_fails_with_a_message_not_a_panic() {
+    let out = sph()
+        .args(["app", "data/scenes/dam_break_2d.ron", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("sph runs");
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(text.contains("no window system") && text.contains("--headless"), "{text}");
+    assert!(!text.contains("panicked"), "{text}");
+}
