@@ -34,6 +34,9 @@ pub struct CameraDef {
     /// World units per second of flight while a movement key is held.
     pub fly_speed: f32,
     pub bindings: KeyBindings,
+    /// Let the app replace the home pose by one that frames each scene it
+    /// loads ([`Camera::set_home`]); `false` keeps `position` and `target`.
+    pub frame_scene: bool,
 }
 
 /// The camera's keys; each must be different.
@@ -63,6 +66,7 @@ impl Default for CameraDef {
             zoom_speed: 0.1,
             fly_speed: 1.0,
             bindings: KeyBindings::default(),
+            frame_scene: true,
         }
     }
 }

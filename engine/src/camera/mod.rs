@@ -10,7 +10,7 @@
 //! | left drag by (dx, dy) pixels | the position orbits the target at the same distance: `orbit_speed * dx` radians about world up (dragging right turns the camera clockwise seen from above, so the scene follows the cursor) and `orbit_speed * dy` radians up (dragging down raises the camera); the view's tilt stops at 89 degrees |
 //! | right or middle drag by (dx, dy) pixels | position and target pan by `pan_speed * (-dx * right + dy * up)` world units, so the scene follows the cursor |
 //! | wheel by s lines | the distance to the target is multiplied by `exp(-zoom_speed * s)` (away from the user zooms in), never below `near` |
-//! | `reset` (R) pressed | back to the pose in the actor file, after this frame's other moves |
+//! | `reset` (R) pressed | back to the home pose (the actor file's, or the one [`Camera::set_home`] gave), after this frame's other moves |
 //!
 //! Held keys scale with `dt`; drags and the wheel are distances already and
 //! do not. A key counts as held if it is down after the frame's events.
@@ -50,6 +50,17 @@ impl Camera {
 
     pub fn target(&self) -> Vec3 {
         self.pose.target
+    }
+
+    /// Moves the home pose (where `reset` returns) and the camera to it. Apps
+    /// call it to frame each scene they load when `frame_scene` is set.
+    /// A `position` equal to `target` is ignored.
+    pub fn set_home(&mut self, position: Vec3, target: Vec3) {
+        if position != target {
+            self.settings.position = position;
+            self.settings.target = target;
+            self.pose = home_pose(&self.settings);
+        }
     }
 
     /// World to view space (right-handed, looking down -Z, +Y up).
@@ -234,6 +245,21 @@ mod tests {
         press(&mut events, Key::R);
         frame(&mut camera, &mut events, 0.5);
         assert_eq!((camera.position(), camera.target()), (START, Vec3::ZERO));
+    }
+
+    #[test]
+    fn set_home_moves_the_camera_and_where_reset_returns() {
+        let (mut camera, mut events) = (camera(), EventManager::new());
+        let (home, target) = (Vec3::new(5.0, 2.0, 9.0), Vec3::new(5.0, 1.0, 0.0));
+        camera.set_home(home, target);
+        assert_eq!((camera.position(), camera.target()), (home, target));
+        press(&mut events, Key::W);
+        frame(&mut camera, &mut events, 0.5);
+        press(&mut events, Key::R);
+        frame(&mut camera, &mut events, 0.5);
+        assert_eq!((camera.position(), camera.target()), (home, target));
+        camera.set_home(target, target);
+        assert_eq!(camera.position(), home, "a degenerate pose is ignored");
     }
 
     #[test]

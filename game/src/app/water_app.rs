@@ -17,7 +17,7 @@ use glium::Surface;
 use super::{Capture, FrameStats, SceneInfo, SceneList, ViewerCommand};
 use crate::cli::CliError;
 use crate::components::{GameActorFactory, WaterLogic, WaterModel, WaterRender};
-use crate::render::{BACKGROUND, WaterParticles};
+use crate::render::{BACKGROUND, WaterParticles, framing};
 use crate::scene::{Scene, load_scene};
 use crate::sph::{Simulation, SimulationError};
 
@@ -63,6 +63,8 @@ pub struct WaterApp {
     show_info: bool,
     unstable: Option<String>,
     last_title: Option<Instant>,
+    /// Whether the camera's home pose frames the current scene yet.
+    framed: bool,
 }
 
 impl WaterApp {
@@ -94,6 +96,7 @@ impl WaterApp {
             show_info: true,
             unstable: None,
             last_title: None,
+            framed: false,
         })
     }
 
@@ -113,6 +116,7 @@ impl WaterApp {
         self.scene = scene;
         self.scene_path = path.to_path_buf();
         self.unstable = None;
+        self.framed = false;
         Ok(())
     }
 
@@ -171,6 +175,10 @@ impl WaterApp {
         let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
         live.renderer.upload(display, &WaterParticles::new(&frame, &self.scene, &settings).particles())?;
         let size = window.size();
+        if !self.framed {
+            frame_scene(&mut self.world, self.camera, &self.scene, size);
+            self.framed = true;
+        }
         let (view, projection) = camera_matrices(&self.world, self.camera, size);
         let [r, g, b, a] = BACKGROUND;
         let mut target = display.draw();
@@ -211,6 +219,17 @@ impl WaterApp {
             state,
         };
         window.window().set_title(&self.stats.title(&info, self.show_info));
+    }
+}
+
+/// Gives the camera a home pose that frames `scene`, unless its actor file
+/// keeps its own (`frame_scene: false`).
+fn frame_scene(world: &mut World, camera: ActorId, scene: &Scene, (width, height): (u32, u32)) {
+    if let Some(camera) = world.get_mut::<Camera>(camera)
+        && camera.settings().frame_scene
+    {
+        let (eye, target) = framing(scene, camera.settings().fov_degrees, width as f32 / height.max(1) as f32);
+        camera.set_home(eye, target);
     }
 }
 

@@ -6,6 +6,6 @@ mod overview;
 mod snapshot;
 mod water_particles;
 
-pub use overview::Overview;
+pub use overview::{Overview, framing};
 pub use snapshot::{BACKGROUND, SNAPSHOT_SIZE, save_snapshot};
 pub use water_particles::{DENSITY_SPREAD, WaterParticles};

@@ -23,6 +23,28 @@ pub struct Overview {
     pub projection: Mat4,
 }
 
+/// A perspective camera pose (eye, target) that fits the whole domain in a
+/// view of `fov_degrees` (vertical) and `aspect`: the domain's bounding
+/// sphere fits the narrower field of view. 2D scenes are seen face on from
+/// +z; 3D scenes from the front (+z) and a little above.
+pub fn framing(scene: &Scene, fov_degrees: f32, aspect: f32) -> (Vec3, Vec3) {
+    let min = Vec3::from_array(scene.domain.min.map(|x| x as f32));
+    let max = Vec3::from_array(scene.domain.max.map(|x| x as f32));
+    let centre = 0.5 * (min + max);
+    let mut size = (max - min).max(Vec3::splat(scene.spacing as f32));
+    let direction = if scene.dimensions == 2 {
+        size.z = 0.0;
+        Vec3::Z
+    } else {
+        Vec3::new(0.0, 0.35, 1.0).normalize()
+    };
+    let radius = 0.5 * size.length() * (1.0 + MARGIN);
+    let fov = fov_degrees.to_radians();
+    let narrower = if aspect < 1.0 { 2.0 * ((0.5 * fov).tan() * aspect).atan() } else { fov };
+    let distance = radius / (0.5 * narrower).sin();
+    (centre + distance * direction, centre)
+}
+
 impl Overview {
     /// For a viewport of `aspect` = width / height.
     pub fn new(scene: &Scene, aspect: f32) -> Self {
@@ -45,11 +67,10 @@ impl Overview {
             );
             return Self { view, projection };
         }
-        let radius = 0.5 * size.length() * (1.0 + MARGIN);
         let fov = FOV_DEGREES.to_radians();
-        let narrower = if aspect < 1.0 { 2.0 * ((0.5 * fov).tan() * aspect).atan() } else { fov };
-        let distance = radius / (0.5 * narrower).sin();
-        let eye = centre + distance * Vec3::new(0.0, 0.35, 1.0).normalize();
+        let (eye, centre) = framing(scene, FOV_DEGREES, aspect);
+        let radius = 0.5 * size.length() * (1.0 + MARGIN);
+        let distance = eye.distance(centre);
         let view = look_at_mat4(eye, centre, Vec3::Y);
         let projection = opengl::perspective(fov, aspect, (distance - radius).max(0.01 * distance), distance + radius);
         Self { view, projection }
@@ -109,5 +130,32 @@ mod tests {
         assert_eq!(overview.projection.w_axis.w, 1.0, "orthographic");
         let forward = overview.view.inverse().transform_vector3(-Vec3::Z);
         assert!(forward.abs_diff_eq(-Vec3::Z, 1e-6), "looks down -Z: {forward}");
+    }
+}
+
+#[cfg(test)]
+mod framing_tests {
+    use super::*;
+    use crate::scene::load_scene;
+
+    /// Every corner of the domain projects inside the view from the framing pose.
+    #[test]
+    fn the_framing_pose_sees_the_whole_domain_in_2d_and_3d() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes");
+        for name in ["dam_break_2d.ron", "dam_break_3d.ron", "spheric_test2.ron"] {
+            let scene = load_scene(&dir.join(name)).unwrap();
+            for aspect in [0.5f32, 16.0 / 9.0] {
+                let (eye, target) = framing(&scene, 60.0, aspect);
+                let view = look_at_mat4(eye, target, Vec3::Y);
+                let projection = opengl::perspective(60f32.to_radians(), aspect, 0.01, 100.0);
+                let (min, max) = (scene.domain.min, scene.domain.max);
+                for corner in 0..8 {
+                    let pick = |a: usize| if corner >> a & 1 == 1 { max[a] } else { min[a] };
+                    let z = if scene.dimensions == 2 { 0.0 } else { pick(2) };
+                    let p = (projection * view).project_point3(Vec3::new(pick(0) as f32, pick(1) as f32, z as f32));
+                    assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0, "{name} aspect {aspect}: corner {corner} at {p}");
+                }
+            }
+        }
     }
 }
