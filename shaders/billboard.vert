@@ -11,6 +11,8 @@ uniform mat4 view;
 // y to its last; values outside are clamped.
 uniform vec2 value_range;
 uniform sampler1D color_map;
+// Multiplies the mapped colour (1 for the fluid; grey for walls).
+uniform vec3 tint;
 
 out vec3 vertex_color;
 
@@ -19,6 +21,6 @@ void main() {
     float t = clamp((value - value_range.x) / span, 0.0, 1.0);
     // Texel centres, so t = 0 and t = 1 read the first and last texels exactly.
     float texels = float(textureSize(color_map, 0));
-    vertex_color = texture(color_map, (t * (texels - 1.0) + 0.5) / texels).rgb;
+    vertex_color = tint * texture(color_map, (t * (texels - 1.0) + 0.5) / texels).rgb;
     gl_Position = view * vec4(position, 1.0);
 }

@@ -92,6 +92,24 @@ fn orthographic_sphere_has_its_colour_at_the_centre_and_the_expected_radius() {
 }
 
 #[test]
+fn a_tint_multiplies_the_mapped_colour() {
+    let particles = Particles { positions: &[[0.0, 0.0, 0.0]], values: &[0.5], value_range: [0.0, 1.0], radius: 0.5 };
+    let mut renderer = OffscreenRenderer::new(65, 65, Lighting::default()).expect("a headless EGL context (Mesa)");
+    renderer.upload(&particles).expect("upload");
+    renderer.set_tint(Vec3::new(0.45, 0.45, 0.5));
+    let (view, projection) = orthographic_view(2.0);
+    renderer.draw(view, projection, BACKGROUND.map(|c| c as f32 / 255.0)).expect("draw");
+    let image = renderer.read_rgba();
+    let white = facing_colour(0.5, renderer.lighting());
+    let expected = [white[0] * 0.45, white[1] * 0.45, white[2] * 0.5];
+    let mut problems = Vec::new();
+    if !near(*image.get_pixel(32, 32), expected, 2) {
+        problems.push(format!("centre pixel {:?}, expected {expected:?} * 255", image.get_pixel(32, 32).0));
+    }
+    check("tinted_sphere", &image, problems);
+}
+
+#[test]
 fn perspective_sphere_covers_its_tangent_cone() {
     // Seen from distance d, a sphere of radius r subtends asin(r / d).
     let (size, fov, distance, radius) = (81, 60f32.to_radians(), 4.0f32, 1.0f32);

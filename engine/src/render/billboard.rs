@@ -62,6 +62,7 @@ pub struct BillboardRenderer {
     vertices: Option<VertexBuffer<ParticleVertex>>,
     value_range: [f32; 2],
     radius: f32,
+    tint: Vec3,
 }
 
 impl BillboardRenderer {
@@ -85,7 +86,14 @@ impl BillboardRenderer {
             vertices: None,
             value_range: [0.0, 1.0],
             radius: 1.0,
+            tint: Vec3::ONE,
         })
+    }
+
+    /// Multiplies every mapped colour by `tint` from now on (default white):
+    /// walls, for one, are a mid-range value (white on the map) under a grey tint.
+    pub fn set_tint(&mut self, tint: Vec3) {
+        self.tint = tint;
     }
 
     /// The lighting it shades with.
@@ -138,6 +146,7 @@ impl BillboardRenderer {
             projection: projection.to_cols_array_2d(),
             value_range: self.value_range,
             color_map: color_map,
+            tint: self.tint.to_array(),
             radius: self.radius,
             light_direction: self.lighting.direction.normalize_or(Vec3::Z).to_array(),
             ambient: self.lighting.ambient,

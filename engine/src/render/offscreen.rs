@@ -42,6 +42,11 @@ impl OffscreenRenderer {
         &self.target
     }
 
+    /// Multiplies every mapped colour by `tint` (see [`BillboardRenderer::set_tint`]).
+    pub fn set_tint(&mut self, tint: glam::Vec3) {
+        self.billboards.set_tint(tint);
+    }
+
     /// Copies particles to the GPU for the next draws.
     pub fn upload(&mut self, particles: &Particles) -> Result<(), RenderError> {
         self.billboards.upload(&self.context, particles)

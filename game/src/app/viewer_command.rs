@@ -1,6 +1,6 @@
 //! The viewer's own keys (beside the engine's quit/pause/step and the
 //! camera's): reset the scene, switch scenes, cycle the colour field, show
-//! or hide the info line.
+//! or hide the info line and the walls.
 
 use engine::input::Key;
 
@@ -15,6 +15,8 @@ pub enum ViewerCommand {
     CycleColorField,
     /// F: show or hide the frame statistics in the title.
     ToggleInfo,
+    /// B: show or hide the boundary particles (walls and obstacles).
+    ToggleBoundary,
 }
 
 impl ViewerCommand {
@@ -26,6 +28,7 @@ impl ViewerCommand {
             Key::Backspace => Some(Self::ResetScene),
             Key::C => Some(Self::CycleColorField),
             Key::F => Some(Self::ToggleInfo),
+            Key::B => Some(Self::ToggleBoundary),
             Key::Digit9 => Some(Self::SwitchScene(8)),
             _ => digits.iter().position(|&digit| digit == key).map(Self::SwitchScene),
         }
@@ -44,6 +47,7 @@ mod tests {
         assert_eq!(ViewerCommand::for_key(Key::Digit9), Some(ViewerCommand::SwitchScene(8)));
         assert_eq!(ViewerCommand::for_key(Key::C), Some(ViewerCommand::CycleColorField));
         assert_eq!(ViewerCommand::for_key(Key::F), Some(ViewerCommand::ToggleInfo));
+        assert_eq!(ViewerCommand::for_key(Key::B), Some(ViewerCommand::ToggleBoundary));
         assert_eq!(ViewerCommand::for_key(Key::Digit0), None);
         assert_eq!(ViewerCommand::for_key(Key::W), None, "camera keys are the camera's");
     }

@@ -10,8 +10,8 @@ use engine::camera::Camera;
 use engine::compute::OpenCLSystem;
 use engine::event::{AppPause, EventManager, EventReader, KeyInput};
 use engine::input::ButtonState;
-use engine::render::{AppWindow, BillboardRenderer, Lighting, RenderError};
-use glam::Mat4;
+use engine::render::{AppWindow, BillboardRenderer, Lighting, Particles, RenderError};
+use glam::{Mat4, Vec3};
 use glium::Surface;
 
 use super::{Capture, FrameStats, SceneInfo, SceneList, ViewerCommand};
@@ -43,6 +43,9 @@ pub struct AppSetup {
 struct Live {
     // GL objects first: they drop before the window's context.
     renderer: BillboardRenderer,
+    /// The boundary particles, uploaded once per scene when first shown.
+    walls: BillboardRenderer,
+    walls_uploaded: bool,
     sim: Simulation,
     cl: OpenCLSystem,
 }
@@ -111,6 +114,7 @@ impl WaterApp {
         };
         if let Some(live) = &mut self.live {
             live.sim = Simulation::new(&live.cl, &scene)?;
+            live.walls_uploaded = false;
             eprintln!("{}: {} fluid particles", scene.name, live.sim.fluid_count());
         }
         self.scene = scene;
@@ -140,6 +144,11 @@ impl WaterApp {
                     }
                 }
                 ViewerCommand::ToggleInfo => self.show_info = !self.show_info,
+                ViewerCommand::ToggleBoundary => {
+                    if let Some(render) = self.world.get_mut::<WaterRender>(self.water) {
+                        render.toggle_boundary();
+                    }
+                }
             }
         }
         Ok(())
@@ -173,7 +182,16 @@ impl WaterApp {
         let display = window.display();
         let frame = live.sim.frame()?;
         let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
-        live.renderer.upload(display, &WaterParticles::new(&frame, &self.scene, &settings).particles())?;
+        let fluid = WaterParticles::new(&frame, &self.scene, &settings);
+        live.renderer.upload(display, &fluid.particles())?;
+        let show_walls = settings.show_boundary && !live.sim.boundary_positions().is_empty();
+        if show_walls && !live.walls_uploaded {
+            let positions = live.sim.boundary_positions();
+            let values = vec![0.5; positions.len()];
+            let walls = Particles { positions, values: &values, value_range: [0.0, 1.0], radius: fluid.radius };
+            live.walls.upload(display, &walls)?;
+            live.walls_uploaded = true;
+        }
         let size = window.size();
         if !self.framed {
             frame_scene(&mut self.world, self.camera, &self.scene, size);
@@ -183,7 +201,7 @@ impl WaterApp {
         let [r, g, b, a] = BACKGROUND;
         let mut target = display.draw();
         target.clear_color_and_depth((r, g, b, a), 1.0);
-        let drawn = live.renderer.draw(&mut target, view, projection);
+        let drawn = draw_scene(live, &mut target, view, projection, show_walls);
         target.finish().map_err(RenderError::from)?;
         drawn?;
         if let Some(capture) = &mut self.setup.capture
@@ -192,7 +210,7 @@ impl WaterApp {
             let offscreen = capture.target(display, size)?;
             let mut framebuffer = offscreen.frame(display)?;
             framebuffer.clear_color_and_depth((r, g, b, a), 1.0);
-            live.renderer.draw(&mut framebuffer, view, projection)?;
+            draw_scene(live, &mut framebuffer, view, projection, show_walls)?;
             capture.save(self.frames_done)?;
         }
         Ok(())
@@ -220,6 +238,24 @@ impl WaterApp {
         };
         window.window().set_title(&self.stats.title(&info, self.show_info));
     }
+}
+
+/// Walls are drawn white-on-the-map under this grey tint.
+const WALL_TINT: Vec3 = Vec3::new(0.45, 0.45, 0.5);
+
+/// The fluid, and the walls when they are shown.
+fn draw_scene(
+    live: &Live,
+    surface: &mut impl Surface,
+    view: Mat4,
+    projection: Mat4,
+    show_walls: bool,
+) -> Result<(), RenderError> {
+    live.renderer.draw(surface, view, projection)?;
+    if show_walls {
+        live.walls.draw(surface, view, projection)?;
+    }
+    Ok(())
 }
 
 /// Gives the camera a home pose that frames `scene`, unless its actor file
@@ -252,6 +288,8 @@ impl AppLogic for WaterApp {
         }
         let sim = Simulation::new(&cl, &self.scene)?;
         let renderer = BillboardRenderer::new(window.display(), Lighting::default())?;
+        let mut walls = BillboardRenderer::new(window.display(), Lighting::default())?;
+        walls.set_tint(WALL_TINT);
         eprintln!(
             "{}: {} fluid particles on {}; drawn by {}",
             self.scene.name,
@@ -267,7 +305,7 @@ impl AppLogic for WaterApp {
         if self.world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused) {
             events.trigger(AppPause { paused: true });
         }
-        self.live = Some(Live { renderer, sim, cl });
+        self.live = Some(Live { renderer, walls, walls_uploaded: false, sim, cl });
         Ok(())
     }
 

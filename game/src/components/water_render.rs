@@ -70,6 +70,11 @@ impl WaterRender {
     pub fn cycle_color_field(&mut self) {
         self.settings.color_field = self.settings.color_field.next();
     }
+
+    /// Shows or hides the boundary particles (walls and obstacles).
+    pub fn toggle_boundary(&mut self) {
+        self.settings.show_boundary = !self.settings.show_boundary;
+    }
 }
 
 impl Component for WaterRender {}

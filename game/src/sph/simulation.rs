@@ -42,6 +42,8 @@ pub struct Simulation {
     model: Model,
     pipeline: Pipeline,
     fluid_count: usize,
+    /// The static boundary particles' positions (for drawing walls).
+    boundary_positions: Vec<[f32; 3]>,
     time: f64,
     steps: u64,
     last_dt: f64,
@@ -90,6 +92,7 @@ impl Simulation {
             model,
             pipeline,
             fluid_count: layout.fluid_count,
+            boundary_positions: layout.positions[layout.fluid_count..].iter().map(|p| p.map(|x| x as f32)).collect(),
             time: 0.0,
             steps: 0,
             last_dt,
@@ -168,6 +171,11 @@ impl Simulation {
 
     pub fn fluid_count(&self) -> usize {
         self.fluid_count
+    }
+
+    /// Where the boundary particles (walls, obstacles) are; they never move.
+    pub fn boundary_positions(&self) -> &[[f32; 3]] {
+        &self.boundary_positions
     }
 
     pub fn particle_count(&self) -> usize {
