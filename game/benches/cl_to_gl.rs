@@ -1,0 +1,73 @@
+//! What the app pays per frame to move the particles from OpenCL to OpenGL
+//! without cl_khr_gl_sharing: device -> host (the positions alone, and the
+//! whole `Frame` the app reads: positions, velocities, densities,
+//! pressures, reordered by particle id), then host -> GL vertex buffer.
+//!
+//! `cargo bench -p game --bench cl_to_gl [-- PARTICLES]` (default 1M fluid
+//! particles of the thesis scene, reflecting walls, so no boundary
+//! particles). Medians of at least 5 repeats; prints the OpenCL device and
+//! the GL renderer.
+
+use std::error::Error;
+use std::path::Path;
+use std::time::Instant;
+
+use engine::compute::OpenCLSystem;
+use engine::render::{Lighting, OffscreenRenderer};
+use game::components::WaterRenderDef;
+use game::render::WaterParticles;
+use game::scene::load_scene;
+use game::sph::Simulation;
+
+const REPEATS: usize = 5;
+
+fn median_ms(mut f: impl FnMut() -> Result<(), Box<dyn Error>>) -> Result<f64, Box<dyn Error>> {
+    let mut times = Vec::with_capacity(REPEATS);
+    for _ in 0..REPEATS {
+        let start = Instant::now();
+        f()?;
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[REPEATS / 2])
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let target: f64 = match std::env::args().skip(1).find(|arg| !arg.starts_with("--")) {
+        Some(n) => n.parse()?,
+        None => 1e6,
+    };
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/thesis_default.ron");
+    let mut scene = load_scene(&path)?;
+    let volume: f64 = scene.fluid.iter().map(|b| (0..3).map(|a| b.max[a] - b.min[a]).product::<f64>()).sum();
+    scene.spacing = (volume / target).cbrt();
+    scene.validate().map_err(|issue| format!("{}: {}", issue.path.join("."), issue.message))?;
+    let cl = OpenCLSystem::new(None)?;
+    let mut sim = Simulation::new(&cl, &scene)?;
+    sim.step()?;
+    cl.finish()?;
+    let mut renderer = OffscreenRenderer::new(1280, 720, Lighting::default())?;
+    println!("OpenCL: {}; GL: {}", cl.device().label(), renderer.renderer());
+    println!("{} fluid particles (median of {REPEATS})", sim.fluid_count());
+
+    let positions = median_ms(|| {
+        sim.pipeline().read(|b| &b.state.position)?;
+        Ok(())
+    })?;
+    let frame = median_ms(|| {
+        sim.frame()?;
+        Ok(())
+    })?;
+    let data = sim.frame()?;
+    let settings = WaterRenderDef::default();
+    let upload = median_ms(|| {
+        renderer.upload(&WaterParticles::new(&data, &scene, &settings).particles())?;
+        renderer.finish();
+        Ok(())
+    })?;
+    println!("{:<44} {:>8.1} ms", "device -> host, positions only", positions);
+    println!("{:<44} {:>8.1} ms", "device -> host, the app's whole Frame", frame);
+    println!("{:<44} {:>8.1} ms", "host -> GL vertex buffer (with colours)", upload);
+    println!("{:<44} {:>8.1} ms", "per frame in the app (Frame + upload)", frame + upload);
+    Ok(())
+}
