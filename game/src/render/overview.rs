@@ -24,25 +24,27 @@ pub struct Overview {
 }
 
 /// A perspective camera pose (eye, target) that fits the whole domain in a
-/// view of `fov_degrees` (vertical) and `aspect`: the domain's bounding
-/// sphere fits the narrower field of view. 2D scenes are seen face on from
-/// +z; 3D scenes from the front (+z) and a little above.
+/// view of `fov_degrees` (vertical) and `aspect`. 2D scenes are seen face on
+/// from +z, the x-y rectangle fitted with a 5% margin; 3D scenes from the
+/// front (+z) and a little above, the domain's bounding sphere fitted to the
+/// narrower field of view.
 pub fn framing(scene: &Scene, fov_degrees: f32, aspect: f32) -> (Vec3, Vec3) {
     let min = Vec3::from_array(scene.domain.min.map(|x| x as f32));
     let max = Vec3::from_array(scene.domain.max.map(|x| x as f32));
     let centre = 0.5 * (min + max);
-    let mut size = (max - min).max(Vec3::splat(scene.spacing as f32));
-    let direction = if scene.dimensions == 2 {
-        size.z = 0.0;
-        Vec3::Z
-    } else {
-        Vec3::new(0.0, 0.35, 1.0).normalize()
-    };
-    let radius = 0.5 * size.length() * (1.0 + MARGIN);
+    let size = (max - min).max(Vec3::splat(scene.spacing as f32));
     let fov = fov_degrees.to_radians();
-    let narrower = if aspect < 1.0 { 2.0 * ((0.5 * fov).tan() * aspect).atan() } else { fov };
+    let tan = (0.5 * fov).tan();
+    if scene.dimensions == 2 {
+        let centre = Vec3::new(centre.x, centre.y, 0.0);
+        let half = 0.5 * (1.0 + 2.0 * MARGIN) * size;
+        let distance = (half.y / tan).max(half.x / (tan * aspect));
+        return (centre + distance * Vec3::Z, centre);
+    }
+    let radius = 0.5 * size.length() * (1.0 + MARGIN);
+    let narrower = if aspect < 1.0 { 2.0 * (tan * aspect).atan() } else { fov };
     let distance = radius / (0.5 * narrower).sin();
-    (centre + distance * direction, centre)
+    (centre + distance * Vec3::new(0.0, 0.35, 1.0).normalize(), centre)
 }
 
 impl Overview {
