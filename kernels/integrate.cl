@@ -61,16 +61,14 @@ __kernel void integrate(__global float4* position, __global float4* velocity, __
         if (all(p.xyz > lo) && all(p.xyz < hi)) {
             float3 to_lo = p.xyz - lo, to_hi = hi - p.xyz;
             float3 nearest = fmin(to_lo, to_hi);
-            if (nearest.x <= nearest.y && nearest.x <= nearest.z) {
-                p.x = to_lo.x < to_hi.x ? lo.x - to_lo.x : hi.x + to_hi.x;
-                v.x = -RESTITUTION * v.x;
-            } else if (nearest.y <= nearest.z) {
-                p.y = to_lo.y < to_hi.y ? lo.y - to_lo.y : hi.y + to_hi.y;
-                v.y = -RESTITUTION * v.y;
-            } else {
-                p.z = to_lo.z < to_hi.z ? lo.z - to_lo.z : hi.z + to_hi.z;
-                v.z = -RESTITUTION * v.z;
-            }
+            // the axis of the nearest face, as a 0/1 mask
+            float3 axis = nearest.x <= nearest.y && nearest.x <= nearest.z ? (float3)(1.0f, 0.0f, 0.0f)
+                        : nearest.y <= nearest.z                          ? (float3)(0.0f, 1.0f, 0.0f)
+                                                                          : (float3)(0.0f, 0.0f, 1.0f);
+            // mirrored at that face: lo - to_lo below the middle, hi + to_hi above
+            float3 mirrored = select(hi + to_hi, lo - to_lo, isless(to_lo, to_hi));
+            p.xyz = mix(p.xyz, mirrored, axis);
+            v.xyz = mix(v.xyz, -RESTITUTION * v.xyz, axis);
         }
     }
     position[i] = p;

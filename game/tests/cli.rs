@@ -11,6 +11,14 @@ fn sph() -> Command {
     command
 }
 
+/// `sph run ARGS --out DIR` with a fresh DIR named after the test.
+fn run_into(name: &str, args: &[&str]) -> (PathBuf, Command) {
+    let dir = out_dir(name);
+    let mut command = sph();
+    command.arg("run").args(args).arg("--out").arg(&dir);
+    (dir, command)
+}
+
 fn out_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("sph-cli-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -51,13 +59,9 @@ fn check_prints_compiler_style_errors_and_exits_1() {
 
 #[test]
 fn run_writes_frames_summary_and_preview() {
-    let dir = out_dir("run");
-    let out = sph()
-        .args(["run", "data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "6", "--spacing", "0.05"])
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let (dir, mut command) =
+        run_into("run", &["data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "6", "--spacing", "0.05"]);
+    let out = command.output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("frame_00000.csv")).unwrap();
     let mut lines = csv.lines();
@@ -92,13 +96,9 @@ fn run_writes_frames_summary_and_preview() {
 
 #[test]
 fn vtk_frames_open_as_legacy_poly_data() {
-    let dir = out_dir("vtk");
-    let out = sph()
-        .args(["run", "data/scenes/taylor_green.ron", "--headless", "--steps", "2", "--format", "vtk"])
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let (dir, mut command) =
+        run_into("vtk", &["data/scenes/taylor_green.ron", "--headless", "--steps", "2", "--format", "vtk"]);
+    let out = command.output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let vtk = std::fs::read_to_string(dir.join("frame_00000.vtk")).unwrap();
     assert!(vtk.starts_with("# vtk DataFile Version 3.0\n") && vtk.contains("DATASET POLYDATA"));
@@ -114,13 +114,9 @@ fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
 
 #[test]
 fn a_time_step_far_too_long_is_reported_unstable_with_exit_2() {
-    let dir = out_dir("unstable");
-    let out = sph()
-        .args(["run", "data/scenes/dam_break_2d.ron", "--headless", "--dt", "0.004", "--until", "0.5"])
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
+    let (dir, mut command) =
+        run_into("unstable", &["data/scenes/dam_break_2d.ron", "--headless", "--dt", "0.004", "--until", "0.5"]);
+    let out = command.output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let text = String::from_utf8_lossy(&out.stderr);
     assert!(text.lines().any(|l| l.starts_with("unstable at step ")), "{text}");
@@ -140,15 +136,12 @@ fn cfl_needs_an_adaptive_scene() {
 
 #[test]
 fn run_without_egl_draws_the_cpu_preview_and_says_so() {
-    let dir = out_dir("run_no_egl");
     // glvnd's EGL with no vendor library finds no device.
-    let out = sph()
-        .args(["run", "data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "2", "--spacing", "0.05"])
-        .arg("--out")
-        .arg(&dir)
-        .env("__EGL_VENDOR_LIBRARY_FILENAMES", dir.join("no_such_vendor.json"))
-        .output()
-        .unwrap();
+    let (dir, mut command) = run_into(
+        "run_no_egl",
+        &["data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "2", "--spacing", "0.05"],
+    );
+    let out = command.env("__EGL_VENDOR_LIBRARY_FILENAMES", dir.join("no_such_vendor.json")).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(stderr.contains("note: preview.png drawn on the CPU: no EGL device"), "{stderr}");

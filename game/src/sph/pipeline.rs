@@ -218,6 +218,12 @@ impl Pipeline {
         }))
     }
 
+    /// Overwrites the accelerations (tests drive `integrate` alone with it).
+    #[cfg(test)]
+    pub(crate) fn write_acceleration(&self, acceleration: &[Float4]) -> Result<(), ComputeError> {
+        self.buffers.acceleration.write(acceleration).enq().map_err(ocl_err("writing accelerations"))
+    }
+
     /// Stage 10: moves the fluid by `dt` and ends the step.
     pub fn integrate(&mut self, dt: f64) -> Result<(), ComputeError> {
         self.kernels.integrate.set_arg("dt", dt as f32).map_err(ocl_err("setting dt"))?;
