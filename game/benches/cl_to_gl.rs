@@ -1,7 +1,8 @@
 //! What the app pays per frame to move the particles from OpenCL to OpenGL
-//! without cl_khr_gl_sharing: device -> host (the positions alone, and the
-//! whole `Frame` the app reads: positions, velocities, densities,
-//! pressures, reordered by particle id), then host -> GL vertex buffer.
+//! without cl_khr_gl_sharing: device -> host (the positions alone; the
+//! `FluidView` the app reads: four buffers in device order; and, for
+//! comparison, a whole `Frame` reordered by particle id in f64), then
+//! host -> GL vertex buffer.
 //!
 //! `cargo bench -p game --bench cl_to_gl [-- PARTICLES]` (default 1M fluid
 //! particles of the thesis scene, reflecting walls, so no boundary
@@ -54,11 +55,25 @@ fn main() -> Result<(), Box<dyn Error>> {
         sim.pipeline().read(|b| &b.state.position)?;
         Ok(())
     })?;
+    let velocities = median_ms(|| {
+        sim.pipeline().read(|b| &b.state.velocity)?;
+        Ok(())
+    })?;
+    let densities = median_ms(|| {
+        sim.pipeline().read(|b| &b.state.density)?;
+        Ok(())
+    })?;
+    println!("{:<44} {:>8.1} ms", "device -> host, velocities only", velocities);
+    println!("{:<44} {:>8.1} ms", "device -> host, densities only", densities);
     let frame = median_ms(|| {
         sim.frame()?;
         Ok(())
     })?;
-    let data = sim.frame()?;
+    let view = median_ms(|| {
+        sim.fluid_view()?;
+        Ok(())
+    })?;
+    let data = sim.fluid_view()?;
     let settings = WaterRenderDef::default();
     let upload = median_ms(|| {
         renderer.upload(&WaterParticles::new(&data, &scene, &settings).particles())?;
@@ -66,8 +81,9 @@ fn main() -> Result<(), Box<dyn Error>> {
         Ok(())
     })?;
     println!("{:<44} {:>8.1} ms", "device -> host, positions only", positions);
-    println!("{:<44} {:>8.1} ms", "device -> host, the app's whole Frame", frame);
+    println!("{:<44} {:>8.1} ms", "device -> host, a whole Frame (by id, f64)", frame);
+    println!("{:<44} {:>8.1} ms", "device -> host, the app's FluidView", view);
     println!("{:<44} {:>8.1} ms", "host -> GL vertex buffer (with colours)", upload);
-    println!("{:<44} {:>8.1} ms", "per frame in the app (Frame + upload)", frame + upload);
+    println!("{:<44} {:>8.1} ms", "per frame in the app (FluidView + upload)", view + upload);
     Ok(())
 }

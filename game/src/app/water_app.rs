@@ -180,9 +180,9 @@ impl WaterApp {
     fn draw(&mut self, window: &AppWindow) -> Result<(), CliError> {
         let Some(live) = &mut self.live else { return Ok(()) };
         let display = window.display();
-        let frame = live.sim.frame()?;
+        let view = live.sim.fluid_view()?;
         let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
-        let fluid = WaterParticles::new(&frame, &self.scene, &settings);
+        let fluid = WaterParticles::new(&view, &self.scene, &settings);
         live.renderer.upload(display, &fluid.particles())?;
         let show_walls = settings.show_boundary && !live.sim.boundary_positions().is_empty();
         if show_walls && !live.walls_uploaded {

@@ -14,7 +14,7 @@ use crate::components::WaterRenderDef;
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
 use crate::render::{SNAPSHOT_SIZE, save_snapshot};
 use crate::scene::{Scene, TimeStep, load_scene};
-use crate::sph::{Frame, Simulation, SimulationError, Stage};
+use crate::sph::{FluidView, Frame, Simulation, SimulationError, Stage};
 
 /// The scene `sph` runs when given no command and no window can be opened.
 pub const DEFAULT_SCENE: &str = "data/scenes/thesis_default.ron";
@@ -201,7 +201,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
 /// default WaterRender would draw it), or, where there is no OpenGL, the CPU
 /// preview with a one-line notice.
 fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), CliError> {
-    match save_snapshot(path, frame, scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
+    match save_snapshot(path, &FluidView::from(frame), scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
         Ok(_) => Ok(()),
         Err(e @ (RenderError::NoEglDevice(_) | RenderError::NoContext(_) | RenderError::Incompatible(_))) => {
             eprintln!("note: preview.png drawn on the CPU: {e}");

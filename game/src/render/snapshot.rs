@@ -7,7 +7,7 @@ use engine::render::{Lighting, OffscreenRenderer, RenderError};
 use super::{Overview, WaterParticles};
 use crate::components::WaterRenderDef;
 use crate::scene::Scene;
-use crate::sph::Frame;
+use crate::sph::FluidView;
 
 /// Width and height of a snapshot, pixels.
 pub const SNAPSHOT_SIZE: (u32, u32) = (1280, 720);
@@ -15,17 +15,17 @@ pub const SNAPSHOT_SIZE: (u32, u32) = (1280, 720);
 /// The dark blue-grey behind the fluid (linear RGBA), so white particles show.
 pub const BACKGROUND: [f32; 4] = [0.08, 0.09, 0.11, 1.0];
 
-/// Renders `frame` offscreen (headless EGL) as `settings` asks, framed by
+/// Renders `view` offscreen (headless EGL) as `settings` asks, framed by
 /// [`Overview`], and writes it to `path`. Returns the GL renderer's name.
 pub fn save_snapshot(
     path: &Path,
-    frame: &Frame,
+    view: &FluidView,
     scene: &Scene,
     settings: &WaterRenderDef,
     (width, height): (u32, u32),
 ) -> Result<String, RenderError> {
     let mut renderer = OffscreenRenderer::new(width, height, Lighting::default())?;
-    renderer.upload(&WaterParticles::new(frame, scene, settings).particles())?;
+    renderer.upload(&WaterParticles::new(view, scene, settings).particles())?;
     let overview = Overview::new(scene, renderer.target().aspect());
     renderer.draw(overview.view, overview.projection, BACKGROUND)?;
     renderer.save_png(path)?;
@@ -44,7 +44,7 @@ mod tests {
     fn a_2d_snapshot_draws_each_particle_where_the_overview_puts_it() {
         let text = include_str!("../../../data/scenes/dam_break_2d.ron");
         let scene = parse_scene(Path::new("dam_break_2d.ron"), text).expect("scene parses");
-        let frame = Frame {
+        let frame = crate::sph::Frame {
             time: 0.0,
             position: vec![[1.0, 0.5, 0.0], [4.5, 1.0, 0.0]],
             velocity: vec![[0.0; 3]; 2],
@@ -56,7 +56,8 @@ mod tests {
         std::fs::create_dir_all(&dir).expect("temp folder");
         let path = dir.join("snapshot.png");
         let size = (320, 180);
-        let renderer = save_snapshot(&path, &frame, &scene, &settings, size).expect("headless rendering (Mesa EGL)");
+        let view = FluidView::from(&frame);
+        let renderer = save_snapshot(&path, &view, &scene, &settings, size).expect("headless rendering (Mesa EGL)");
         let image: RgbaImage = image::open(&path).expect("the PNG reads back").to_rgba8();
 
         let overview = Overview::new(&scene, size.0 as f32 / size.1 as f32);

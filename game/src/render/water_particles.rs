@@ -1,11 +1,11 @@
-//! A frame's fluid as the billboard renderer takes it: f32 positions, one
+//! The fluid as the billboard renderer takes it: f32 positions, one
 //! scalar per particle with its colour range, and the sphere radius.
 
 use engine::render::Particles;
 
 use crate::components::{ColorField, WaterRenderDef};
 use crate::scene::Scene;
-use crate::sph::Frame;
+use crate::sph::FluidView;
 
 /// Density is coloured over rest density * (1 -/+ this): blue where the
 /// fluid is 2% expanded, white at rest, red at 2% compressed.
@@ -30,14 +30,12 @@ pub struct WaterParticles {
 }
 
 impl WaterParticles {
-    pub fn new(frame: &Frame, scene: &Scene, settings: &WaterRenderDef) -> Self {
-        let positions = frame.position.iter().map(|p| p.map(|x| x as f32)).collect();
-        let values: Vec<f32> = match settings.color_field {
-            ColorField::Speed => {
-                frame.velocity.iter().map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt() as f32).collect()
-            }
-            ColorField::Density => frame.density.iter().map(|&rho| rho as f32).collect(),
-            ColorField::Pressure => frame.pressure.iter().map(|&p| p as f32).collect(),
+    pub fn new(view: &FluidView, scene: &Scene, settings: &WaterRenderDef) -> Self {
+        let positions = view.positions.clone();
+        let values = match settings.color_field {
+            ColorField::Speed => view.speeds.clone(),
+            ColorField::Density => view.densities.clone(),
+            ColorField::Pressure => view.pressures.clone(),
         };
         let range = match settings.color_field {
             ColorField::Speed => [0.0, scene.reference_speed()],
@@ -77,14 +75,14 @@ mod tests {
             .expect("the 2D dam break parses")
     }
 
-    fn frame() -> Frame {
-        Frame {
+    fn frame() -> FluidView {
+        FluidView::from(&crate::sph::Frame {
             time: 0.0,
             position: vec![[0.5, 0.25, 0.0], [1.0, 0.5, 0.0]],
             velocity: vec![[3.0, 4.0, 0.0], [0.0, 0.0, 0.0]],
             density: vec![1000.0, 1010.0],
             pressure: vec![-5.0, 2000.0],
-        }
+        })
     }
 
     #[test]

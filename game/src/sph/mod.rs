@@ -2,6 +2,7 @@
 //! the kernel pipeline, the time-step control and the CPU reference.
 
 mod buffers;
+mod fluid_view;
 mod front;
 mod grid;
 mod kernel;
@@ -14,6 +15,7 @@ mod timestep;
 mod tuning;
 
 pub use buffers::{Buffers, ParticleState};
+pub use fluid_view::FluidView;
 pub use front::surge_front;
 pub use grid::Grid;
 pub use kernel::SmoothingKernel;

@@ -6,7 +6,7 @@ use thiserror::Error;
 
 use engine::compute::{ComputeError, OpenCLSystem};
 
-use super::{Health, Model, Pipeline, Tuning, adaptive_dt};
+use super::{FluidView, Health, Model, Pipeline, Tuning, adaptive_dt};
 use crate::scene::{DensityMethod, Layout, Scene, TimeStep, count_boundary, fluid_upper_bound};
 
 #[derive(Debug, Error)]
@@ -180,6 +180,31 @@ impl Simulation {
 
     pub fn particle_count(&self) -> usize {
         self.pipeline.particle_count()
+    }
+
+    /// The fluid as a viewer draws it: four buffers read in device order,
+    /// boundary particles left out (about 5x cheaper than [`Simulation::frame`]
+    /// at 1M particles, BENCHMARKS.md).
+    pub fn fluid_view(&self) -> Result<FluidView, SimulationError> {
+        let position = self.pipeline.read(|b| &b.state.position)?;
+        let velocity = self.pipeline.read(|b| &b.state.velocity)?;
+        let density = self.pipeline.read(|b| &b.state.density)?;
+        let pressure = self.pipeline.read(|b| &b.pressure)?;
+        let n = self.fluid_count;
+        let mut view = FluidView {
+            positions: Vec::with_capacity(n),
+            speeds: Vec::with_capacity(n),
+            densities: Vec::with_capacity(n),
+            pressures: Vec::with_capacity(n),
+        };
+        let particles = position.iter().zip(&velocity).zip(density.iter().zip(&pressure));
+        for ((p, v), (&rho, &pressure)) in particles.filter(|((_, v), _)| v[3] < 0.5) {
+            view.positions.push([p[0], p[1], p[2]]);
+            view.speeds.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
+            view.densities.push(rho);
+            view.pressures.push(pressure);
+        }
+        Ok(view)
     }
 
     /// Reads the fluid back, ordered by particle id. Density and pressure

@@ -2,7 +2,7 @@
 //! momentum in a periodic box, containment and mass.
 
 use super::pipeline_tests::opencl;
-use super::{Simulation, surge_front};
+use super::{FluidView, Simulation, surge_front};
 use crate::scene::*;
 
 fn base_scene() -> Scene {
@@ -177,4 +177,27 @@ fn the_2d_dam_break_and_the_slab_agree_on_the_surge_front() {
     // T = 6, BENCHMARKS.md), so the stated tolerance is 10% of Z.
     assert!(fronts[0] > 1.3 && fronts[0] < 2.8, "2D front Z = {}", fronts[0]);
     assert!((fronts[0] - fronts[1]).abs() < 0.10 * fronts[0], "2D Z = {} vs slab Z = {}", fronts[0], fronts[1]);
+}
+
+#[test]
+fn the_fluid_view_holds_the_frames_particles_in_device_order() {
+    let mut scene = base_scene();
+    scene.physics.walls = Walls::BoundaryParticles { layers: 2 };
+    scene.fluid[0].velocity = InitialVelocity::Uniform([1.0, -0.5, 0.25]);
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let (frame, view) = (sim.frame().unwrap(), sim.fluid_view().unwrap());
+    assert_eq!(view.len(), sim.fluid_count(), "boundary particles are left out");
+    let key = |p: [f32; 3]| p.map(f32::to_bits);
+    let mut from_frame: Vec<_> = FluidView::from(&frame).positions.into_iter().map(key).collect();
+    let mut from_view: Vec<_> = view.positions.iter().copied().map(key).collect();
+    from_frame.sort();
+    from_view.sort();
+    assert_eq!(from_frame, from_view);
+    let total = |v: &[f32]| v.iter().map(|&x| x as f64).sum::<f64>();
+    let frame_view = FluidView::from(&frame);
+    assert!((total(&view.speeds) - total(&frame_view.speeds)).abs() < 1e-3 * total(&view.speeds));
+    assert!((total(&view.densities) - total(&frame_view.densities)).abs() < 1e-6 * total(&view.densities));
 }
