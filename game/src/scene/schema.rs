@@ -119,6 +119,10 @@ pub struct Physics {
     /// The most neighbours a particle stores (`neighbours_to_find` of the thesis).
     #[serde(default = "default_neighbours")]
     pub neighbours_to_find: u32,
+    /// The instability watch stops a run when a fluid particle is compressed
+    /// more than this over rest density (rho/rho0 - 1; 1.0 = 100%).
+    #[serde(default = "default_max_compression")]
+    pub max_compression: f64,
 }
 
 fn default_dimensions() -> u32 {
@@ -131,6 +135,10 @@ fn default_gravity() -> Vec3 {
 fn default_rest_density() -> f64 {
     1000.0
 }
+fn default_max_compression() -> f64 {
+    1.0
+}
+
 fn default_neighbours() -> u32 {
     64
 }

@@ -192,6 +192,7 @@ impl Physics {
             }
         }
         positive(&["physics", "rest_density"], self.rest_density)?;
+        positive(&["physics", "max_compression"], self.max_compression)?;
         let h = match self.smoothing_length {
             SmoothingLength::Metres(h) => h,
             SmoothingLength::Spacings(k) => k * spacing,

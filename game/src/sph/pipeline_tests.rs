@@ -49,6 +49,7 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
             walls: Walls::Reflect { restitution: 0.4 },
             time_step: TimeStep::Fixed(1e-3),
             neighbours_to_find: 512,
+            max_compression: 1.0,
         },
     }
 }

@@ -31,11 +31,6 @@ pub struct Frame {
     pub pressure: Vec<f64>,
 }
 
-/// Compression (rho/rho0 - 1) beyond which a run counts as a density
-/// runaway: weakly compressible scenes stay near 1%, and the thesis's soft
-/// linear equation of state reaches about 40% in its default scene.
-pub const MAX_COMPRESSION: f64 = 1.0;
-
 /// One SPH simulation of one scene on one device.
 pub struct Simulation {
     scene: Scene,
@@ -101,21 +96,22 @@ impl Simulation {
     }
 
     /// Advances by one time step. Every step is watched before it moves
-    /// anything: a NaN or infinity, a density runaway (compression over
-    /// [`MAX_COMPRESSION`]) or fluid outside the domain stops the run with
+    /// anything: a NaN or infinity, a density runaway (compression over the
+    /// scene's `max_compression`) or fluid outside the domain stops the run with
     /// the step, the time and the cause, before anything bad is written out.
     pub fn step(&mut self) -> Result<(), SimulationError> {
         self.pipeline.find_neighbours()?;
         self.pipeline.compute_forces()?;
         self.health = self.pipeline.health()?;
         let h = &self.health;
+        let bound = self.scene.physics.max_compression;
         let cause = if h.non_finite > 0 {
             Some(format!("{} fluid particles hold NaN or infinite values", h.non_finite))
-        } else if h.max_compression > MAX_COMPRESSION {
+        } else if h.max_compression > bound {
             Some(format!(
-                "density runaway: a fluid particle is compressed {:.0}% over rest density (the bound is {:.0}%)",
+                "density runaway: a fluid particle is compressed {:.0}% over rest density (the scene's max_compression is {:.0}%)",
                 100.0 * h.max_compression,
-                100.0 * MAX_COMPRESSION
+                100.0 * bound
             ))
         } else if h.escaped > 0 {
             Some(format!("{} fluid particles left the domain (through a wall)", h.escaped))
