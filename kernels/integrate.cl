@@ -20,6 +20,14 @@ inline float wrap(float x, float lo, float size) {
     return y >= lo + size ? lo : y;
 }
 
+// One axis of (position, velocity): wrapped on a periodic axis, else
+// reflected at [wall_lo, wall_hi]. `periodic` is a build-time constant, so
+// the branch folds away. (2D scenes leave z alone: the plane z = 0.)
+inline float2 keep_in_axis(float2 xv, int periodic, float grid_lo, float size, float wall_lo, float wall_hi) {
+    if (periodic) return (float2)(wrap(xv.x, grid_lo, size), xv.y);
+    return reflect_axis(xv, wall_lo, wall_hi);
+}
+
 __kernel void integrate(__global float4* position, __global float4* velocity, __global const float4* acceleration,
                         __global float* density, __global const float* density_rate,
                         __global const float4* obstacles, uint obstacle_count, float dt, uint particle_count) {
@@ -33,28 +41,16 @@ __kernel void integrate(__global float4* position, __global float4* velocity, __
     density[i] += density_rate[i] * dt;
 #endif
     p.xyz += v.xyz * dt;
-#if PERIODIC_X
-    p.x = wrap(p.x, GRID_MIN_X, DOMAIN_SIZE_X);
-#else
-    float2 rx = reflect_axis((float2)(p.x, v.x), WALL_MIN_X, WALL_MAX_X);
-    p.x = rx.x;
-    v.x = rx.y;
-#endif
-#if PERIODIC_Y
-    p.y = wrap(p.y, GRID_MIN_Y, DOMAIN_SIZE_Y);
-#else
-    float2 ry = reflect_axis((float2)(p.y, v.y), WALL_MIN_Y, WALL_MAX_Y);
-    p.y = ry.x;
-    v.y = ry.y;
-#endif
-#if DIMENSIONS == 2
-    // the plane z = 0: nothing moves out of it
-#elif PERIODIC_Z
-    p.z = wrap(p.z, GRID_MIN_Z, DOMAIN_SIZE_Z);
-#else
-    float2 rz = reflect_axis((float2)(p.z, v.z), WALL_MIN_Z, WALL_MAX_Z);
-    p.z = rz.x;
-    v.z = rz.y;
+    float2 x = keep_in_axis((float2)(p.x, v.x), PERIODIC_X, GRID_MIN_X, DOMAIN_SIZE_X, WALL_MIN_X, WALL_MAX_X);
+    float2 y = keep_in_axis((float2)(p.y, v.y), PERIODIC_Y, GRID_MIN_Y, DOMAIN_SIZE_Y, WALL_MIN_Y, WALL_MAX_Y);
+    p.x = x.x;
+    v.x = x.y;
+    p.y = y.x;
+    v.y = y.y;
+#if DIMENSIONS == 3
+    float2 z = keep_in_axis((float2)(p.z, v.z), PERIODIC_Z, GRID_MIN_Z, DOMAIN_SIZE_Z, WALL_MIN_Z, WALL_MAX_Z);
+    p.z = z.x;
+    v.z = z.y;
 #endif
     for (uint o = 0; o < obstacle_count; ++o) {
         float3 lo = obstacles[2 * o].xyz, hi = obstacles[2 * o + 1].xyz;

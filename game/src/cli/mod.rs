@@ -17,7 +17,7 @@ use engine::compute::ComputeError;
 use engine::data::DataError;
 use engine::render::RenderError;
 
-use crate::output::{FrameFormat, OutputError};
+use crate::output::OutputError;
 use crate::sph::SimulationError;
 
 /// GPU SPH fluid simulator: OpenCL kernels, headless runs, benchmarks.
@@ -81,9 +81,4 @@ pub fn run_cli(cli: Cli) -> Result<ExitCode, CliError> {
         Some(Command::Validate { .. }) => Err(CliError::NotYet("validate")),
         Some(Command::Study { .. }) => Err(CliError::NotYet("study")),
     }
-}
-
-/// The frame format flag, shared by `run`.
-pub(crate) fn default_format() -> FrameFormat {
-    FrameFormat::Csv
 }

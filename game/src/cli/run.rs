@@ -9,7 +9,7 @@ use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 use engine::render::RenderError;
 
-use super::{CliError, default_format};
+use super::CliError;
 use crate::components::WaterRenderDef;
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
 use crate::render::{SNAPSHOT_SIZE, save_snapshot};
@@ -23,7 +23,7 @@ pub const DEFAULT_SCENE: &str = "data/scenes/thesis_default.ron";
 pub struct RunArgs {
     /// The scene file (data/scenes/*.ron).
     pub scene: PathBuf,
-    /// Run without a window (the only mode until the app exists).
+    /// Run without a window (`run` never opens one; `sph app` does).
     #[arg(long)]
     pub headless: bool,
     /// OpenCL device: a substring of "platform / device" (see `sph devices`).
@@ -42,7 +42,7 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 0.0)]
     pub every: f64,
     /// Frame file format.
-    #[arg(long, value_enum, default_value_t = default_format())]
+    #[arg(long, value_enum, default_value_t = FrameFormat::Csv)]
     pub format: FrameFormat,
     /// Override the scene's particle spacing (metres).
     #[arg(long)]
@@ -55,8 +55,8 @@ pub struct RunArgs {
     pub cfl: Option<f64>,
 }
 
-/// `sph` with no command: a headless run of the default scene (the window
-/// comes with the rendering issue).
+/// `sph` with no command: a headless run of the default scene (`sph app`
+/// opens the window; `./run.sh` picks between them).
 pub fn run_default() -> Result<ExitCode, CliError> {
     eprintln!("no command given: running {DEFAULT_SCENE} headless for 1 s into out/default (see `sph --help`)");
     run(&RunArgs {
