@@ -1,31 +1,22 @@
 // Definitions shared by every SPH kernel. The host defines the grid, the
-// domain and the model with -D options (game/src/sph/defines.rs); nothing
+// domain and the model with -D options (game/src/sph/model.rs); nothing
 // here branches on the model at run time.
 //
-// Particle layout (one entry per particle, kept in cell order by the sort):
-//   position: xyz in metres, w = the particle's mass: rho V for a fluid
-//             particle (its initial density and lattice volume); for a
-//             boundary particle rho0 V_b (V_b its lattice cell's volume), or
-//             with summation density Akinci et al.'s (2012) Psi_b
-//   velocity: xyz in m/s, w = 1 for a boundary particle, 0 for fluid
-//   particle_id: the particle's index in the scene (stable across steps)
+// Two sets of particles, with index spaces of their own:
+//   fluid particles, re-sorted by cell every step (`particle_count` of them):
+//     position: xyz in metres, w = the particle's mass rho V (its initial
+//               density and lattice cell's volume)
+//     velocity: xyz in m/s (w unused)
+//     particle_id: the particle's index in the scene (stable across steps)
+//     density: carried by the continuity equation, or summed each step
+//   boundary particles (walls and obstacles), static, sorted by cell once:
+//     boundary_position: xyz in metres, w = rho0 V_b (V_b the particle's
+//               lattice cell), or with summation density Akinci et al.'s
+//               (2012) Psi_b
+// Each set has its cell table (`cell_start`, `boundary_cell_start`): the
+// particles of the cell with sort key k are [start[k], start[k + 1]).
 
-#define IS_BOUNDARY(velocity) ((velocity).w > 0.5f)
 #define CELL_COUNT (GRID_CELLS_X * GRID_CELLS_Y * GRID_CELLS_Z)
-// A particle searches the 2^D cells towards its octant (quadrant in 2D);
-// the voxel-neighbour table holds 2^D of them for each of the 2^D octants.
-#define SEARCH_CELLS (1 << DIMENSIONS)
-#define SEARCH_TABLE (SEARCH_CELLS * SEARCH_CELLS)
-
-// Where the k-th neighbour of particle i is stored in the neighbour map.
-// Interleaved (k-major) on GPUs, so the work-items of a group read
-// consecutive entries; particle-major on CPUs, where one work-item's list
-// then sits in one cache line run. Every kernel using it has `particle_count`.
-#if NEIGHBOURS_INTERLEAVED
-#define NEIGHBOUR_SLOT(i, k) ((k) * particle_count + (i))
-#else
-#define NEIGHBOUR_SLOT(i, k) ((i) * NEIGHBOURS_TO_FIND + (k))
-#endif
 
 // The integer cell of a position, clamped into the grid.
 inline int4 cell_of(float4 p) {
@@ -35,8 +26,29 @@ inline int4 cell_of(float4 p) {
     return (int4)(clamp(cx, 0, GRID_CELLS_X - 1), clamp(cy, 0, GRID_CELLS_Y - 1), clamp(cz, 0, GRID_CELLS_Z - 1), 0);
 }
 
+// The cell's index with x fastest (the voxel table of the octant search).
 inline int cell_index(int4 c) {
     return c.x + GRID_CELLS_X * (c.y + GRID_CELLS_Y * c.z);
+}
+
+// The key particles are sorted by: the cell index (x fastest, so the cells
+// of an x-row are consecutive keys), or with CELL_ORDER_MORTON the cell's
+// Z-order code: the bits of x, y and z interleaved from the lowest up, each
+// axis with as many bits as its cell count needs (KEY_BITS_*), so that cells
+// near in space are near in memory (Morton 1966). Twin: Grid::cell_key.
+inline uint cell_key(int4 c) {
+#if CELL_ORDER_MORTON
+    uint key = 0;
+    int bit = 0;
+    for (int level = 0; level < KEY_LEVELS; ++level) {
+        if (level < KEY_BITS_X) key |= (uint)((c.x >> level) & 1) << bit++;
+        if (level < KEY_BITS_Y) key |= (uint)((c.y >> level) & 1) << bit++;
+        if (level < KEY_BITS_Z) key |= (uint)((c.z >> level) & 1) << bit++;
+    }
+    return key;
+#else
+    return (uint)cell_index(c);
+#endif
 }
 
 // The displacement a - b, by the minimum image on periodic axes.

@@ -17,112 +17,99 @@ inline float equation_of_state(float rho) {
 #endif
 }
 
-// Summation: rho_i = m_i W(0) + sum_j w_j W(|x_i - x_j|), w_j = m_j for
-// fluid and Akinci's Psi_b for boundary neighbours (position.w holds it).
-// Continuity: rho_i is carried; here it is advanced by the rate that
-// compute_density_rate found at the current positions and velocities, over
-// the `dt` integrated since the last force computation (0 before the first
-// step). The rate of the new velocities makes (v, rho) a symplectic Euler
-// pair, as (v, x) already is (Hairer, Lubich & Wanner 2006, sec. VI.3): the
-// density of a summation is likewise that of the end-of-step positions. With
-// the rate of the old velocities (explicit Euler in rho) every acoustic mode
-// grows by (omega dt)^2 / 2 per step, and a tank at rest heats up.
-__kernel void compute_density_pressure(__global const float4* position, __global const float4* velocity,
-                                       __global const uint* neighbours, __global const uint* neighbour_count,
-                                       __global float* density, __global const float* density_rate,
-                                       __global float* pressure, float dt, uint particle_count) {
+#if DENSITY_SUMMATION
+// Summation: rho_i = m_i W(0) + sum_j m_j W(|x_i - x_j|) + sum_b Psi_b W(|x_i - x_b|),
+// Akinci et al.'s (2012) weights Psi_b in boundary_position.w.
+__kernel void compute_density_pressure(__global const float4* position, __global float* density,
+                                       __global float* pressure, NEIGHBOUR_SEARCH_ARGS, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
-    if (IS_BOUNDARY(velocity[i])) {
-#if DENSITY_SUMMATION
-        density[i] = REST_DENSITY;
-#endif
-        pressure[i] = 0.0f;
-        return;
-    }
-#if DENSITY_SUMMATION
-    float4 p = position[i];
-    float rho = p.w * kernel_w(0.0f);
-    uint count = neighbour_count[i];
-    for (uint k = 0; k < count; ++k) {
-        float4 q = position[neighbours[NEIGHBOUR_SLOT(i, k)]];
-        rho += q.w * kernel_w(length(displacement(p, q)));
-    }
-#else
-    float rho = density[i] + density_rate[i] * dt;
-#endif
+    float4 p_i = position[i];
+    float rho = p_i.w * kernel_w(0.0f);
+    FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
+        rho += p_j.w * kernel_w(r);
+    END_FOR_EACH_NEIGHBOUR
+    FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
+        rho += p_b.w * kernel_w(r);
+    END_FOR_EACH_NEIGHBOUR
     density[i] = rho;
     pressure[i] = equation_of_state(rho);
 }
 
-// The continuity equation (Monaghan 1992), d rho_i/dt = sum_j w_j (v_i - v_j) . grad W_ij
-// (v_b = 0 for boundary particles, whose w_b W_ib is their share of rho_i),
-// plus Molteni & Colagrossi's (2009) diffusion over fluid neighbours
+// Akinci et al.'s (2012, eq. 4-5) boundary weight Psi_b = rho0 / sum_{k in
+// boundary} W_bk (itself included), written into boundary_position.w; run
+// once (the boundary is static), with summation density only. On a wall of
+// several layers it over-weights the layers at the wall's faces (x1.33 in
+// 2D with three layers), so a summation finds the first row of fluid 8%
+// over rest density: that excess is what keeps splashes out of the walls
+// under summation. The continuity equation keeps rho0 V_b, V_b the
+// particle's lattice cell. The cells are searched as by the cell list
+// whichever search the scene chose (the octant grid's cells are wider).
+__kernel void compute_boundary_volume(__global float4* boundary_position, __global const uint* boundary_cell_start,
+                                      uint boundary_count) {
+    uint b = get_global_id(0);
+    if (b >= boundary_count) return;
+    float4 p_b = boundary_position[b];
+    float sum = 0.0f;
+    FOR_EACH_IN_CELLS(boundary_cell_start, boundary_position, p_b, k, p_k, d, r, false, SEARCH_ROWS)
+        sum += kernel_w(r);
+    END_FOR_EACH_IN_CELLS
+    // only w is written, and the sum reads only positions
+    boundary_position[b].w = REST_DENSITY / sum;
+}
+#endif
+
+#if DENSITY_CONTINUITY
+// The continuity equation (Monaghan 1992), d rho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij
+// + sum_b w_b v_i . grad W_ib (boundary particles at rest, whose w_b W_ib is
+// their share of rho_i), plus Molteni & Colagrossi's (2009) diffusion over
+// fluid neighbours
 //     delta h c0 sum_j 2 (rho_ji - rho_ji^H) (x_j - x_i) . grad W_ij / (r^2 + 0.01 h^2) m_j / rho_j
 // where rho_ji^H = rho0 g . (x_j - x_i) / c0^2 is the hydrostatic part of the
 // density difference, which is not diffused (Fourtakas et al. 2019, linearised):
 // without it the diffusion drains the hydrostatic density gradient. Boundary
 // neighbours add no diffusion, no density flux through a wall: a boundary
 // particle's state is the fluid particle's extrapolated along gravity
-// (forces.cl), whose density difference is all hydrostatic part.
+// (pressure_term.cl), whose density difference is all hydrostatic part.
+//
+// The carried density is then advanced by this rate over the step that
+// moved the particles here (the record's, when `advance` is set and the
+// batch runs): new_density = density + dt d rho/dt, and the pressure follows.
+// The rate of the new positions and velocities makes (v, rho) a symplectic
+// Euler pair, as (v, x) already is (Hairer, Lubich & Wanner 2006, sec.
+// VI.3): the density of a summation is likewise that of the end-of-step
+// positions. With the rate of the old velocities (explicit Euler in rho)
+// every acoustic mode grows by (omega dt)^2 / 2 per step, and a tank at rest
+// heats up. The neighbours' densities are read from `density` while the
+// new ones go to `new_density` (the host swaps the two), so no work-item
+// reads a density another has advanced.
 __kernel void compute_density_rate(__global const float4* position, __global const float4* velocity,
-                                   __global const float* density, __global const uint* neighbours,
-                                   __global const uint* neighbour_count, __global float* density_rate,
-                                   uint particle_count) {
+                                   __global const float* density, __global float* new_density,
+                                   __global float* pressure, __global const StepRecord* record, uint advance,
+                                   NEIGHBOUR_SEARCH_ARGS, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
-    float4 vi = velocity[i];
-    if (IS_BOUNDARY(vi)) {
-        density_rate[i] = 0.0f;
-        return;
-    }
-    float4 pi = position[i];
-    float drho = 0.0f;
-#if DENSITY_DIFFUSION
+    float4 p_i = position[i];
+    float3 v_i = velocity[i].xyz;
     float rho_i = density[i];
-#endif
-    uint count = neighbour_count[i];
-    for (uint k = 0; k < count; ++k) {
-        uint j = neighbours[NEIGHBOUR_SLOT(i, k)];
-        float4 pj = position[j];
-        float4 vj = velocity[j];
-        float3 d = displacement(pi, pj);
-        float3 grad = kernel_grad(d, length(d));
-        if (IS_BOUNDARY(vj)) {
-            drho += pj.w * dot(vi.xyz, grad);
-            continue;
-        }
-        drho += pj.w * dot(vi.xyz - vj.xyz, grad);
+    float rate = 0.0f;
+    FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
+        float3 grad = kernel_grad(d, r);
+        rate += p_j.w * dot(v_i - velocity[j].xyz, grad);
 #if DENSITY_DIFFUSION
         float rho_j = density[j];
         float hydrostatic = REST_DENSITY * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d)
                             / (SPEED_OF_SOUND * SPEED_OF_SOUND);
-        drho += DIFFUSION_DELTA * SMOOTHING_LENGTH * SPEED_OF_SOUND * 2.0f * (rho_j - rho_i - hydrostatic)
-                * dot(-d, grad) / (dot(d, d) + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH) * pj.w / rho_j;
+        rate += DIFFUSION_DELTA * SMOOTHING_LENGTH * SPEED_OF_SOUND * 2.0f * (rho_j - rho_i - hydrostatic)
+                * dot(-d, grad) / (dot(d, d) + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH) * p_j.w / rho_j;
 #endif
-    }
-    density_rate[i] = drho;
+    END_FOR_EACH_NEIGHBOUR
+    FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
+        rate += p_b.w * dot(v_i, kernel_grad(d, r));
+    END_FOR_EACH_NEIGHBOUR
+    float rho = rho_i;
+    if (advance && step_running(record)) rho += step_dt(record) * rate;
+    new_density[i] = rho;
+    pressure[i] = equation_of_state(rho);
 }
-
-// Akinci et al.'s (2012, eq. 4-5) boundary weight Psi_b = rho0 / sum_{k in
-// boundary} W_bk, written into position.w; run once (the boundary is
-// static), with summation density only (see forces.cl). On a wall of
-// several layers it over-weights the layers at the wall's faces (x1.33 in
-// 2D with three layers), so a summation finds the first row of fluid 8%
-// over rest density: that excess is what keeps splashes out of the walls
-// under summation. The continuity equation keeps rho0 V_b, V_b the
-// particle's lattice cell.
-__kernel void compute_boundary_volume(__global float4* position, __global const float4* velocity,
-                                      __global const uint* neighbours, __global const uint* neighbour_count,
-                                      uint particle_count) {
-    uint i = get_global_id(0);
-    if (i >= particle_count || !IS_BOUNDARY(velocity[i])) return;
-    float4 p = position[i];
-    float sum = kernel_w(0.0f);
-    uint count = neighbour_count[i];
-    for (uint k = 0; k < count; ++k) {
-        uint j = neighbours[NEIGHBOUR_SLOT(i, k)];
-        if (IS_BOUNDARY(velocity[j])) sum += kernel_w(length(displacement(p, position[j])));
-    }
-    position[i].w = REST_DENSITY / sum;
-}
+#endif

@@ -1,13 +1,18 @@
-// The uniform grid of the neighbour search (the thesis's voxel grid).
-// Cells are at least twice the support radius wide, so a particle finds all
-// its neighbours in the 2 x 2 x 2 cells (2 x 2 in 2D) towards the octant of
-// its cell it lies in.
+// The uniform grid of the neighbour search (the thesis's voxel grid): each
+// particle's cell key, the sort by key, and the cell table of the sorted
+// particles. The same kernels build the boundary set's table, once.
 
-// For each cell and each of its 2^D octants, the 2^D cells (itself
-// included) a particle in that octant searches; -1 where the grid ends on a
-// wall axis. Periodic axes wrap. Entry [cell * SEARCH_TABLE + octant *
-// SEARCH_CELLS + k] (64 per cell in 3D, 16 in 2D), octant bit 0 = x upper
-// half, bit 1 = y, bit 2 = z.
+// The octant search (the thesis): cells are at least twice the support
+// radius wide, so a particle finds all its neighbours in the 2 x 2 x 2
+// cells (2 x 2 in 2D) towards the octant of its cell it lies in. For each
+// cell and each of its 2^D octants, the 2^D cells (itself included) a
+// particle in that octant searches; -1 where the grid ends on a wall axis.
+// Periodic axes wrap. Entry [cell * SEARCH_TABLE + octant * SEARCH_CELLS +
+// k] (64 per cell in 3D, 16 in 2D) holds the searched cell's key, octant
+// bit 0 = x upper half, bit 1 = y, bit 2 = z.
+#define SEARCH_CELLS (1 << DIMENSIONS)
+#define SEARCH_TABLE (SEARCH_CELLS * SEARCH_CELLS)
+
 __kernel void find_voxel_neighbours(__global int* voxel_neighbours) {
     int cell = get_global_id(0);
     if (cell >= CELL_COUNT) return;
@@ -34,21 +39,21 @@ __kernel void find_voxel_neighbours(__global int* voxel_neighbours) {
                 c[a] = v;
             }
             voxel_neighbours[cell * SEARCH_TABLE + octant * SEARCH_CELLS + k] =
-                valid ? c[0] + GRID_CELLS_X * (c[1] + GRID_CELLS_Y * c[2]) : -1;
+                valid ? (int)cell_key((int4)(c[0], c[1], c[2], 0)) : -1;
         }
     }
 }
 
-// Cell of each particle as a (key, value) pair for the sort.
+// The cell key of each particle as a (key, value) pair for the sort.
 __kernel void hash_particles(__global const float4* position, __global uint* particle_cell,
                              __global uint* particle_index, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
-    particle_cell[i] = (uint)cell_index(cell_of(position[i]));
+    particle_cell[i] = cell_key(cell_of(position[i]));
     particle_index[i] = i;
 }
 
-// Gathers the particle state into the sorted order (density too when the
+// Gathers the fluid state into the sorted order (the density too when the
 // continuity equation carries it from step to step).
 __kernel void sort_post_pass(__global const uint* particle_index, __global const float4* position,
                              __global const float4* velocity, __global const uint* particle_id,
@@ -68,27 +73,27 @@ __kernel void sort_post_pass(__global const uint* particle_index, __global const
 
 #define EMPTY_CELL 0xffffffffu
 
-// First sorted index of each non-empty cell; cell_start[CELL_COUNT] = N.
-// cell_start must be filled with EMPTY_CELL before.
+// First sorted index of each key that holds particles; cell_start[KEY_COUNT]
+// = the particle count. cell_start must be filled with EMPTY_CELL before.
 __kernel void find_index(__global const uint* particle_cell, __global uint* cell_start, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
-    uint cell = particle_cell[i];
-    if (i == 0 || particle_cell[i - 1] != cell) cell_start[cell] = i;
-    if (i == particle_count - 1) cell_start[CELL_COUNT] = particle_count;
+    uint key = particle_cell[i];
+    if (i == 0 || particle_cell[i - 1] != key) cell_start[key] = i;
+    if (i == particle_count - 1) cell_start[KEY_COUNT] = particle_count;
 }
 
-// Fills each empty cell with the start of the next non-empty one, so the
-// particles of cell c are [cell_start[c], cell_start[c + 1]). Found by a
-// binary search in the sorted cells: O(log N) per empty cell, however long
-// the run of empty cells.
+// Fills each empty key with the start of the next one that holds particles,
+// so the particles of key k are [cell_start[k], cell_start[k + 1]). Found
+// by a binary search in the sorted keys: O(log N) per empty key, however
+// long the run of empty keys. With no particles at all every start is 0.
 __kernel void index_post_pass(__global const uint* particle_cell, __global uint* cell_start, uint particle_count) {
-    uint cell = get_global_id(0);
-    if (cell >= CELL_COUNT || cell_start[cell] != EMPTY_CELL) return;
+    uint key = get_global_id(0);
+    if (key > KEY_COUNT || cell_start[key] != EMPTY_CELL) return;
     uint lo = 0, hi = particle_count;
     while (lo < hi) {
         uint mid = lo + (hi - lo) / 2;
-        if (particle_cell[mid] < cell) lo = mid + 1; else hi = mid;
+        if (particle_cell[mid] < key) lo = mid + 1; else hi = mid;
     }
-    cell_start[cell] = lo;
+    cell_start[key] = lo;
 }

@@ -1,13 +1,17 @@
 // One pass over the fluid for the time-step control and the instability
-// watch. Per work group, partial[2 g] holds the largest speed, the largest
-// acceleration, the largest compression rho/rho0 - 1 and the number of
-// particles holding a non-finite value; partial[2 g + 1] the number of
-// particles more than half a spacing outside the domain on a wall axis
-// (ESCAPE_MIN/MAX), the kinetic energy sum m |v|^2 / 2 and the potential
-// energy sum -m g.(x - GRID_MIN) of the group's finite particles (m = the
-// mass in position.w). The host combines the groups (a few KB) and sums the
-// f32 energies in f64.
+// watch (step_control.cl combines the groups). Per work group, partial[2 g]
+// holds the largest speed, the largest acceleration, the largest
+// compression rho/rho0 - 1 and the number of particles holding a non-finite
+// value; partial[2 g + 1] the number of particles more than half a spacing
+// outside the domain on a wall axis (ESCAPE_MIN/MAX), the kinetic energy
+// sum m |v|^2 / 2 and the potential energy sum -m g.(x - GRID_MIN) of the
+// group's finite particles (m = the mass in position.w).
 #define HEALTH_GROUP 64
+
+// Two partial maxima combined (counts add up in w).
+inline float4 combine_maxima(float4 a, float4 b) {
+    return (float4)(fmax(a.x, b.x), fmax(a.y, b.y), fmax(a.z, b.z), a.w + b.w);
+}
 
 inline int escaped(float4 p) {
     int out = 0;
@@ -23,16 +27,17 @@ inline int escaped(float4 p) {
     return out;
 }
 
-__kernel void reduce_health(__global const float4* position, __global const float4* velocity,
-                            __global const float4* acceleration, __global const float* density,
-                            __global const float* pressure, __global float4* partial, uint particle_count) {
+__kernel __attribute__((reqd_work_group_size(HEALTH_GROUP, 1, 1)))
+void reduce_health(__global const float4* position, __global const float4* velocity,
+                   __global const float4* acceleration, __global const float* density,
+                   __global const float* pressure, __global float4* partial, uint particle_count) {
     __local float4 maxima[HEALTH_GROUP];
     __local float4 sums[HEALTH_GROUP];
     uint i = get_global_id(0);
     uint l = get_local_id(0);
     float4 m = (float4)(0.0f);
     float4 s = (float4)(0.0f);
-    if (i < particle_count && !IS_BOUNDARY(velocity[i])) {
+    if (i < particle_count) {
         float4 p = position[i], v = velocity[i], a = acceleration[i];
         float rho = density[i];
         int finite = isfinite(p.x) && isfinite(p.y) && isfinite(p.z) && isfinite(v.x) && isfinite(v.y)
@@ -51,9 +56,7 @@ __kernel void reduce_health(__global const float4* position, __global const floa
     barrier(CLK_LOCAL_MEM_FENCE);
     for (uint r = HEALTH_GROUP / 2; r > 0; r >>= 1) {
         if (l < r) {
-            float4 o = maxima[l + r];
-            float4 t = maxima[l];
-            maxima[l] = (float4)(fmax(t.x, o.x), fmax(t.y, o.y), fmax(t.z, o.z), t.w + o.w);
+            maxima[l] = combine_maxima(maxima[l], maxima[l + r]);
             sums[l] += sums[l + r];
         }
         barrier(CLK_LOCAL_MEM_FENCE);

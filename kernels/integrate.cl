@@ -1,6 +1,7 @@
-// Semi-implicit Euler: v += a dt, x += v dt (fluid particles only). The
-// continuity equation's density follows at the next force computation
-// (compute_density_pressure), from the rate of these new velocities.
+// Semi-implicit Euler: v += a dt, x += v dt, with the record's dt, while
+// the batch runs (step_control.cl). The continuity equation's density
+// follows at the next force computation (compute_density_rate), from the
+// rate of these new velocities.
 // Periodic axes wrap. On wall axes a particle that leaves [WALL_MIN, WALL_MAX]
 // (the domain) is reflected: its position mirrored at the wall and its
 // normal velocity reversed and scaled by RESTITUTION (the thesis). Box
@@ -34,11 +35,12 @@ inline float2 keep_in_axis(float2 xv, int periodic, float grid_lo, float size, f
 }
 
 __kernel void integrate(__global float4* position, __global float4* velocity, __global const float4* acceleration,
-                        __global const float4* obstacles, uint obstacle_count, float dt, uint particle_count) {
+                        __global const float4* obstacles, uint obstacle_count, __global const StepRecord* record,
+                        uint particle_count) {
     uint i = get_global_id(0);
-    if (i >= particle_count) return;
+    if (i >= particle_count || !step_running(record)) return;
+    float dt = step_dt(record);
     float4 v = velocity[i];
-    if (IS_BOUNDARY(v)) return;
     float4 p = position[i];
     v.xyz += acceleration[i].xyz * dt;
     p.xyz += v.xyz * dt;

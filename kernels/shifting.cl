@@ -15,34 +15,35 @@
 // component removed, Lind et al. 2012), and at walls the missing support
 // does the same.
 
-// grad C_i over all neighbours (a shifting scene has no boundary particles).
-__kernel void compute_shift(__global const float4* position, __global const float4* velocity,
-                            __global const float* density, __global const uint* neighbours,
-                            __global const uint* neighbour_count, __global float4* shift, uint particle_count) {
+#if SHIFTING
+// grad C_i over the fluid neighbours (a shifting scene has no boundary particles).
+__kernel void compute_shift(__global const float4* position, __global const float* density, NEIGHBOUR_SEARCH_ARGS,
+                            __global float4* shift, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
+    float4 p_i = position[i];
     float3 grad_c = (float3)(0.0f);
-    if (!IS_BOUNDARY(velocity[i])) {
-        float4 pi = position[i];
-        uint count = neighbour_count[i];
-        for (uint k = 0; k < count; ++k) {
-            uint j = neighbours[NEIGHBOUR_SLOT(i, k)];
-            float4 pj = position[j];
-            float3 d = displacement(pi, pj);
-            grad_c += (pj.w / density[j]) * kernel_grad(d, length(d));
-        }
-    }
+    FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
+        grad_c += (p_j.w / density[j]) * kernel_grad(d, r);
+    END_FOR_EACH_NEIGHBOUR
     shift[i] = (float4)(grad_c, 0.0f);
 }
 
+// D = A h |v|max dt of the step just integrated (A = SHIFT_COEFFICIENT;
+// |v|max of the state it started from, still in the record). Twin:
+// Model::shift_coefficient.
+inline float shift_coefficient(__global const StepRecord* record) {
+    return SHIFT_COEFFICIENT * SMOOTHING_LENGTH * record->max_speed * step_dt(record);
+}
+
 // x_i -= D grad C_i, wrapped on the periodic axes as `integrate` does (the
-// only axes a shifting scene has).
-__kernel void apply_shift(__global float4* position, __global const float4* velocity,
-                          __global const float4* shift, float coefficient, uint particle_count) {
+// only axes a shifting scene has), while the batch runs.
+__kernel void apply_shift(__global float4* position, __global const float4* shift,
+                          __global const StepRecord* record, uint particle_count) {
     uint i = get_global_id(0);
-    if (i >= particle_count || IS_BOUNDARY(velocity[i])) return;
+    if (i >= particle_count || !step_running(record)) return;
     float4 p = position[i];
-    p.xyz -= coefficient * shift[i].xyz;
+    p.xyz -= shift_coefficient(record) * shift[i].xyz;
 #if PERIODIC_X
     p.x = wrap(p.x, GRID_MIN_X, DOMAIN_SIZE_X);
 #endif
@@ -54,3 +55,4 @@ __kernel void apply_shift(__global float4* position, __global const float4* velo
 #endif
     position[i] = p;
 }
+#endif

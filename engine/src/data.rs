@@ -53,9 +53,12 @@ impl DataError {
 }
 
 /// The RON options every loader uses: newtype variants may be written without
-/// the inner parentheses (`Camera(fov_degrees: 60.0)` instead of `Camera((...))`).
+/// the inner parentheses (`Camera(fov_degrees: 60.0)` instead of
+/// `Camera((...))`), and optional fields without `Some` (`neighbours_to_find:
+/// 96`; `Some(96)` reads the same).
 pub fn ron_options() -> ron::Options {
-    ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
+    use ron::extensions::Extensions;
+    ron::Options::default().with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES | Extensions::IMPLICIT_SOME)
 }
 
 /// Parses RON text; `file` names it in errors.

@@ -101,6 +101,13 @@ impl RadixSort {
         })
     }
 
+    /// Device bytes of the sort's scratch as it stands (it grows to the
+    /// largest length sorted so far), the scan's included.
+    pub fn device_bytes(&self) -> u64 {
+        let scratch = self.scratch.as_ref().map_or(0, |s| s.keys.len() + s.values.len() + s.histogram.len());
+        (scratch * size_of::<u32>()) as u64 + self.scan.device_bytes()
+    }
+
     /// Enqueues a stable sort of the first `len` pairs `(keys[i], values[i])`
     /// by key, in place: afterwards both buffers hold the sorted pairs, and
     /// pairs with equal keys are in their input order. Keys must be below

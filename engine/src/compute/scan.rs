@@ -107,6 +107,12 @@ impl PrefixScan {
         self.enqueue_level(input, output, len, 0)
     }
 
+    /// Device bytes of the scan's scratch (the block sums of every level) and total.
+    pub fn device_bytes(&self) -> u64 {
+        let words: usize = self.level_sums.iter().map(Buffer::len).sum::<usize>() + self.total.len();
+        (words * size_of::<u32>()) as u64
+    }
+
     /// A one-value device buffer holding the sum of the values of the last
     /// scan (0 after an empty one), for kernels that need it.
     pub fn total(&self) -> &Buffer<u32> {

@@ -51,7 +51,8 @@ impl OpenCLSystem {
     }
 
     /// Builds a program from one or more sources (concatenated in order)
-    /// with the given definitions. A failed build returns the compiler's log
+    /// with the given definitions, keeping the kernels' argument names
+    /// (`-cl-kernel-arg-info`). A failed build returns the compiler's log
     /// and the names of the sources.
     pub fn build_program(&self, sources: &[KernelSource], defines: &Defines) -> Result<Program, ComputeError> {
         let name = sources.iter().map(|s| s.name).collect::<Vec<_>>().join(" + ");
@@ -60,7 +61,7 @@ impl OpenCLSystem {
             // A #line directive keeps the compiler's line numbers those of the file.
             builder.src(format!("#line 1 \"{}\"\n{}\n", source.name, source.text));
         }
-        builder.devices(self.entry.device).cmplr_opt(defines.options());
+        builder.devices(self.entry.device).cmplr_opt(format!("-cl-kernel-arg-info {}", defines.options()));
         builder.build(&self.context).map_err(|e| ComputeError::Build {
             program: name,
             device: self.entry.label(),

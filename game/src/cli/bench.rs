@@ -66,7 +66,7 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
             scene.physics.smoothing_length = SmoothingLength::Spacings(k);
         }
         if let Some(n) = args.neighbours {
-            scene.physics.neighbours_to_find = n;
+            scene.physics.neighbours_to_find = Some(n);
         }
         scene.validate().map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
         let default = Tuning::for_device(cl.device());
@@ -97,7 +97,10 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
         println!("{line}");
         let overflow = sim.pipeline().overflow()?;
         if overflow > 0 {
-            println!("          ({overflow} particles hit neighbours_to_find = {})", scene.physics.neighbours_to_find);
+            println!(
+                "          ({overflow} particles hit neighbours_to_find = {})",
+                scene.physics.neighbour_list_length().unwrap_or(0)
+            );
         }
     }
     println!("(per-kernel columns: device ms per step from profiling events; sort: host-timed around its kernels)");

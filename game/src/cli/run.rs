@@ -178,7 +178,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     if summary.neighbour_overflow > 0 {
         eprintln!(
             "warning: {} particles had more neighbours than neighbours_to_find = {} in the last step; raise it in the scene",
-            summary.neighbour_overflow, scene.physics.neighbours_to_find
+            summary.neighbour_overflow,
+            scene.physics.neighbour_list_length().unwrap_or(0)
         );
     }
     if let Some(instability) = failure {

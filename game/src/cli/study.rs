@@ -206,9 +206,9 @@ fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, CliError> {
             progress.set_message(format!("{} {} {}", case.name(), configuration.label, configuration.resolution));
             let point = accuracy_point(&cl, case, &base, configuration, until, &progress)?;
             progress.finish_and_clear();
-            let scene_cap = base.physics.neighbours_to_find;
+            let scene_cap = base.physics.neighbour_list_length();
             let (cap, cfl) = (
-                configuration.variant.neighbours_to_find.unwrap_or(scene_cap),
+                configuration.variant.neighbours_to_find.or(scene_cap).map_or(String::from("none"), |c| c.to_string()),
                 configuration.variant.cfl.map_or(String::from("scene"), |c| c.to_string()),
             );
             println!(

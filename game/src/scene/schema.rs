@@ -119,9 +119,16 @@ pub struct Physics {
     #[serde(default)]
     pub walls: Walls,
     pub time_step: TimeStep,
-    /// The most neighbours a particle stores (`neighbours_to_find` of the thesis).
-    #[serde(default = "default_neighbours")]
-    pub neighbours_to_find: u32,
+    /// How each particle finds its neighbours.
+    #[serde(default)]
+    pub neighbour_search: NeighbourSearch,
+    /// How the cells of the search are numbered, which is the order particles are sorted in.
+    #[serde(default)]
+    pub cell_order: CellOrder,
+    /// The most neighbours a particle stores (`neighbours_to_find` of the
+    /// thesis; `OctantMap` only, default 64).
+    #[serde(default)]
+    pub neighbours_to_find: Option<u32>,
     /// The instability watch stops a run when a fluid particle is compressed
     /// more than this over rest density (rho/rho0 - 1; 1.0 = 100%).
     #[serde(default = "default_max_compression")]
@@ -145,8 +152,46 @@ fn default_max_compression() -> f64 {
     1.0
 }
 
-fn default_neighbours() -> u32 {
-    64
+/// The neighbours a particle stores with the octant map when the scene does not say.
+pub const DEFAULT_NEIGHBOURS_TO_FIND: u32 = 64;
+
+impl Physics {
+    /// The octant map's list length, or `None` with the cell list (no lists).
+    pub fn neighbour_list_length(&self) -> Option<u32> {
+        match self.neighbour_search {
+            NeighbourSearch::OctantMap => Some(self.neighbours_to_find.unwrap_or(DEFAULT_NEIGHBOURS_TO_FIND)),
+            NeighbourSearch::CellList => None,
+        }
+    }
+}
+
+/// How each particle finds its neighbours (kernels/search.cl).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub enum NeighbourSearch {
+    /// The thesis's search: cells twice the support radius wide, each
+    /// particle searching the 2^D cells towards its octant and storing up to
+    /// `neighbours_to_find` neighbours, which the density and force passes
+    /// then read.
+    OctantMap,
+    /// No stored lists: cells one support radius wide, and every pass scans
+    /// the 3^D cells around the particle, the cells of an x-row as one range
+    /// of sorted particles (3^(D-1) ranges a particle).
+    #[default]
+    CellList,
+}
+
+/// How the grid's cells are numbered: the order particles are sorted in.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub enum CellOrder {
+    /// x fastest, then y, then z.
+    #[default]
+    Index,
+    /// The Z-order (Morton) code of the cell: neighbouring cells are near in
+    /// memory in all directions, at the price of one range per cell in the
+    /// cell-list search.
+    Morton,
 }
 
 /// The smoothing length, absolute or as a multiple of the spacing.
@@ -273,6 +318,12 @@ pub enum Shifting {
     /// et al. 2013; Sun et al. 2017). Only for scenes without walls or free
     /// surfaces (every axis periodic, the domain full of fluid).
     Fickian { coefficient: f64 },
+}
+
+impl Shifting {
+    pub fn is_on(self) -> bool {
+        self != Shifting::None
+    }
 }
 
 /// What keeps the fluid in the box.

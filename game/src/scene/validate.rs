@@ -118,12 +118,23 @@ impl Scene {
                 ),
             ));
         }
-        let cells = crate::sph::Grid::new(self).cell_count() as u64;
+        let grid = crate::sph::Grid::new(self);
+        let cells = grid.cell_count() as u64;
         if cells > MAX_GRID_CELLS {
             return Err(issue(
                 &["physics", "smoothing_length"],
                 format!(
                     "the neighbour grid would have {cells} cells (at most {MAX_GRID_CELLS}): smoothing length too small for the domain"
+                ),
+            ));
+        }
+        let keys = grid.key_count() as u64;
+        if keys > MAX_GRID_CELLS {
+            return Err(issue(
+                &["physics", "cell_order"],
+                format!(
+                    "the Morton numbering of the grid's {cells} cells spans {keys} keys (at most {MAX_GRID_CELLS}): \
+                     use cell_order: Index"
                 ),
             ));
         }
@@ -249,6 +260,37 @@ pub fn lattice_neighbours(dimensions: usize, support: f64) -> usize {
 }
 
 impl Physics {
+    /// The octant map's list length, between 1 and 1024 and with room for
+    /// the neighbours of the initial lattice; the cell list stores none.
+    fn validate_neighbour_list(&self, spacing: f64, dimensions: usize, h: f64) -> Result<(), SceneIssue> {
+        let Some(length) = self.neighbour_list_length() else {
+            if self.neighbours_to_find.is_some() {
+                return Err(issue(
+                    &["physics", "neighbours_to_find"],
+                    "the cell-list search (neighbour_search: CellList, the default) stores no neighbour lists: \
+                     remove neighbours_to_find, or choose neighbour_search: OctantMap",
+                ));
+            }
+            return Ok(());
+        };
+        if !(1..=1024).contains(&length) {
+            return Err(issue(&["physics", "neighbours_to_find"], "must be between 1 and 1024"));
+        }
+        // compression and disorder add neighbours: ask for 20% over the lattice
+        let lattice = lattice_neighbours(dimensions, self.kernel.support_factor() * h / spacing);
+        let needed = (lattice as f64 * 1.2).ceil() as usize;
+        if (length as usize) < needed {
+            return Err(issue(
+                &["physics", "neighbours_to_find"],
+                format!(
+                    "{length} leaves too little room: a particle has {lattice} neighbours on the initial lattice at this \
+                     smoothing length, and a truncated list biases density and forces (use at least {needed})"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     fn validate(&self, spacing: f64, dimensions: usize) -> Result<(), SceneIssue> {
         for (a, g) in self.gravity.iter().enumerate() {
             if !g.is_finite() {
@@ -268,22 +310,7 @@ impl Physics {
                 format!("must not be smaller than the spacing ({spacing} m), found {h} m"),
             ));
         }
-        if !(1..=1024).contains(&self.neighbours_to_find) {
-            return Err(issue(&["physics", "neighbours_to_find"], "must be between 1 and 1024"));
-        }
-        // compression and disorder add neighbours: ask for 20% over the lattice
-        let lattice = lattice_neighbours(dimensions, self.kernel.support_factor() * h / spacing);
-        let needed = (lattice as f64 * 1.2).ceil() as usize;
-        if (self.neighbours_to_find as usize) < needed {
-            return Err(issue(
-                &["physics", "neighbours_to_find"],
-                format!(
-                    "{} leaves too little room: a particle has {lattice} neighbours on the initial lattice at this \
-                     smoothing length, and a truncated list biases density and forces (use at least {needed})",
-                    self.neighbours_to_find
-                ),
-            ));
-        }
+        self.validate_neighbour_list(spacing, dimensions, h)?;
         match self.equation_of_state {
             EquationOfState::Linear { stiffness } => positive(&["physics", "stiffness"], stiffness)?,
             EquationOfState::Tait { speed_of_sound, gamma, background_pressure, .. } => {

@@ -1,13 +1,18 @@
-//! The device buffers of the particle state and of the neighbour search.
-//! Each buffer frees itself on drop (RAII).
+//! The device buffers of the fluid state, the boundary set, the neighbour
+//! search and the step record, and the one map from kernel argument names
+//! to them ([`Buffers::binding`]). Each buffer frees itself on drop (RAII).
 
-use ocl::prm::Float4;
-use ocl::{Buffer, Queue};
+use ocl::prm::{Float4, Uint2};
+use ocl::{Buffer, OclPrm, Queue};
 
 use engine::compute::ComputeError;
 
-/// The particle state: one entry per particle, in the sorted order of the
-/// last step (see kernels/common.cl for what each component holds).
+use super::kernel_args::Binding;
+use super::model::HEALTH_GROUP;
+use super::{Model, StepRecord};
+
+/// The fluid particles' state: one entry per fluid particle, in the sorted
+/// order of the last step (see kernels/common.cl for what each holds).
 pub struct ParticleState {
     pub position: Buffer<Float4>,
     pub velocity: Buffer<Float4>,
@@ -26,74 +31,233 @@ impl ParticleState {
             density: buffer(queue, len)?,
         })
     }
+
+    /// Device bytes per particle of one state.
+    pub const BYTES_PER_PARTICLE: u64 = 16 + 16 + 4 + 4;
+}
+
+/// A copy of the state and the record to go back to when a step fails.
+pub struct Snapshot {
+    pub state: ParticleState,
+    pub record: Buffer<StepRecord>,
+}
+
+/// The names of the arguments bound to the fluid state, which follow it
+/// when the sort's gather (or the continuity density's update) swaps it
+/// with its twin.
+pub const STATE_ARGUMENTS: [&str; 9] = [
+    "position",
+    "velocity",
+    "particle_id",
+    "density",
+    "sorted_position",
+    "sorted_velocity",
+    "sorted_particle_id",
+    "sorted_density",
+    "new_density",
+];
+
+/// How many of each thing the buffers hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Counts {
+    pub fluid: usize,
+    pub boundary: usize,
+    /// Box obstacles (for reflecting walls and the walls' backstop).
+    pub obstacles: usize,
+}
+
+/// The length of every buffer of a pipeline: the one place that sizes them,
+/// for the allocation and for the memory a scene needs before it is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BufferPlan {
+    pub counts: Counts,
+    /// Entries of each cell table (the key space and one).
+    pub cell_table: usize,
+    pub voxel_table: usize,
+    /// Neighbour slots per fluid particle (0 with the cell list).
+    pub list_slots: usize,
+    /// Work-groups of reduce_health.
+    pub health_groups: usize,
+    pub shifting: bool,
+    pub snapshot: bool,
+}
+
+impl BufferPlan {
+    pub fn new(model: &Model, counts: Counts) -> Self {
+        let search = model.search_sizes();
+        Self {
+            counts,
+            cell_table: model.grid.key_count().saturating_add(1),
+            voxel_table: search.voxel_table,
+            list_slots: search.list_slots,
+            health_groups: counts.fluid.div_ceil(HEALTH_GROUP).max(1),
+            shifting: model.shifting.is_on(),
+            snapshot: model.keeps_snapshot(),
+        }
+    }
+
+    /// Device bytes of all the buffers (the sort's scratch aside: the sort owns it).
+    pub fn device_bytes(&self) -> u64 {
+        let n = self.counts.fluid.max(1) as u64;
+        let states = if self.snapshot { 3 } else { 2 };
+        let records = if self.snapshot { 2 } else { 1 };
+        let f4 = 16;
+        let per_fluid = states * ParticleState::BYTES_PER_PARTICLE + f4 + 4 + 4 + 4; // acceleration, pressure, key, index
+        let list =
+            (self.counts.fluid * self.list_slots).max(1) as u64 * 4 + if self.list_slots > 0 { n } else { 1 } * 8;
+        let shift = if self.shifting { n } else { 1 } * f4;
+        n * per_fluid
+            + self.counts.boundary.max(1) as u64 * f4
+            + 2 * 4 * self.cell_table as u64
+            + 4 * self.voxel_table.max(1) as u64
+            + list
+            + 4 // overflow
+            + f4 * (2 * self.counts.obstacles).max(2) as u64
+            + f4 * 2 * self.health_groups as u64
+            + records * size_of::<StepRecord>() as u64
+            + shift
+    }
 }
 
 /// Everything the step allocates on the device.
 pub struct Buffers {
-    /// The state the step reads, and its twin the sort gathers into.
+    pub plan: BufferPlan,
+    /// The state the step reads, and its twin the sort gathers into (and
+    /// the continuity density's update writes its new density into).
     pub state: ParticleState,
     pub sorted: ParticleState,
     pub acceleration: Buffer<Float4>,
-    /// d rho / dt of the continuity equation (unused with summation).
-    pub density_rate: Buffer<f32>,
     pub pressure: Buffer<f32>,
+    /// The sort's (key, value) pairs: each fluid particle's cell key and index.
     pub particle_cell: Buffer<u32>,
     pub particle_index: Buffer<u32>,
-    /// `CELL_COUNT + 1` entries: particles of cell c are `[cell_start[c], cell_start[c + 1])`.
+    /// `KEY_COUNT + 1` entries: the fluid particles of key k are
+    /// `[cell_start[k], cell_start[k + 1])`.
     pub cell_start: Buffer<u32>,
+    /// The boundary particles (xyz, weight), sorted by cell key once, and their cell table.
+    pub boundary_position: Buffer<Float4>,
+    pub boundary_cell_start: Buffer<u32>,
+    /// The octant search's table and map (one entry each with the cell list).
     pub voxel_neighbours: Buffer<i32>,
     pub neighbours: Buffer<u32>,
-    pub neighbour_count: Buffer<u32>,
+    /// (fluid neighbours, all neighbours) kept per particle.
+    pub neighbour_count: Buffer<Uint2>,
     /// Particles that found more neighbours than `neighbours_to_find` (last step).
     pub overflow: Buffer<u32>,
-    /// Box obstacles as (min, max) pairs, for reflecting walls.
+    /// Box obstacles as (min, max) pairs, for integrate.
     pub obstacles: Buffer<Float4>,
+    /// reduce_health's partials, two per group.
     pub health: Buffer<Float4>,
-    /// grad C of particle shifting (one entry until [`Buffers::allocate_shift`]).
+    pub record: Buffer<StepRecord>,
+    /// grad C of particle shifting (one entry without shifting).
     pub shift: Buffer<Float4>,
 }
 
 impl Buffers {
-    pub fn new(
-        queue: &Queue,
-        particles: usize,
-        cells: usize,
-        search_table: usize,
-        neighbours_to_find: usize,
-        obstacles: &[Float4],
-        health_groups: usize,
-    ) -> Result<Self, ComputeError> {
+    /// Allocates everything `plan` sizes (the snapshot separately, [`Buffers::new_snapshot`]).
+    pub fn new(queue: &Queue, plan: BufferPlan, obstacles: &[Float4]) -> Result<Self, ComputeError> {
+        let n = plan.counts.fluid;
         let obstacle_buffer = buffer(queue, obstacles.len().max(2))?;
         if !obstacles.is_empty() {
             obstacle_buffer.write(obstacles).enq().map_err(|e| ComputeError::ocl("uploading obstacles", e))?;
         }
         Ok(Self {
-            state: ParticleState::new(queue, particles)?,
-            sorted: ParticleState::new(queue, particles)?,
-            acceleration: buffer(queue, particles)?,
-            density_rate: buffer(queue, particles)?,
-            pressure: buffer(queue, particles)?,
-            particle_cell: buffer(queue, particles)?,
-            particle_index: buffer(queue, particles)?,
-            cell_start: buffer(queue, cells + 1)?,
-            voxel_neighbours: buffer(queue, cells * search_table)?,
-            neighbours: buffer(queue, particles * neighbours_to_find)?,
-            neighbour_count: buffer(queue, particles)?,
+            plan,
+            state: ParticleState::new(queue, n)?,
+            sorted: ParticleState::new(queue, n)?,
+            acceleration: buffer(queue, n)?,
+            pressure: buffer(queue, n)?,
+            particle_cell: buffer(queue, n)?,
+            particle_index: buffer(queue, n)?,
+            cell_start: buffer(queue, plan.cell_table)?,
+            boundary_position: buffer(queue, plan.counts.boundary)?,
+            boundary_cell_start: buffer(queue, plan.cell_table)?,
+            voxel_neighbours: buffer(queue, plan.voxel_table)?,
+            neighbours: buffer(queue, n * plan.list_slots)?,
+            neighbour_count: buffer(queue, if plan.list_slots > 0 { n } else { 1 })?,
             overflow: buffer(queue, 1)?,
             obstacles: obstacle_buffer,
-            health: buffer(queue, 2 * health_groups)?,
-            shift: buffer(queue, 1)?,
+            health: buffer(queue, 2 * plan.health_groups)?,
+            record: buffer(queue, 1)?,
+            shift: buffer(queue, if plan.shifting { n } else { 1 })?,
         })
     }
 
-    /// Gives the shift buffer an entry per particle (scenes with particle shifting).
-    pub fn allocate_shift(&mut self, queue: &Queue, particles: usize) -> Result<(), ComputeError> {
-        self.shift = buffer(queue, particles)?;
-        Ok(())
+    /// A snapshot's buffers (as many particles as the state).
+    pub fn new_snapshot(&self, queue: &Queue) -> Result<Snapshot, ComputeError> {
+        Ok(Snapshot { state: ParticleState::new(queue, self.plan.counts.fluid)?, record: buffer(queue, 1)? })
+    }
+
+    /// The buffer or value a kernel argument of this name is bound to.
+    pub fn binding(&self, name: &str) -> Option<Binding<'_>> {
+        let (s, t) = (&self.state, &self.sorted);
+        Some(match name {
+            "position" => Binding::Float4s(&s.position),
+            "velocity" => Binding::Float4s(&s.velocity),
+            "particle_id" => Binding::Uints(&s.particle_id),
+            "density" => Binding::Floats(&s.density),
+            "sorted_position" => Binding::Float4s(&t.position),
+            "sorted_velocity" => Binding::Float4s(&t.velocity),
+            "sorted_particle_id" => Binding::Uints(&t.particle_id),
+            "sorted_density" | "new_density" => Binding::Floats(&t.density),
+            "acceleration" => Binding::Float4s(&self.acceleration),
+            "pressure" => Binding::Floats(&self.pressure),
+            "particle_cell" => Binding::Uints(&self.particle_cell),
+            "particle_index" => Binding::Uints(&self.particle_index),
+            "cell_start" => Binding::Uints(&self.cell_start),
+            "boundary_position" => Binding::Float4s(&self.boundary_position),
+            "boundary_cell_start" => Binding::Uints(&self.boundary_cell_start),
+            "voxel_neighbours" => Binding::Ints(&self.voxel_neighbours),
+            "neighbours" => Binding::Uints(&self.neighbours),
+            "neighbour_count" => Binding::Uint2s(&self.neighbour_count),
+            "overflow" => Binding::Uints(&self.overflow),
+            "obstacles" => Binding::Float4s(&self.obstacles),
+            "partial" => Binding::Float4s(&self.health),
+            "record" => Binding::Records(&self.record),
+            "shift" => Binding::Float4s(&self.shift),
+            "particle_count" => Binding::Uint(self.plan.counts.fluid as u32),
+            "boundary_count" => Binding::Uint(self.plan.counts.boundary as u32),
+            "obstacle_count" => Binding::Uint(self.plan.counts.obstacles as u32),
+            "groups" => Binding::Uint(self.plan.health_groups as u32),
+            // set by the pipeline before each launch that needs them
+            "advance" => Binding::Uint(0),
+            "target_hi" | "target_lo" | "backoff" | "max_compression" | "initial_energy" | "allowed_gain" => {
+                Binding::Float(0.0)
+            }
+            _ => return None,
+        })
+    }
+
+    /// Device bytes of every buffer, snapshot included when there is one.
+    pub fn device_bytes(&self, snapshot: Option<&Snapshot>) -> u64 {
+        let state =
+            |s: &ParticleState| bytes(&s.position) + bytes(&s.velocity) + bytes(&s.particle_id) + bytes(&s.density);
+        state(&self.state)
+            + state(&self.sorted)
+            + bytes(&self.acceleration)
+            + bytes(&self.pressure)
+            + bytes(&self.particle_cell)
+            + bytes(&self.particle_index)
+            + bytes(&self.cell_start)
+            + bytes(&self.boundary_position)
+            + bytes(&self.boundary_cell_start)
+            + bytes(&self.voxel_neighbours)
+            + bytes(&self.neighbours)
+            + bytes(&self.neighbour_count)
+            + bytes(&self.overflow)
+            + bytes(&self.obstacles)
+            + bytes(&self.health)
+            + bytes(&self.record)
+            + bytes(&self.shift)
+            + snapshot.map_or(0, |s| state(&s.state) + bytes(&s.record))
     }
 }
 
-fn buffer<T: ocl::OclPrm>(queue: &Queue, len: usize) -> Result<Buffer<T>, ComputeError> {
+fn bytes<T: OclPrm>(buffer: &Buffer<T>) -> u64 {
+    (buffer.len() * size_of::<T>()) as u64
+}
+
+pub(super) fn buffer<T: OclPrm>(queue: &Queue, len: usize) -> Result<Buffer<T>, ComputeError> {
     Buffer::builder()
         .queue(queue.clone())
         .len(len.max(1))

@@ -1,11 +1,12 @@
 //! The uniform grid of the neighbour search, shared by the host and (as
 //! `-D` options) the kernels.
 
-use crate::scene::{Scene, Walls};
+use crate::scene::{CellOrder, NeighbourSearch, Scene, Walls};
 
-/// Cells at least twice the support radius wide, covering the domain and,
-/// with boundary-particle walls, the boundary layers behind it. A 2D grid
-/// has one layer of cells around the plane z = 0.
+/// Cells covering the domain and, with boundary-particle walls, the
+/// boundary layers behind it: at least twice the support radius wide for
+/// the octant search, at least the support radius for the cell list. A 2D
+/// grid has one layer of cells around the plane z = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
     pub dimensions: usize,
@@ -14,6 +15,7 @@ pub struct Grid {
     pub cells: [usize; 3],
     pub cell_size: [f64; 3],
     pub periodic: [bool; 3],
+    pub order: CellOrder,
 }
 
 impl Grid {
@@ -23,26 +25,54 @@ impl Grid {
             Walls::BoundaryParticles { layers } => layers as f64 * scene.spacing,
             Walls::Reflect { .. } => 0.0,
         };
-        let support = scene.support_radius();
+        let width = match scene.physics.neighbour_search {
+            NeighbourSearch::OctantMap => 2.0,
+            NeighbourSearch::CellList => 1.0,
+        } * scene.support_radius();
         let dimensions = scene.dimensions as usize;
-        let mut grid =
-            Grid { dimensions, min: [-0.5; 3], size: [1.0; 3], cells: [1; 3], cell_size: [1.0; 3], periodic };
+        let mut grid = Grid {
+            dimensions,
+            min: [-0.5; 3],
+            size: [1.0; 3],
+            cells: [1; 3],
+            cell_size: [1.0; 3],
+            periodic,
+            order: scene.physics.cell_order,
+        };
         for a in 0..dimensions {
             let pad = if periodic[a] { 0.0 } else { pad };
             grid.min[a] = scene.domain.min[a] - pad;
             grid.size[a] = scene.domain.max[a] - scene.domain.min[a] + 2.0 * pad;
-            let n = (grid.size[a] / (2.0 * support)).floor();
+            let n = (grid.size[a] / width).floor();
             grid.cells[a] = if n.is_finite() && n >= 1.0 { n.min(1e9) as usize } else { 1 };
             grid.cell_size[a] = grid.size[a] / grid.cells[a] as f64;
         }
         grid
     }
 
+    /// Cells in the grid (saturating: a grid too large to count is refused by validation).
     pub fn cell_count(&self) -> usize {
-        self.cells.iter().product()
+        self.cells.iter().fold(1usize, |n, &c| n.saturating_mul(c))
     }
 
-    /// Cells a particle searches: the 2^D cells towards its octant (quadrant in 2D).
+    /// Bits of the cell coordinate along each axis in a Morton key.
+    pub fn axis_key_bits(&self) -> [u32; 3] {
+        self.cells.map(|n| usize::BITS - (n.max(1) - 1).leading_zeros())
+    }
+
+    /// The size of the key space: the cell count with the index order,
+    /// 2^(bits of all axes) with the Morton order (saturating).
+    pub fn key_count(&self) -> usize {
+        match self.order {
+            CellOrder::Index => self.cell_count(),
+            CellOrder::Morton => {
+                let bits: u32 = self.axis_key_bits().iter().sum();
+                if bits >= usize::BITS - 1 { usize::MAX } else { 1 << bits }
+            }
+        }
+    }
+
+    /// Cells a particle searches with the octant map: the 2^D cells towards its octant.
     pub fn search_cells(&self) -> usize {
         1 << self.dimensions
     }
@@ -53,9 +83,9 @@ impl Grid {
         self.search_cells() * self.search_cells()
     }
 
-    /// Bits needed for a cell index (the sort's key width).
+    /// Bits needed for a key (the sort key width).
     pub fn key_bits(&self) -> u32 {
-        (usize::BITS - (self.cell_count().max(2) - 1).leading_zeros()).max(1)
+        (usize::BITS - (self.key_count().max(2) - 1).leading_zeros()).max(1)
     }
 
     /// The cell of a point, clamped into the grid (as `cell_of` in kernels/common.cl).
@@ -72,6 +102,27 @@ impl Grid {
         c[0] + self.cells[0] * (c[1] + self.cells[1] * c[2])
     }
 
+    /// The key particles in cell c are sorted by (as `cell_key` in kernels/common.cl).
+    pub fn cell_key(&self, c: [usize; 3]) -> usize {
+        match self.order {
+            CellOrder::Index => self.cell_index(c),
+            CellOrder::Morton => {
+                let bits = self.axis_key_bits();
+                let mut key = 0;
+                let mut bit = 0;
+                for level in 0..bits.iter().copied().max().unwrap_or(0) {
+                    for a in 0..3 {
+                        if level < bits[a] {
+                            key |= ((c[a] >> level) & 1) << bit;
+                            bit += 1;
+                        }
+                    }
+                }
+                key
+            }
+        }
+    }
+
     /// The displacement a - b by the minimum image on periodic axes.
     pub fn displacement(&self, a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
         let mut d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -81,5 +132,58 @@ impl Grid {
             }
         }
         d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::parse_scene;
+
+    fn grid(search: &str, order: &str) -> Grid {
+        let text = format!(
+            r#"Scene(
+                name: "grid",
+                domain: (min: (0.0, 0.0, 0.0), max: (1.0, 0.5, 0.32)),
+                spacing: 0.01,
+                fluid: [(min: (0.0, 0.0, 0.0), max: (0.2, 0.2, 0.2))],
+                physics: (smoothing_length: Metres(0.01), kernel: Wendland, equation_of_state: Tait(speed_of_sound: 20.0),
+                          time_step: Fixed(0.001), neighbour_search: {search}, cell_order: {order}),
+            )"#
+        );
+        Grid::new(&parse_scene(std::path::Path::new("inline"), &text).unwrap())
+    }
+
+    #[test]
+    fn cell_list_cells_are_one_support_radius_and_octant_cells_two() {
+        // support 0.02 m
+        assert_eq!(grid("CellList", "Index").cells, [50, 25, 16]);
+        assert_eq!(grid("OctantMap", "Index").cells, [25, 12, 8]);
+    }
+
+    #[test]
+    fn morton_keys_are_a_permutation_of_the_cells_within_the_key_space() {
+        let g = grid("CellList", "Morton");
+        // 6, 5 and 4 bits: 2^15 keys
+        assert_eq!(g.axis_key_bits(), [6, 5, 4]);
+        assert_eq!(g.key_count(), 1 << 15);
+        let mut seen = std::collections::HashSet::new();
+        for z in 0..g.cells[2] {
+            for y in 0..g.cells[1] {
+                for x in 0..g.cells[0] {
+                    let key = g.cell_key([x, y, z]);
+                    assert!(key < g.key_count());
+                    assert!(seen.insert(key), "two cells share key {key}");
+                }
+            }
+        }
+        // the lowest bits interleave x, y, z; above z's 4 bits only x and y remain, above y's 5 only x
+        assert_eq!(g.cell_key([1, 0, 0]), 1);
+        assert_eq!(g.cell_key([0, 1, 0]), 2);
+        assert_eq!(g.cell_key([0, 0, 1]), 4);
+        assert_eq!(g.cell_key([16, 0, 0]), 1 << 12);
+        assert_eq!(g.cell_key([0, 16, 0]), 1 << 13);
+        assert_eq!(g.cell_key([32, 0, 0]), 1 << 14);
+        assert_eq!(grid("CellList", "Index").cell_key([3, 2, 1]), 3 + 50 * (2 + 25));
     }
 }

@@ -3,8 +3,23 @@
 
 use engine::compute::Defines;
 
-use super::{Grid, SmoothingKernel};
-use crate::scene::{DensityMethod, EquationOfState, KernelChoice, Scene, Shifting, TimeStep, Viscosity, Walls};
+use super::{Grid, SmoothingKernel, StepRecord};
+use crate::scene::{
+    CellOrder, DensityMethod, EquationOfState, KernelChoice, NeighbourSearch, Scene, Shifting, TimeStep, Viscosity,
+    Walls,
+};
+
+/// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
+pub const HEALTH_GROUP: usize = 64;
+
+/// The buffers a search needs besides the cell tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SearchSizes {
+    /// Entries of the octant map's voxel-neighbour table.
+    pub voxel_table: usize,
+    /// Neighbour slots per particle.
+    pub list_slots: usize,
+}
 
 /// Everything the step needs to know about the physics of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +36,8 @@ pub struct Model {
     pub walls: Walls,
     pub time_step: TimeStep,
     pub shifting: Shifting,
+    pub search: NeighbourSearch,
+    /// The octant map's list length (0 with the cell list, which stores none).
     pub neighbours_to_find: u32,
     /// The box integrate keeps particles in: the domain, whose faces are the
     /// wall surfaces with either kind of wall.
@@ -47,7 +64,8 @@ impl Model {
             walls: physics.walls,
             time_step: physics.time_step,
             shifting: physics.shifting,
-            neighbours_to_find: physics.neighbours_to_find,
+            search: physics.neighbour_search,
+            neighbours_to_find: physics.neighbour_list_length().unwrap_or(0),
             wall_min: scene.domain.min,
             wall_max: scene.domain.max,
             escape_min: scene.domain.min.map(|x| x - 0.5 * scene.spacing),
@@ -144,18 +162,22 @@ impl Model {
         }
     }
 
-    /// Device memory the particles and the grid need, in bytes.
-    pub fn device_bytes(&self, particles: usize) -> u64 {
-        // position, velocity, id, density: twice (sort ping-pong), three times
-        // with the adaptive time step's snapshot for retries
-        let copies = if matches!(self.time_step, TimeStep::Adaptive { .. }) { 3 } else { 2 };
-        let per_particle = copies * (16 + 16 + 4 + 4)
-            + 16 + 4 + 4 // acceleration, density rate, pressure
-            + if self.shifting == Shifting::None { 0 } else { 16 } // shift
-            + 4 * 4 // cell, index (and the sort's scratch twins)
-            + 4 + 4 * self.neighbours_to_find as u64; // neighbour count and map
-        let per_cell = 4 + 4 * self.grid.search_table() as u64; // cell_start, voxel neighbours
-        particles as u64 * per_particle + self.grid.cell_count() as u64 * per_cell
+    /// The sizes of the search's own buffers: the octant map's voxel table
+    /// (entries) and list slots per particle; one entry and none with the cell list.
+    pub fn search_sizes(&self) -> SearchSizes {
+        match self.search {
+            NeighbourSearch::OctantMap => SearchSizes {
+                voxel_table: self.grid.cell_count() * self.grid.search_table(),
+                list_slots: self.neighbours_to_find as usize,
+            },
+            NeighbourSearch::CellList => SearchSizes { voxel_table: 1, list_slots: 0 },
+        }
+    }
+
+    /// Whether a failed step can be retried: the adaptive time step keeps a
+    /// snapshot of the state to go back to.
+    pub fn keeps_snapshot(&self) -> bool {
+        matches!(self.time_step, TimeStep::Adaptive { .. })
     }
 
     /// The build options for exactly this model.
@@ -234,8 +256,44 @@ impl Model {
             Walls::BoundaryParticles { .. } => 0.0,
         };
         d.set_float("RESTITUTION", restitution);
-        d.set("NEIGHBOURS_TO_FIND", self.neighbours_to_find);
+        match self.search {
+            NeighbourSearch::OctantMap => {
+                d.flag("NEIGHBOUR_SEARCH_OCTANT_MAP").set("NEIGHBOURS_TO_FIND", self.neighbours_to_find);
+            }
+            NeighbourSearch::CellList => {
+                d.flag("NEIGHBOUR_SEARCH_CELL_LIST");
+            }
+        }
+        d.set("CELL_ORDER_MORTON", (g.order == CellOrder::Morton) as u32);
+        let bits = g.axis_key_bits();
+        d.set("KEY_BITS_X", bits[0]).set("KEY_BITS_Y", bits[1]).set("KEY_BITS_Z", bits[2]);
+        d.set("KEY_LEVELS", bits.iter().max().copied().unwrap_or(0));
+        d.set("KEY_COUNT", format!("{}u", g.key_count()));
+        match self.time_step {
+            TimeStep::Fixed(dt) => {
+                d.set("TIME_STEP_FIXED", 1).set_float("FIXED_TIME_STEP", dt);
+            }
+            TimeStep::Adaptive { cfl, max } => {
+                d.set("TIME_STEP_FIXED", 0).set_float("CFL", cfl).set_float("MAX_TIME_STEP", max);
+                d.set("HAS_VISCOUS_TIME_STEP", self.viscous_time_step().is_some() as u32);
+                if let Some(dt) = self.viscous_time_step() {
+                    d.set_float("VISCOUS_TIME_STEP", dt);
+                }
+            }
+        }
+        d.set("SHIFTING", self.shifting.is_on() as u32);
+        if let Shifting::Fickian { coefficient } = self.shifting {
+            d.set_float("SHIFT_COEFFICIENT", coefficient);
+        }
+        StepRecord::defines(&mut d);
         d
+    }
+
+    /// The viscous limit 0.125 h^2 rho0 / mu on the time step of a physical
+    /// viscosity (Morris, Fox & Zhu 1997), if there is one.
+    pub fn viscous_time_step(&self) -> Option<f64> {
+        let h = self.kernel.smoothing_length;
+        self.viscosity.dynamic_viscosity().filter(|&mu| mu > 0.0).map(|mu| 0.125 * h * h * self.rest_density / mu)
     }
 }
 

@@ -1,77 +1,54 @@
-//! The thesis's kernel pipeline on the device: one kernel per stage, run in
-//! order on one in-order queue. Only what a caller asks for is read back.
+//! The kernel pipeline on the device, one kernel per stage, run in order on
+//! one in-order queue. With the octant map it is the thesis's pipeline
+//! (find_voxel_neighbours, hash_particles, the sort, sort_post_pass,
+//! find_index, index_post_pass, neighbour_map, compute_density_pressure,
+//! compute_acceleration, integrate); the cell list needs no neighbour map.
+//! Nothing is read back during a step: the clock and the watch live in the
+//! step record (kernels/step_control.cl), which the host reads once per
+//! batch of steps.
 
 use std::time::Instant;
 
 use ocl::enums::{ProfilingInfo, ProfilingInfoResult};
 use ocl::prm::Float4;
-use ocl::{Event, Kernel, Program};
+use ocl::{Buffer, Event, Program};
 
 use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitting_work_group_size};
 
-use super::buffers::{Buffers, ParticleState};
-use super::{Model, Stage, StageTimings, Tuning};
-use crate::scene::{DensityMethod, Shifting};
+use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, Snapshot, buffer};
+use super::kernel_args::{Binding, NamedKernel};
+use super::model::HEALTH_GROUP;
+use super::{Buffers, Health, Model, STEP_RECORD_SOURCE, Stage, StageTimings, StepRecord, Tuning};
+use crate::scene::{DensityMethod, NeighbourSearch};
+
+macro_rules! source {
+    ($file:literal) => {
+        KernelSource { name: concat!("kernels/", $file), text: include_str!(concat!("../../../kernels/", $file)) }
+    };
+}
 
 /// The OpenCL C sources of the step, in build order.
-pub const SOURCES: [KernelSource; 9] = [
-    KernelSource { name: "kernels/common.cl", text: include_str!("../../../kernels/common.cl") },
-    KernelSource { name: "kernels/smoothing.cl", text: include_str!("../../../kernels/smoothing.cl") },
-    KernelSource { name: "kernels/grid.cl", text: include_str!("../../../kernels/grid.cl") },
-    KernelSource { name: "kernels/neighbours.cl", text: include_str!("../../../kernels/neighbours.cl") },
-    KernelSource { name: "kernels/density.cl", text: include_str!("../../../kernels/density.cl") },
-    KernelSource { name: "kernels/forces.cl", text: include_str!("../../../kernels/forces.cl") },
-    KernelSource { name: "kernels/integrate.cl", text: include_str!("../../../kernels/integrate.cl") },
-    KernelSource { name: "kernels/shifting.cl", text: include_str!("../../../kernels/shifting.cl") },
-    KernelSource { name: "kernels/health.cl", text: include_str!("../../../kernels/health.cl") },
+pub const SOURCES: [KernelSource; 14] = [
+    STEP_RECORD_SOURCE,
+    source!("common.cl"),
+    source!("smoothing.cl"),
+    source!("search.cl"),
+    source!("grid.cl"),
+    source!("neighbours.cl"),
+    source!("health.cl"),
+    source!("step_control.cl"),
+    source!("pressure_term.cl"),
+    source!("viscosity_term.cl"),
+    source!("density.cl"),
+    source!("forces.cl"),
+    source!("integrate.cl"),
+    source!("shifting.cl"),
 ];
 
-/// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
-const HEALTH_GROUP: usize = 64;
+/// Work-group size of `finish_step` (FINISH_GROUP in kernels/step_control.cl).
+const FINISH_GROUP: usize = 256;
 
-/// Every kernel launched with the tuned work-group size.
-const KERNEL_NAMES: [&str; 13] = [
-    "find_voxel_neighbours",
-    "hash_particles",
-    "sort_post_pass",
-    "find_index",
-    "index_post_pass",
-    "neighbour_map",
-    "compute_density_rate",
-    "compute_density_pressure",
-    "compute_boundary_volume",
-    "compute_acceleration",
-    "integrate",
-    "compute_shift",
-    "apply_shift",
-];
-
-/// The largest values, counts and energy sums over the fluid found by `reduce_health`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Health {
-    pub max_speed: f64,
-    pub max_acceleration: f64,
-    /// max(rho/rho0 - 1): compression, without the free surface's deficit.
-    pub max_compression: f64,
-    /// Fluid particles holding a NaN or an infinity (position, velocity,
-    /// acceleration, density or pressure).
-    pub non_finite: u64,
-    /// Fluid particles more than half a spacing outside the domain.
-    pub escaped: u64,
-    /// sum m |v|^2 / 2 over the finite fluid particles, in J (J/m in 2D).
-    pub kinetic_energy: f64,
-    /// sum -m g.(x - grid min) over the finite fluid particles, in J (J/m in 2D).
-    pub potential_energy: f64,
-}
-
-impl Health {
-    /// The fluid's mechanical energy: kinetic plus potential.
-    pub fn mechanical_energy(&self) -> f64 {
-        self.kinetic_energy + self.potential_energy
-    }
-}
-
-/// The particle state read back, indexed by sorted position.
+/// The particle state read back, fluid only, in sorted order.
 #[derive(Clone, Debug, Default)]
 pub struct DeviceParticles {
     pub position: Vec<[f32; 4]>,
@@ -79,38 +56,98 @@ pub struct DeviceParticles {
     pub particle_id: Vec<u32>,
 }
 
+/// The kernels of the step, each bound to the buffers by argument name.
 struct Kernels {
-    find_voxel_neighbours: Kernel,
-    hash_particles: Kernel,
-    sort_post_pass: Kernel,
-    find_index: Kernel,
-    index_post_pass: Kernel,
-    neighbour_map: Kernel,
-    compute_density_rate: Kernel,
-    compute_density_pressure: Kernel,
-    compute_boundary_volume: Kernel,
-    compute_acceleration: Kernel,
-    integrate: Kernel,
-    reduce_health: Kernel,
-    compute_shift: Kernel,
-    apply_shift: Kernel,
+    hash_particles: NamedKernel,
+    sort_post_pass: NamedKernel,
+    find_index: NamedKernel,
+    index_post_pass: NamedKernel,
+    /// The octant map only.
+    neighbour_map: Option<NamedKernel>,
+    /// compute_density_pressure (summation) or compute_density_rate (continuity).
+    density: NamedKernel,
+    compute_acceleration: NamedKernel,
+    integrate: NamedKernel,
+    reduce_health: NamedKernel,
+    finish_step: NamedKernel,
+    begin_batch: NamedKernel,
+    /// Particle shifting only.
+    compute_shift: Option<NamedKernel>,
+    apply_shift: Option<NamedKernel>,
+}
+
+impl Kernels {
+    fn all(&self) -> impl Iterator<Item = &NamedKernel> {
+        [
+            Some(&self.hash_particles),
+            Some(&self.sort_post_pass),
+            Some(&self.find_index),
+            Some(&self.index_post_pass),
+            self.neighbour_map.as_ref(),
+            Some(&self.density),
+            Some(&self.compute_acceleration),
+            Some(&self.integrate),
+            Some(&self.reduce_health),
+            Some(&self.finish_step),
+            Some(&self.begin_batch),
+            self.compute_shift.as_ref(),
+            self.apply_shift.as_ref(),
+        ]
+        .into_iter()
+        .flatten()
+    }
+}
+
+/// Enqueues kernels with the tuned work-group size, recording an event per
+/// stage while timings are on.
+struct Launcher {
+    work_group: usize,
+    pending: Option<Vec<(Stage, Event)>>,
+}
+
+impl Launcher {
+    fn launch(&mut self, stage: Stage, kernel: &NamedKernel, items: usize) -> Result<(), ComputeError> {
+        let global = items.max(1).next_multiple_of(self.work_group);
+        self.launch_sized(stage, kernel, global, self.work_group)
+    }
+
+    fn launch_sized(
+        &mut self,
+        stage: Stage,
+        kernel: &NamedKernel,
+        global: usize,
+        local: usize,
+    ) -> Result<(), ComputeError> {
+        let cmd = kernel.kernel().cmd().global_work_size(global).local_work_size(local);
+        let failed = |e| ComputeError::ocl(format!("running {}", kernel.name()), e);
+        match &mut self.pending {
+            Some(pending) => {
+                let mut event = Event::empty();
+                // SAFETY: every argument is bound (NamedKernel::new) to a buffer
+                // sized for the work-items launched, which check their index.
+                unsafe { cmd.enew(&mut event).enq() }.map_err(failed)?;
+                pending.push((stage, event));
+            }
+            // SAFETY: as above.
+            None => unsafe { cmd.enq() }.map_err(failed)?,
+        }
+        Ok(())
+    }
 }
 
 /// The device side of the step.
 pub struct Pipeline {
     cl: OpenCLSystem,
     model: Model,
-    particle_count: usize,
     buffers: Buffers,
     sort: RadixSort,
     kernels: Kernels,
+    launcher: Launcher,
     timings: Option<StageTimings>,
-    pending: Vec<(Stage, Event)>,
-    work_group: usize,
     interleaved: bool,
-    /// The time integrated since the last force computation, over which
-    /// that computation advances the continuity equation's density.
-    density_dt: f64,
+    /// The scene index (among the boundary particles given) of each boundary
+    /// particle, in the order they are stored (sorted by cell once).
+    boundary_order: Vec<u32>,
 }
 
 fn ocl_err<E: std::fmt::Display>(doing: &'static str) -> impl Fn(E) -> ComputeError {
@@ -118,63 +155,132 @@ fn ocl_err<E: std::fmt::Display>(doing: &'static str) -> impl Fn(E) -> ComputeEr
 }
 
 impl Pipeline {
-    /// Builds the program for `model` and allocates the buffers for
-    /// `particle_count` particles. The state is uploaded by [`Pipeline::upload`].
+    /// Builds the program for `model`, allocates the buffers for
+    /// `fluid_count` fluid particles and stores the boundary particles
+    /// (xyz and weight; sorted by cell, with summation density given
+    /// Akinci's weights). The fluid state is uploaded by [`Pipeline::upload`].
     pub fn new(
         cl: &OpenCLSystem,
         model: &Model,
-        particle_count: usize,
+        fluid_count: usize,
+        boundary: &[Float4],
         obstacles: &[Float4],
         tuning: Tuning,
     ) -> Result<Self, ComputeError> {
         let mut defines = model.defines();
         defines.set("NEIGHBOURS_INTERLEAVED", tuning.interleaved_neighbours as u32);
+        defines.set("BOUNDARY_PARTICLES", (!boundary.is_empty()) as u32);
         let program = cl.build_program(&SOURCES, &defines)?;
-        let work_group = fitting_work_group_size(cl, &program, &KERNEL_NAMES, tuning.work_group)?;
-        let cells = model.grid.cell_count();
-        let k = model.neighbours_to_find as usize;
-        let groups = particle_count.div_ceil(HEALTH_GROUP);
-        let mut buffers =
-            Buffers::new(cl.queue(), particle_count, cells, model.grid.search_table(), k, obstacles, groups)?;
-        if model.shifting != Shifting::None {
-            buffers.allocate_shift(cl.queue(), particle_count)?;
-        }
-        let kernels = Kernels::new(&program, cl, &buffers, particle_count as u32, (obstacles.len() / 2) as u32)?;
+        let counts = Counts { fluid: fluid_count, boundary: boundary.len(), obstacles: obstacles.len() / 2 };
+        let buffers = Buffers::new(cl.queue(), BufferPlan::new(model, counts), obstacles)?;
+        let kernels = Kernels::new(&program, cl, &buffers, model)?;
+        let names: Vec<&str> = kernels.all().filter(|k| k.has("particle_count")).map(|k| k.name()).collect();
+        let work_group = fitting_work_group_size(cl, &program, &names, tuning.work_group)?;
         let mut pipeline = Self {
             cl: cl.clone(),
             model: model.clone(),
-            particle_count,
             sort: RadixSort::new(cl)?,
             buffers,
             kernels,
+            launcher: Launcher { work_group, pending: None },
             timings: None,
-            pending: Vec::new(),
-            work_group,
             interleaved: tuning.interleaved_neighbours,
-            density_dt: 0.0,
+            boundary_order: Vec::new(),
         };
-        pipeline.launch(None, |k| &k.find_voxel_neighbours, cells)?;
+        if model.search == NeighbourSearch::OctantMap {
+            let voxel =
+                NamedKernel::new(&program, cl.queue(), "find_voxel_neighbours", |n| pipeline.buffers.binding(n))?;
+            pipeline.launcher.launch(Stage::HashParticles, &voxel, model.grid.cell_count())?;
+        }
+        pipeline.store_boundary(&program, boundary)?;
+        pipeline.write_record(&StepRecord::start())?;
         Ok(pipeline)
     }
 
+    /// Sorts the boundary particles by cell key on the device (the same
+    /// `cell_of` in f32 as the fluid's search), stores them in that order
+    /// with their cell table and, with summation density, their weights.
+    fn store_boundary(&mut self, program: &Program, boundary: &[Float4]) -> Result<(), ComputeError> {
+        let count = boundary.len();
+        if count == 0 {
+            // no boundary particles: every start is 0 (index_post_pass of nothing)
+            return self
+                .buffers
+                .boundary_cell_start
+                .cmd()
+                .fill(0, None)
+                .enq()
+                .map_err(ocl_err("clearing the boundary cells"));
+        }
+        let queue = self.cl.queue();
+        let given: Buffer<Float4> = buffer(queue, count)?;
+        given.write(boundary).enq().map_err(ocl_err("uploading the boundary particles"))?;
+        let keys: Buffer<u32> = buffer(queue, count)?;
+        let index: Buffer<u32> = buffer(queue, count)?;
+        let b = &self.buffers;
+        // the grid kernels, bound to the boundary set's buffers instead of the fluid's
+        let bind = |name: &str| match name {
+            "position" => Some(Binding::Float4s(&given)),
+            "particle_cell" => Some(Binding::Uints(&keys)),
+            "particle_index" => Some(Binding::Uints(&index)),
+            "cell_start" => Some(Binding::Uints(&b.boundary_cell_start)),
+            "particle_count" => Some(Binding::Uint(count as u32)),
+            other => b.binding(other),
+        };
+        let kernel = |name| NamedKernel::new(program, queue, name, bind);
+        let (hash, find_index, index_post_pass) =
+            (kernel("hash_particles")?, kernel("find_index")?, kernel("index_post_pass")?);
+        self.launcher.launch(Stage::HashParticles, &hash, count)?;
+        self.sort.sort(&keys, &index, count, self.model.grid.key_bits())?;
+        let mut order = vec![0u32; count];
+        index.read(&mut order).enq().map_err(ocl_err("reading the boundary order"))?;
+        let sorted: Vec<Float4> = order.iter().map(|&i| boundary[i as usize]).collect();
+        self.buffers.boundary_position.write(&sorted).enq().map_err(ocl_err("uploading the boundary particles"))?;
+        self.buffers
+            .boundary_cell_start
+            .cmd()
+            .fill(u32::MAX, None)
+            .enq()
+            .map_err(ocl_err("clearing the boundary cells"))?;
+        self.launcher.launch(Stage::FindIndex, &find_index, count)?;
+        self.launcher.launch(Stage::IndexPostPass, &index_post_pass, self.buffers.plan.cell_table)?;
+        if self.model.density == DensityMethod::Summation {
+            let volume = NamedKernel::new(program, queue, "compute_boundary_volume", |n| self.buffers.binding(n))?;
+            self.launcher.launch(Stage::DensityPressure, &volume, count)?;
+        }
+        self.boundary_order = order;
+        self.cl.finish()
+    }
+
     pub fn particle_count(&self) -> usize {
-        self.particle_count
+        self.buffers.plan.counts.fluid
+    }
+
+    pub fn boundary_count(&self) -> usize {
+        self.buffers.plan.counts.boundary
     }
 
     pub fn model(&self) -> &Model {
         &self.model
     }
 
+    /// Device bytes of all buffers and the sort's scratch (`snapshot`: one
+    /// is allocated besides).
+    pub fn device_bytes(&self, snapshot: Option<&Snapshot>) -> u64 {
+        self.buffers.device_bytes(snapshot) + self.sort.device_bytes()
+    }
+
     /// Starts (or restarts) timing every stage with device events.
     pub fn enable_timings(&mut self) {
         self.timings = Some(StageTimings::default());
+        self.launcher.pending = Some(Vec::new());
     }
 
     pub fn timings(&self) -> Option<&StageTimings> {
         self.timings.as_ref()
     }
 
-    /// Writes the particle state (unsorted is fine: the next step sorts it).
+    /// Writes the fluid state (unsorted is fine: the next step sorts it).
     pub fn upload(
         &mut self,
         position: &[Float4],
@@ -186,106 +292,141 @@ impl Pipeline {
         state.density.write(density).enq().map_err(ocl_err("uploading densities"))?;
         state.position.write(position).enq().map_err(ocl_err("uploading positions"))?;
         state.velocity.write(velocity).enq().map_err(ocl_err("uploading velocities"))?;
-        state.particle_id.write(particle_id).enq().map_err(ocl_err("uploading particle ids"))?;
-        self.density_dt = 0.0;
-        Ok(())
+        state.particle_id.write(particle_id).enq().map_err(ocl_err("uploading particle ids"))
     }
 
-    /// Stages 2-7: hash, sort, reorder, cell index and the neighbour map.
+    /// Stages 2-7: hash, sort, reorder, cell table and (octant map) the neighbour map.
     pub fn find_neighbours(&mut self) -> Result<(), ComputeError> {
-        let n = self.particle_count;
-        self.launch(Some(Stage::HashParticles), |k| &k.hash_particles, n)?;
+        let n = self.particle_count();
+        self.launcher.launch(Stage::HashParticles, &self.kernels.hash_particles, n)?;
         self.sort_by_cell()?;
-        self.launch(Some(Stage::SortPostPass), |k| &k.sort_post_pass, n)?;
+        self.launcher.launch(Stage::SortPostPass, &self.kernels.sort_post_pass, n)?;
         std::mem::swap(&mut self.buffers.state, &mut self.buffers.sorted);
         self.bind_state()?;
         self.buffers.cell_start.cmd().fill(u32::MAX, None).enq().map_err(ocl_err("clearing cell starts"))?;
-        self.launch(Some(Stage::FindIndex), |k| &k.find_index, n)?;
-        self.launch(Some(Stage::IndexPostPass), |k| &k.index_post_pass, self.model.grid.cell_count())?;
-        self.buffers.overflow.cmd().fill(0, None).enq().map_err(ocl_err("clearing the overflow count"))?;
-        self.launch(Some(Stage::NeighbourMap), |k| &k.neighbour_map, n)
-    }
-
-    /// Computes Akinci's boundary weights Psi_b (once: the boundary does
-    /// not move; summation density only), from a neighbour search that
-    /// includes the boundary particles' lists.
-    pub fn compute_boundary_volume(&mut self) -> Result<(), ComputeError> {
-        let set_lists = |k: &Kernels, on: u32| {
-            k.neighbour_map.set_arg("boundary_lists", on).map_err(ocl_err("setting boundary_lists"))
-        };
-        set_lists(&self.kernels, 1)?;
-        self.find_neighbours()?;
-        set_lists(&self.kernels, 0)?;
-        self.launch(None, |k| &k.compute_boundary_volume, self.particle_count)
-    }
-
-    /// Stages 8-9: density, pressure and acceleration (and, with particle
-    /// shifting, the concentration gradient the shift after `integrate` uses).
-    /// With the continuity equation the density is first advanced over the
-    /// time integrated since the last call, by its rate at the current
-    /// positions and velocities (see kernels/density.cl).
-    pub fn compute_forces(&mut self) -> Result<(), ComputeError> {
-        let n = self.particle_count;
-        if let DensityMethod::Continuity { .. } = self.model.density {
-            self.launch(Some(Stage::DensityRate), |k| &k.compute_density_rate, n)?;
-        }
-        let dt = std::mem::take(&mut self.density_dt) as f32;
-        self.kernels.compute_density_pressure.set_arg("dt", dt).map_err(ocl_err("setting dt"))?;
-        self.launch(Some(Stage::DensityPressure), |k| &k.compute_density_pressure, n)?;
-        self.launch(Some(Stage::Acceleration), |k| &k.compute_acceleration, n)?;
-        if self.model.shifting != Shifting::None {
-            self.launch(Some(Stage::Shift), |k| &k.compute_shift, n)?;
+        self.launcher.launch(Stage::FindIndex, &self.kernels.find_index, n)?;
+        self.launcher.launch(Stage::IndexPostPass, &self.kernels.index_post_pass, self.buffers.plan.cell_table)?;
+        if let Some(map) = &self.kernels.neighbour_map {
+            self.buffers.overflow.cmd().fill(0, None).enq().map_err(ocl_err("clearing the overflow count"))?;
+            self.launcher.launch(Stage::NeighbourMap, map, n)?;
         }
         Ok(())
     }
 
-    /// Maxima, counts and energies over the fluid (a small read); ends the
-    /// step for the stage timings.
-    pub fn health(&mut self) -> Result<Health, ComputeError> {
-        let groups = self.particle_count.div_ceil(HEALTH_GROUP);
-        let kernel = &self.kernels.reduce_health;
-        let mut event = Event::empty();
-        let cmd = kernel.cmd().global_work_size(groups * HEALTH_GROUP).local_work_size(HEALTH_GROUP);
-        unsafe { cmd.enew(&mut event).enq() }.map_err(ocl_err("running reduce_health"))?;
-        self.pending.push((Stage::Health, event));
-        let mut partial = vec![Float4::new(0.0, 0.0, 0.0, 0.0); 2 * groups];
-        self.buffers.health.read(&mut partial).enq().map_err(ocl_err("reading the health reduction"))?;
-        self.resolve_timings()?;
-        Ok(partial.chunks_exact(2).fold(Health::default(), |h, pair| {
-            let (m, sums) = (pair[0], pair[1]);
-            Health {
-                max_speed: h.max_speed.max(m[0] as f64),
-                max_acceleration: h.max_acceleration.max(m[1] as f64),
-                max_compression: h.max_compression.max(m[2] as f64),
-                non_finite: h.non_finite + m[3] as u64,
-                escaped: h.escaped + sums[0] as u64,
-                kinetic_energy: h.kinetic_energy + sums[1] as f64,
-                potential_energy: h.potential_energy + sums[2] as f64,
+    /// Stages 8-9: density, pressure and acceleration (and, with particle
+    /// shifting, the concentration gradient the shift after `integrate`
+    /// uses). With the continuity equation the density is advanced, when
+    /// `advance` is set, over the step the record says moved the particles
+    /// here, by its rate at the current positions and velocities
+    /// (kernels/density.cl); without, it is only copied (the state a run
+    /// starts from, or one put back from a snapshot).
+    pub fn compute_forces(&mut self, advance: bool) -> Result<(), ComputeError> {
+        let n = self.particle_count();
+        let k = &self.kernels;
+        match self.model.density {
+            DensityMethod::Summation => self.launcher.launch(Stage::DensityPressure, &k.density, n)?,
+            DensityMethod::Continuity { .. } => {
+                k.density.set_arg("advance", Binding::Uint(advance as u32))?;
+                self.launcher.launch(Stage::DensityRate, &k.density, n)?;
+                let b = &mut self.buffers;
+                std::mem::swap(&mut b.state.density, &mut b.sorted.density);
+                self.bind_state()?;
             }
-        }))
+        }
+        let k = &self.kernels;
+        self.launcher.launch(Stage::Acceleration, &k.compute_acceleration, n)?;
+        if let Some(shift) = &k.compute_shift {
+            self.launcher.launch(Stage::Shift, shift, n)?;
+        }
+        Ok(())
     }
 
-    /// Device buffers for [`Pipeline::save_state`] (as many particles as the pipeline).
-    pub fn new_snapshot(&self) -> Result<ParticleState, ComputeError> {
-        ParticleState::new(self.cl.queue(), self.particle_count)
+    /// Stage 10: moves the fluid by the record's time step (and, with
+    /// particle shifting, shifts it), unless the batch has stopped.
+    pub fn integrate(&mut self) -> Result<(), ComputeError> {
+        let n = self.particle_count();
+        self.launcher.launch(Stage::Integrate, &self.kernels.integrate, n)?;
+        if let Some(shift) = &self.kernels.apply_shift {
+            self.launcher.launch(Stage::Shift, shift, n)?;
+        }
+        Ok(())
+    }
+
+    /// Reduces the health of the current state into the record, advances
+    /// its clock (with `advance`), runs the watch and chooses the next time step.
+    pub fn finish_step(&mut self, advance: bool) -> Result<(), ComputeError> {
+        let n = self.particle_count();
+        let groups = self.buffers.plan.health_groups;
+        let k = &self.kernels;
+        self.launcher.launch_sized(Stage::Health, &k.reduce_health, groups * HEALTH_GROUP, HEALTH_GROUP)?;
+        debug_assert!(n <= groups * HEALTH_GROUP);
+        k.finish_step.set_arg("advance", Binding::Uint(advance as u32))?;
+        self.launcher.launch_sized(Stage::Health, &k.finish_step, FINISH_GROUP, FINISH_GROUP)
+    }
+
+    /// The bounds of the watch finish_step runs (see [`super::Watch`]).
+    pub fn set_watch(&self, max_compression: f64, initial_energy: f64, allowed_gain: f64) -> Result<(), ComputeError> {
+        let k = &self.kernels.finish_step;
+        k.set_arg("max_compression", Binding::Float(max_compression as f32))?;
+        k.set_arg("initial_energy", Binding::Float(initial_energy as f32))?;
+        k.set_arg("allowed_gain", Binding::Float(allowed_gain as f32))
+    }
+
+    /// Starts a batch of steps that stops at the first step reaching
+    /// `target` seconds, with the time step scaled by `backoff`.
+    pub fn begin_batch(&mut self, target: f64, backoff: f64) -> Result<(), ComputeError> {
+        let (hi, lo) = StepRecord::split_time(target);
+        let k = &self.kernels.begin_batch;
+        k.set_arg("target_hi", Binding::Float(hi))?;
+        k.set_arg("target_lo", Binding::Float(lo))?;
+        k.set_arg("backoff", Binding::Float(backoff as f32))?;
+        self.launcher.launch_sized(Stage::Health, k, 1, 1)
+    }
+
+    /// Waits for the queue and reads the record; ends the step (or batch)
+    /// for the stage timings.
+    pub fn read_record(&mut self) -> Result<StepRecord, ComputeError> {
+        let mut record = [StepRecord::default()];
+        self.buffers.record.read(&mut record[..]).enq().map_err(ocl_err("reading the step record"))?;
+        self.resolve_timings()?;
+        Ok(record[0])
+    }
+
+    /// Overwrites the record (a new run; tests set the time step with it).
+    pub fn write_record(&self, record: &StepRecord) -> Result<(), ComputeError> {
+        self.buffers.record.write(&[*record][..]).enq().map_err(ocl_err("writing the step record"))
+    }
+
+    /// The health of the current state (whose forces are computed), without
+    /// advancing the clock.
+    pub fn health(&mut self) -> Result<Health, ComputeError> {
+        self.begin_batch(f64::INFINITY, 1.0)?;
+        self.finish_step(false)?;
+        Ok(self.read_record()?.health())
+    }
+
+    /// Device buffers for [`Pipeline::save_state`].
+    pub fn new_snapshot(&self) -> Result<Snapshot, ComputeError> {
+        self.buffers.new_snapshot(self.cl.queue())
     }
 
     /// Copies, on the device, what `integrate` changes and the next sort
     /// permutes: positions, velocities, particle ids and, with the
-    /// continuity equation, the carried density (summation recomputes it).
-    pub fn save_state(&mut self, snapshot: &ParticleState) -> Result<(), ComputeError> {
-        let mut events = Vec::new();
-        let timed = self.timings.is_some().then_some(&mut events);
-        copy_state(&self.buffers.state, snapshot, self.model.density, timed)?;
-        self.pending.extend(events.into_iter().map(|e| (Stage::Snapshot, e)));
-        Ok(())
+    /// continuity equation, the carried density (summation recomputes it);
+    /// and the record.
+    pub fn save_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
+        let timed = self.launcher.pending.as_mut().map(|p| (p, Stage::Snapshot));
+        copy_state(&self.buffers.state, &snapshot.state, self.model.density, timed)?;
+        copy_buffer(&self.buffers.record, &snapshot.record, None)
     }
 
-    /// Puts a saved state back. The neighbour lists, forces and health are
-    /// then stale until [`Pipeline::find_neighbours`] and
-    /// [`Pipeline::compute_forces`] run on it.
-    pub fn restore_state(&self, snapshot: &ParticleState) -> Result<(), ComputeError> {
-        copy_state(snapshot, &self.buffers.state, self.model.density, None)
+    /// Puts a saved state and record back. The neighbours, forces and health
+    /// are then stale until [`Pipeline::find_neighbours`],
+    /// [`Pipeline::compute_forces`] and [`Pipeline::finish_step`] run on it
+    /// (without advancing).
+    pub fn restore_state(&self, snapshot: &Snapshot) -> Result<(), ComputeError> {
+        copy_state(&snapshot.state, &self.buffers.state, self.model.density, None)?;
+        copy_buffer(&snapshot.record, &self.buffers.record, None)
     }
 
     /// Overwrites the accelerations (tests drive `integrate` alone with it).
@@ -294,54 +435,54 @@ impl Pipeline {
         self.buffers.acceleration.write(acceleration).enq().map_err(ocl_err("writing accelerations"))
     }
 
-    /// Stage 10: moves the fluid by `dt`.
-    pub fn integrate(&mut self, dt: f64) -> Result<(), ComputeError> {
-        self.kernels.integrate.set_arg("dt", dt as f32).map_err(ocl_err("setting dt"))?;
-        self.density_dt += dt;
-        self.launch(Some(Stage::Integrate), |k| &k.integrate, self.particle_count)
-    }
-
-    /// Particle shifting after `integrate`: x_i -= D grad C_i, grad C from
-    /// the last [`Pipeline::compute_forces`] (of the state before the step;
-    /// the model must have shifting on).
-    pub fn shift(&mut self, coefficient: f64) -> Result<(), ComputeError> {
-        debug_assert!(self.model.shifting != Shifting::None, "the shift buffer is allocated with shifting only");
-        self.kernels.apply_shift.set_arg("coefficient", coefficient as f32).map_err(ocl_err("setting the shift"))?;
-        self.launch(Some(Stage::Shift), |k| &k.apply_shift, self.particle_count)
-    }
-
-    /// Particles that had more neighbours than the map holds, in the last search.
+    /// Particles that had more neighbours than the map holds, in the last
+    /// search (always 0 with the cell list).
     pub fn overflow(&self) -> Result<u32, ComputeError> {
+        if self.kernels.neighbour_map.is_none() {
+            return Ok(0);
+        }
         let mut out = [0u32];
         self.buffers.overflow.read(&mut out[..]).enq().map_err(ocl_err("reading the overflow count"))?;
         Ok(out[0])
     }
 
-    /// Reads the particle state (in the current sorted order).
+    /// Reads the fluid state (in the current sorted order).
     pub fn read_state(&self) -> Result<DeviceParticles, ComputeError> {
-        let n = self.particle_count;
+        let n = self.particle_count();
         let mut position = vec![Float4::new(0.0, 0.0, 0.0, 0.0); n];
         let mut velocity = position.clone();
         let mut particle_id = vec![0u32; n];
         let state = &self.buffers.state;
-        state.position.read(&mut position).enq().map_err(ocl_err("reading positions"))?;
-        state.velocity.read(&mut velocity).enq().map_err(ocl_err("reading velocities"))?;
-        state.particle_id.read(&mut particle_id).enq().map_err(ocl_err("reading particle ids"))?;
+        if n > 0 {
+            state.position.read(&mut position).enq().map_err(ocl_err("reading positions"))?;
+            state.velocity.read(&mut velocity).enq().map_err(ocl_err("reading velocities"))?;
+            state.particle_id.read(&mut particle_id).enq().map_err(ocl_err("reading particle ids"))?;
+        }
         let plain = |v: &Vec<Float4>| v.iter().map(|f| [f[0], f[1], f[2], f[3]]).collect();
         Ok(DeviceParticles { position: plain(&position), velocity: plain(&velocity), particle_id })
     }
 
-    /// The neighbour list of every particle (sorted order), whatever the map's layout.
+    /// The index, among the boundary particles given to [`Pipeline::new`],
+    /// of each boundary particle as stored.
+    pub fn boundary_order(&self) -> &[u32] {
+        &self.boundary_order
+    }
+
+    /// The octant map's lists (fluid indices j, boundary indices b as
+    /// `particle_count + b`), fluid particles in sorted order.
     pub fn neighbour_lists(&self) -> Result<Vec<Vec<u32>>, ComputeError> {
         let map = self.read(|b| &b.neighbours)?;
         let counts = self.read(|b| &b.neighbour_count)?;
-        let (n, k) = (self.particle_count, self.model.neighbours_to_find as usize);
+        let (n, k) = (self.particle_count(), self.model.neighbours_to_find as usize);
         let slot = |i: usize, j: usize| if self.interleaved { j * n + i } else { i * k + j };
-        Ok((0..n).map(|i| (0..counts[i] as usize).map(|j| map[slot(i, j)]).collect()).collect())
+        let offset = |j: usize, fluid: u32| if j < fluid as usize { 0 } else { n as u32 };
+        Ok((0..n)
+            .map(|i| (0..counts[i][1] as usize).map(|j| map[slot(i, j)] + offset(j, counts[i][0])).collect())
+            .collect())
     }
 
     /// Reads one device buffer of the pipeline (for diagnostics and tests).
-    pub fn read<T: ocl::OclPrm>(&self, pick: impl Fn(&Buffers) -> &ocl::Buffer<T>) -> Result<Vec<T>, ComputeError> {
+    pub fn read<T: ocl::OclPrm>(&self, pick: impl Fn(&Buffers) -> &Buffer<T>) -> Result<Vec<T>, ComputeError> {
         let buffer = pick(&self.buffers);
         let mut out = vec![T::default(); buffer.len()];
         buffer.read(&mut out).enq().map_err(ocl_err("reading a buffer"))?;
@@ -354,7 +495,7 @@ impl Pipeline {
             Instant::now()
         });
         let b = &self.buffers;
-        self.sort.sort(&b.particle_cell, &b.particle_index, self.particle_count, self.model.grid.key_bits())?;
+        self.sort.sort(&b.particle_cell, &b.particle_index, self.particle_count(), self.model.grid.key_bits())?;
         if let (Some(started), Some(timings)) = (started, self.timings.as_mut()) {
             self.cl.finish()?;
             timings.add(Stage::Sort, started.elapsed().as_secs_f64() * 1e3);
@@ -362,78 +503,19 @@ impl Pipeline {
         Ok(())
     }
 
-    /// Points every kernel that reads the state at the current buffers.
+    /// Points every kernel argument bound to the fluid state at the current buffers.
     fn bind_state(&self) -> Result<(), ComputeError> {
-        let k = &self.kernels;
-        let ParticleState { position, velocity, particle_id, density } = &self.buffers.state;
-        let sorted = &self.buffers.sorted;
-        let bind = |kernel: &Kernel, name: &'static str, buffer: &ocl::Buffer<Float4>| {
-            kernel.set_arg(name, buffer).map_err(ocl_err("binding the particle state"))
-        };
-        let bind_density = |kernel: &Kernel, name: &'static str, buffer: &ocl::Buffer<f32>| {
-            kernel.set_arg(name, buffer).map_err(ocl_err("binding the particle state"))
-        };
-        for kernel in [
-            &k.compute_density_rate,
-            &k.compute_density_pressure,
-            &k.compute_acceleration,
-            &k.reduce_health,
-            &k.compute_shift,
-        ] {
-            bind_density(kernel, "density", density)?;
-        }
-        bind(&k.hash_particles, "position", position)?;
-        for kernel in [
-            &k.neighbour_map,
-            &k.compute_density_rate,
-            &k.compute_density_pressure,
-            &k.compute_boundary_volume,
-            &k.compute_acceleration,
-            &k.integrate,
-            &k.reduce_health,
-            &k.compute_shift,
-            &k.apply_shift,
-        ] {
-            bind(kernel, "position", position)?;
-            bind(kernel, "velocity", velocity)?;
-        }
-        let post = &k.sort_post_pass;
-        bind(post, "position", position)?;
-        bind(post, "velocity", velocity)?;
-        bind(post, "sorted_position", &sorted.position)?;
-        bind(post, "sorted_velocity", &sorted.velocity)?;
-        post.set_arg("particle_id", particle_id).map_err(ocl_err("binding the particle state"))?;
-        post.set_arg("sorted_particle_id", &sorted.particle_id).map_err(ocl_err("binding the particle state"))?;
-        bind_density(post, "density", density)?;
-        bind_density(post, "sorted_density", &sorted.density)?;
-        Ok(())
-    }
-
-    fn launch(
-        &mut self,
-        stage: Option<Stage>,
-        pick: fn(&Kernels) -> &Kernel,
-        global: usize,
-    ) -> Result<(), ComputeError> {
-        let global = global.max(1).next_multiple_of(self.work_group);
-        let cmd = pick(&self.kernels).cmd().global_work_size(global).local_work_size(self.work_group);
-        match (stage, self.timings.is_some()) {
-            (Some(stage), true) => {
-                let mut event = Event::empty();
-                unsafe { cmd.enew(&mut event).enq() }.map_err(|e| ComputeError::ocl(format!("running {stage}"), e))?;
-                self.pending.push((stage, event));
-            }
-            _ => unsafe { cmd.enq() }.map_err(|e| ComputeError::ocl("running a kernel", e))?,
+        for kernel in self.kernels.all() {
+            kernel.rebind(&STATE_ARGUMENTS, |name| self.buffers.binding(name))?;
         }
         Ok(())
     }
 
     fn resolve_timings(&mut self) -> Result<(), ComputeError> {
-        let Some(timings) = self.timings.as_mut() else {
-            self.pending.clear();
+        let (Some(timings), Some(pending)) = (self.timings.as_mut(), self.launcher.pending.as_mut()) else {
             return Ok(());
         };
-        for (stage, event) in self.pending.drain(..) {
+        for (stage, event) in pending.drain(..) {
             event.wait_for().map_err(ocl_err("waiting for a kernel"))?;
             let time = |what| match event.profiling_info(what) {
                 Ok(ProfilingInfoResult::Start(t) | ProfilingInfoResult::End(t)) => t,
@@ -442,39 +524,38 @@ impl Pipeline {
             let ns = time(ProfilingInfo::End).saturating_sub(time(ProfilingInfo::Start));
             timings.add(stage, ns as f64 * 1e-6);
         }
-        timings.finish_step();
         Ok(())
     }
 }
 
 /// Enqueues device copies of the state buffers `integrate` changes; with
-/// `events`, records an event for each.
+/// `timed`, records an event for each.
 fn copy_state(
-    from: &ParticleState,
-    to: &ParticleState,
+    from: &super::ParticleState,
+    to: &super::ParticleState,
     density: DensityMethod,
-    mut events: Option<&mut Vec<Event>>,
+    mut timed: Option<(&mut Vec<(Stage, Event)>, Stage)>,
 ) -> Result<(), ComputeError> {
-    copy_buffer(&from.position, &to.position, events.as_deref_mut())?;
-    copy_buffer(&from.velocity, &to.velocity, events.as_deref_mut())?;
-    copy_buffer(&from.particle_id, &to.particle_id, events.as_deref_mut())?;
+    copy_buffer(&from.position, &to.position, timed.as_mut().map(|(p, s)| (&mut **p, *s)))?;
+    copy_buffer(&from.velocity, &to.velocity, timed.as_mut().map(|(p, s)| (&mut **p, *s)))?;
+    copy_buffer(&from.particle_id, &to.particle_id, timed.as_mut().map(|(p, s)| (&mut **p, *s)))?;
     if let DensityMethod::Continuity { .. } = density {
-        copy_buffer(&from.density, &to.density, events)?;
+        copy_buffer(&from.density, &to.density, timed)?;
     }
     Ok(())
 }
 
 fn copy_buffer<T: ocl::OclPrm>(
-    from: &ocl::Buffer<T>,
-    to: &ocl::Buffer<T>,
-    events: Option<&mut Vec<Event>>,
+    from: &Buffer<T>,
+    to: &Buffer<T>,
+    timed: Option<(&mut Vec<(Stage, Event)>, Stage)>,
 ) -> Result<(), ComputeError> {
     let cmd = from.copy(to, None, None);
-    let done = match events {
-        Some(events) => {
+    let done = match timed {
+        Some((pending, stage)) => {
             let mut event = Event::empty();
             let done = cmd.enew(&mut event).enq();
-            events.push(event);
+            pending.push((stage, event));
             done
         }
         None => cmd.enq(),
@@ -483,138 +564,27 @@ fn copy_buffer<T: ocl::OclPrm>(
 }
 
 impl Kernels {
-    fn new(
-        program: &Program,
-        cl: &OpenCLSystem,
-        b: &Buffers,
-        n: u32,
-        obstacle_count: u32,
-    ) -> Result<Self, ComputeError> {
-        // Builds a kernel with named arguments (names as in kernels/*.cl).
-        macro_rules! kernel {
-            ($name:literal, $($arg:literal => $value:expr),* $(,)?) => {{
-                let mut builder = Kernel::builder();
-                builder.program(program).name($name).queue(cl.queue().clone());
-                $(builder.arg_named($arg, $value);)*
-                builder.build().map_err(|e| ComputeError::ocl(concat!("creating kernel ", $name), e))?
-            }};
-        }
-        let s = &b.state;
-        let t = &b.sorted;
+    fn new(program: &Program, cl: &OpenCLSystem, buffers: &Buffers, model: &Model) -> Result<Self, ComputeError> {
+        let kernel = |name| NamedKernel::new(program, cl.queue(), name, |n| buffers.binding(n));
+        let octant = model.search == NeighbourSearch::OctantMap;
+        let shifting = model.shifting.is_on();
         Ok(Self {
-            find_voxel_neighbours: kernel!("find_voxel_neighbours",
-                "voxel_neighbours" => &b.voxel_neighbours,
-            ),
-            hash_particles: kernel!("hash_particles",
-                "position" => &s.position,
-                "particle_cell" => &b.particle_cell,
-                "particle_index" => &b.particle_index,
-                "particle_count" => n,
-            ),
-            sort_post_pass: kernel!("sort_post_pass",
-                "particle_index" => &b.particle_index,
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "particle_id" => &s.particle_id,
-                "density" => &s.density,
-                "sorted_position" => &t.position,
-                "sorted_velocity" => &t.velocity,
-                "sorted_particle_id" => &t.particle_id,
-                "sorted_density" => &t.density,
-                "particle_count" => n,
-            ),
-            find_index: kernel!("find_index",
-                "particle_cell" => &b.particle_cell,
-                "cell_start" => &b.cell_start,
-                "particle_count" => n,
-            ),
-            index_post_pass: kernel!("index_post_pass",
-                "particle_cell" => &b.particle_cell,
-                "cell_start" => &b.cell_start,
-                "particle_count" => n,
-            ),
-            neighbour_map: kernel!("neighbour_map",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "cell_start" => &b.cell_start,
-                "voxel_neighbours" => &b.voxel_neighbours,
-                "neighbours" => &b.neighbours,
-                "neighbour_count" => &b.neighbour_count,
-                "overflow" => &b.overflow,
-                "boundary_lists" => 0u32,
-                "particle_count" => n,
-            ),
-            compute_density_rate: kernel!("compute_density_rate",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "density" => &s.density,
-                "neighbours" => &b.neighbours,
-                "neighbour_count" => &b.neighbour_count,
-                "density_rate" => &b.density_rate,
-                "particle_count" => n,
-            ),
-            compute_density_pressure: kernel!("compute_density_pressure",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "neighbours" => &b.neighbours,
-                "neighbour_count" => &b.neighbour_count,
-                "density" => &s.density,
-                "density_rate" => &b.density_rate,
-                "pressure" => &b.pressure,
-                "dt" => 0.0f32,
-                "particle_count" => n,
-            ),
-            compute_boundary_volume: kernel!("compute_boundary_volume",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "neighbours" => &b.neighbours,
-                "neighbour_count" => &b.neighbour_count,
-                "particle_count" => n,
-            ),
-            compute_acceleration: kernel!("compute_acceleration",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "density" => &s.density,
-                "pressure" => &b.pressure,
-                "neighbours" => &b.neighbours,
-                "neighbour_count" => &b.neighbour_count,
-                "acceleration" => &b.acceleration,
-                "particle_count" => n,
-            ),
-            integrate: kernel!("integrate",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "acceleration" => &b.acceleration,
-                "obstacles" => &b.obstacles,
-                "obstacle_count" => obstacle_count,
-                "dt" => 0.0f32,
-                "particle_count" => n,
-            ),
-            reduce_health: kernel!("reduce_health",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "acceleration" => &b.acceleration,
-                "density" => &s.density,
-                "pressure" => &b.pressure,
-                "partial" => &b.health,
-                "particle_count" => n,
-            ),
-            compute_shift: kernel!("compute_shift",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "density" => &s.density,
-                "neighbours" => &b.neighbours,
-                "neighbour_count" => &b.neighbour_count,
-                "shift" => &b.shift,
-                "particle_count" => n,
-            ),
-            apply_shift: kernel!("apply_shift",
-                "position" => &s.position,
-                "velocity" => &s.velocity,
-                "shift" => &b.shift,
-                "coefficient" => 0.0f32,
-                "particle_count" => n,
-            ),
+            hash_particles: kernel("hash_particles")?,
+            sort_post_pass: kernel("sort_post_pass")?,
+            find_index: kernel("find_index")?,
+            index_post_pass: kernel("index_post_pass")?,
+            neighbour_map: octant.then(|| kernel("neighbour_map")).transpose()?,
+            density: match model.density {
+                DensityMethod::Summation => kernel("compute_density_pressure")?,
+                DensityMethod::Continuity { .. } => kernel("compute_density_rate")?,
+            },
+            compute_acceleration: kernel("compute_acceleration")?,
+            integrate: kernel("integrate")?,
+            reduce_health: kernel("reduce_health")?,
+            finish_step: kernel("finish_step")?,
+            begin_batch: kernel("begin_batch")?,
+            compute_shift: shifting.then(|| kernel("compute_shift")).transpose()?,
+            apply_shift: shifting.then(|| kernel("apply_shift")).transpose()?,
         })
     }
 }

@@ -6,7 +6,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use super::reference::{self, Particles};
-use super::{Model, Pipeline, Tuning};
+use super::{Model, Pipeline, StepRecord, Tuning};
 use crate::scene::*;
 
 pub(crate) use crate::test_device::opencl;
@@ -41,7 +41,9 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
             viscosity,
             walls: Walls::Reflect { restitution: 0.4 },
             time_step: TimeStep::Fixed(1e-3),
-            neighbours_to_find: 512,
+            neighbour_search: NeighbourSearch::OctantMap,
+            cell_order: CellOrder::Index,
+            neighbours_to_find: Some(512),
             max_compression: 1.0,
             shifting: Shifting::None,
         },
@@ -54,8 +56,43 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
 /// with Morris's models.
 fn planar(mut scene: Scene) -> Scene {
     scene.dimensions = 2;
-    scene.physics.neighbours_to_find = 1024;
+    scene.physics.neighbours_to_find = Some(1024);
     scene
+}
+
+/// The searches every kernel is tested over: the thesis's octant map, and
+/// the cell list with either cell order.
+const SEARCHES: [(NeighbourSearch, CellOrder); 3] = [
+    (NeighbourSearch::OctantMap, CellOrder::Index),
+    (NeighbourSearch::CellList, CellOrder::Index),
+    (NeighbourSearch::CellList, CellOrder::Morton),
+];
+
+/// `scene` with a search (the cell list stores no lists, so it has no cap).
+fn with_search(mut scene: Scene, (search, order): (NeighbourSearch, CellOrder)) -> Scene {
+    if search == NeighbourSearch::CellList {
+        scene.physics.neighbours_to_find = None;
+    }
+    scene.physics.neighbour_search = search;
+    scene.physics.cell_order = order;
+    scene
+}
+
+/// Every model with every search, labelled.
+fn models_and_searches() -> Vec<(Scene, String)> {
+    models()
+        .into_iter()
+        .flat_map(|scene| {
+            SEARCHES.into_iter().map(move |search| {
+                let scene = with_search(scene.clone(), search);
+                let label = format!(
+                    "{}D {:?} {:?} {:?}, {:?} {:?}",
+                    scene.dimensions, scene.physics.kernel, scene.physics.density, scene.periodic, search.0, search.1
+                );
+                (scene, label)
+            })
+        })
+        .collect()
 }
 
 fn models() -> Vec<Scene> {
@@ -173,77 +210,144 @@ fn random_particles(rng: &mut StdRng, scene: &Scene, model: &Model, n: usize) ->
     p
 }
 
-fn upload(pipeline: &mut Pipeline, p: &Particles) {
-    let f4 = |v: [f64; 3], w: f64| Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, w as f32);
-    let position: Vec<Float4> = p.position.iter().zip(&p.weight).map(|(&x, &w)| f4(x, w)).collect();
-    let velocity: Vec<Float4> =
-        p.velocity.iter().zip(&p.boundary).map(|(&v, &b)| f4(v, if b { 1.0 } else { 0.0 })).collect();
-    let ids: Vec<u32> = (0..p.position.len() as u32).collect();
-    let density: Vec<f32> = p.density.iter().map(|&d| d as f32).collect();
-    pipeline.upload(&position, &velocity, &ids, &density).unwrap();
+/// A pipeline holding `p`: its fluid particles as the fluid state (particle
+/// id k for the k-th fluid particle of `p`), its boundary particles as the
+/// boundary set.
+struct Placed {
+    pipeline: Pipeline,
+    /// The index in `p` of each fluid particle id, and of each boundary particle given.
+    fluid: Vec<usize>,
+    boundary: Vec<usize>,
 }
 
-/// The reference particles in the device's sorted order (f32-rounded, as uploaded).
-fn sorted_reference(p: &Particles, ids: &[u32]) -> Particles {
-    let r = |v: [f64; 3]| v.map(|x| x as f32 as f64);
-    let mut out = Particles::default();
-    for &id in ids {
-        let i = id as usize;
-        out.position.push(r(p.position[i]));
-        out.velocity.push(r(p.velocity[i]));
-        out.weight.push(p.weight[i] as f32 as f64);
-        out.boundary.push(p.boundary[i]);
-        out.density.push(p.density[i] as f32 as f64);
+fn f4(v: [f64; 3], w: f64) -> Float4 {
+    Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, w as f32)
+}
+
+fn place(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning) -> Placed {
+    let n = p.position.len();
+    let fluid: Vec<usize> = (0..n).filter(|&i| !p.boundary[i]).collect();
+    let boundary: Vec<usize> = (0..n).filter(|&i| p.boundary[i]).collect();
+    let walls: Vec<Float4> = boundary.iter().map(|&i| f4(p.position[i], p.weight[i])).collect();
+    let pipeline = Pipeline::new(opencl(), model, fluid.len(), &walls, obstacles, tuning).unwrap();
+    let mut placed = Placed { pipeline, fluid, boundary };
+    placed.upload(p);
+    placed
+}
+
+impl Placed {
+    /// Writes the fluid state of `p` (the boundary set stays as placed).
+    fn upload(&mut self, p: &Particles) {
+        let position: Vec<Float4> = self.fluid.iter().map(|&i| f4(p.position[i], p.weight[i])).collect();
+        let velocity: Vec<Float4> = self.fluid.iter().map(|&i| f4(p.velocity[i], 0.0)).collect();
+        let ids: Vec<u32> = (0..self.fluid.len() as u32).collect();
+        let density: Vec<f32> = self.fluid.iter().map(|&i| p.density[i] as f32).collect();
+        self.pipeline.upload(&position, &velocity, &ids, &density).unwrap();
     }
-    out
+
+    /// The index in `p` of each particle in the device's order: the fluid
+    /// (sorted order), then the boundary set (its stored order).
+    fn device_order(&self) -> Vec<usize> {
+        let ids = self.pipeline.read(|b| &b.state.particle_id).unwrap();
+        let fluid = ids.iter().take(self.fluid.len()).map(|&id| self.fluid[id as usize]);
+        let boundary = self.pipeline.boundary_order().iter().map(|&b| self.boundary[b as usize]);
+        fluid.chain(boundary).collect()
+    }
+
+    /// The reference particles in the device's order (f32-rounded, as
+    /// uploaded), the boundary particles with the weights the device gave
+    /// them (Akinci's with summation density, checked on their own below).
+    fn sorted_reference(&self, p: &Particles) -> Particles {
+        let mut sorted = reorder(&rounded(p), &self.device_order());
+        let weights = self.pipeline.read(|b| &b.boundary_position).unwrap();
+        for (b, w) in weights.iter().take(self.boundary.len()).enumerate() {
+            sorted.weight[self.fluid.len() + b] = w[3] as f64;
+        }
+        sorted
+    }
+
+    fn fluid_count(&self) -> usize {
+        self.fluid.len()
+    }
+}
+
+/// `p` rounded to f32, as the device holds it.
+fn rounded(p: &Particles) -> Particles {
+    let r = |v: &[f64; 3]| v.map(|x| x as f32 as f64);
+    Particles {
+        position: p.position.iter().map(r).collect(),
+        velocity: p.velocity.iter().map(r).collect(),
+        weight: p.weight.iter().map(|&w| w as f32 as f64).collect(),
+        boundary: p.boundary.clone(),
+        density: p.density.iter().map(|&d| d as f32 as f64).collect(),
+    }
+}
+
+/// A record with a time step `dt`, running and with no target (tests drive
+/// integrate and the density update with it).
+fn record_with_dt(dt: f64) -> StepRecord {
+    StepRecord { next_dt: dt as f32, ..StepRecord::start() }
 }
 
 #[test]
 fn voxel_neighbours_match_the_reference() {
     for scene in models() {
-        let model = Model::new(&scene);
-        let pipeline = Pipeline::new(opencl(), &model, 10, &[], tuning()).unwrap();
-        let device = pipeline.read(|b| &b.voxel_neighbours).unwrap();
-        assert_eq!(device, reference::voxel_neighbours(&model.grid), "{:?} grid {:?}", scene.periodic, model.grid);
+        for order in [CellOrder::Index, CellOrder::Morton] {
+            let scene = with_search(scene.clone(), (NeighbourSearch::OctantMap, order));
+            let model = Model::new(&scene);
+            let pipeline = Pipeline::new(opencl(), &model, 10, &[], &[], tuning()).unwrap();
+            let device = pipeline.read(|b| &b.voxel_neighbours).unwrap();
+            let expected = reference::voxel_neighbours(&model.grid);
+            assert_eq!(device, expected, "{:?} {order:?} grid {:?}", scene.periodic, model.grid);
+        }
     }
 }
 
 #[test]
-fn grid_sort_and_neighbour_map_match_the_reference() {
+fn grid_sort_cell_tables_and_neighbour_map_match_the_reference() {
     let (mut rng, seed) = seeded();
     // the two neighbour-map layouts take turns
-    for (index, scene) in models().into_iter().enumerate() {
+    for (index, (scene, label)) in models_and_searches().into_iter().enumerate() {
         let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
         let model = Model::new(&scene);
-        let n = 1500;
-        let p = random_particles(&mut rng, &scene, &model, n);
-        let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning).unwrap();
-        upload(&mut pipeline, &p);
-        pipeline.find_neighbours().unwrap();
-        let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
-        let cells = pipeline.read(|b| &b.particle_cell).unwrap();
-        let rounded = sorted_reference(&p, &(0..n as u32).collect::<Vec<_>>());
-        let ref_cells = reference::hash(&model.grid, &rounded.position);
-        let order = reference::sort_by_cell(&ref_cells);
-        assert_eq!(ids, order, "seed {seed}: the sort is not the stable sort by cell");
-        let sorted_cells: Vec<u32> = order.iter().map(|&i| ref_cells[i as usize]).collect();
-        assert_eq!(cells, sorted_cells, "seed {seed}");
-        let starts = pipeline.read(|b| &b.cell_start).unwrap();
-        assert_eq!(starts, reference::cell_start(model.grid.cell_count(), &sorted_cells), "seed {seed}");
-
-        let overflow = pipeline.overflow().unwrap();
-        assert_eq!(overflow, 0, "seed {seed}, model {index}: the test's neighbour cap is too small");
-        let sorted = sorted_reference(&p, &ids);
-        let mut expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
-        // boundary particles get no list during a step (they are never read)
-        for (list, &boundary) in expected.iter_mut().zip(&sorted.boundary) {
-            if boundary {
-                list.clear();
-            }
+        let p = random_particles(&mut rng, &scene, &model, 1500);
+        let mut placed = place(&model, &p, &[], tuning);
+        placed.pipeline.find_neighbours().unwrap();
+        let label = format!("seed {seed}, {label}");
+        let order = placed.device_order();
+        let rounded = rounded(&p);
+        let keys = reference::hash(&model.grid, &rounded.position);
+        // the fluid in the stable sort by key of their ids, the boundary set likewise
+        let nf = placed.fluid_count();
+        for (set, range) in [("fluid", 0..nf), ("boundary", nf..order.len())] {
+            let members: Vec<usize> = if set == "fluid" { placed.fluid.clone() } else { placed.boundary.clone() };
+            let member_keys: Vec<u32> = members.iter().map(|&i| keys[i]).collect();
+            let expected: Vec<usize> =
+                reference::sort_by_cell(&member_keys).iter().map(|&k| members[k as usize]).collect();
+            assert_eq!(order[range.clone()], expected[..], "{label}: the {set} set is not in the stable sort by key");
+            let sorted_keys: Vec<u32> = expected.iter().map(|&i| keys[i]).collect();
+            let table = if set == "fluid" {
+                placed.pipeline.read(|b| &b.cell_start).unwrap()
+            } else {
+                placed.pipeline.read(|b| &b.boundary_cell_start).unwrap()
+            };
+            assert_eq!(table, reference::cell_start(model.grid.key_count(), &sorted_keys), "{label}: {set} cell table");
         }
-        let lists = pipeline.neighbour_lists().unwrap();
+        assert_eq!(
+            placed.pipeline.read(|b| &b.particle_cell).unwrap()[..nf],
+            order[..nf].iter().map(|&i| keys[i]).collect::<Vec<_>>()[..],
+            "{label}"
+        );
+        if scene.physics.neighbour_search == NeighbourSearch::CellList {
+            continue;
+        }
+        let overflow = placed.pipeline.overflow().unwrap();
+        assert_eq!(overflow, 0, "{label}: the test's neighbour cap is too small");
+        let sorted = placed.sorted_reference(&p);
+        let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+        let lists = placed.pipeline.neighbour_lists().unwrap();
         let radius = model.kernel.support_radius;
-        for i in 0..n {
+        for i in 0..nf {
             let mut found: Vec<usize> = lists[i].iter().map(|&j| j as usize).collect();
             found.sort();
             // pairs within 1e-5 R of the support radius may fall either way in f32
@@ -253,7 +357,7 @@ fn grid_sort_and_neighbour_map_match_the_reference() {
             };
             let want: Vec<usize> = expected[i].iter().copied().filter(|j| !borderline(j)).collect();
             let got: Vec<usize> = found.into_iter().filter(|j| !borderline(j)).collect();
-            assert_eq!(got, want, "seed {seed}: neighbours of sorted particle {i} ({:?})", scene.physics.kernel);
+            assert_eq!(got, want, "{label}: neighbours of sorted particle {i}");
         }
     }
 }
@@ -262,20 +366,18 @@ fn grid_sort_and_neighbour_map_match_the_reference() {
 fn neighbour_cap_overflow_is_counted() {
     let (mut rng, seed) = seeded();
     let mut scene = models().remove(1);
-    scene.physics.neighbours_to_find = 8;
+    scene.physics.neighbours_to_find = Some(8);
     let model = Model::new(&scene);
-    let n = 800;
-    let p = random_particles(&mut rng, &scene, &model, n);
-    let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning()).unwrap();
-    upload(&mut pipeline, &p);
-    pipeline.find_neighbours().unwrap();
-    let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
-    let sorted = sorted_reference(&p, &ids);
+    let p = random_particles(&mut rng, &scene, &model, 800);
+    let mut placed = place(&model, &p, &[], tuning());
+    placed.pipeline.find_neighbours().unwrap();
+    let sorted = placed.sorted_reference(&p);
     let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
     let over = expected.iter().zip(&sorted.boundary).filter(|(e, b)| !**b && e.len() > 8).count() as i64;
-    let counted = pipeline.overflow().unwrap() as i64;
+    let counted = placed.pipeline.overflow().unwrap() as i64;
     assert!((counted - over).abs() <= 2, "seed {seed}: overflow {counted}, reference {over}");
-    assert!(pipeline.read(|b| &b.neighbour_count).unwrap().iter().all(|&c| c <= 8));
+    let counts = placed.pipeline.read(|b| &b.neighbour_count).unwrap();
+    assert!(counts.iter().all(|c| c[0] <= c[1] && c[1] <= 8), "seed {seed}");
 }
 
 /// Relative error of each vector against the reference, scaled by the RMS
@@ -288,72 +390,81 @@ fn worst_error(got: &[[f64; 3]], want: &[[f64; 3]]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// A jittered lattice of 10 x 8 (x 8) points, its bottom row boundary
+/// particles (realistic neighbour counts and densities), random velocities.
+fn jittered_lattice(rng: &mut StdRng, scene: &Scene, model: &Model) -> Particles {
+    let mut p = Particles::default();
+    let dp = scene.spacing;
+    for z in 0..(if scene.dimensions == 2 { 1 } else { 8 }) {
+        for y in 0..8 {
+            for x in 0..10 {
+                let mut jitter = || rng.random_range(-0.2..0.2) * dp;
+                let pos =
+                    [0.1 + x as f64 * dp + jitter(), 0.02 + y as f64 * dp + jitter(), 0.01 + z as f64 * dp + jitter()];
+                let mut pos = pos.map(|c| c.max(0.0));
+                let mut vel = [0.0; 3].map(|_| rng.random_range(-0.5..0.5));
+                if scene.dimensions == 2 {
+                    pos[2] = 0.0;
+                    vel[2] = 0.0;
+                }
+                p.position.push(pos);
+                p.velocity.push(vel);
+                let boundary = y == 0;
+                p.boundary.push(boundary);
+                p.weight.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });
+                p.density.push(model.rest_density * rng.random_range(0.98..1.03));
+            }
+        }
+    }
+    p
+}
+
+fn read_vectors(pipeline: &Pipeline, pick: impl Fn(&super::Buffers) -> &ocl::Buffer<Float4>) -> Vec<[f64; 3]> {
+    pipeline.read(pick).unwrap().iter().map(|a| [a[0] as f64, a[1] as f64, a[2] as f64]).collect()
+}
+
 #[test]
 fn density_pressure_acceleration_and_integration_match_the_reference() {
     let (mut rng, seed) = seeded();
     // the two neighbour-map layouts take turns
-    for (index, scene) in models().into_iter().enumerate() {
+    for (index, (scene, label)) in models_and_searches().into_iter().enumerate() {
         let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
         let model = Model::new(&scene);
-        // a jittered lattice (realistic neighbour counts and densities)
-        let mut p = Particles::default();
-        let dp = scene.spacing;
-        for z in 0..(if scene.dimensions == 2 { 1 } else { 8 }) {
-            for y in 0..8 {
-                for x in 0..10 {
-                    let mut jitter = || rng.random_range(-0.2..0.2) * dp;
-                    let pos = [
-                        0.1 + x as f64 * dp + jitter(),
-                        0.02 + y as f64 * dp + jitter(),
-                        0.01 + z as f64 * dp + jitter(),
-                    ];
-                    let mut pos = pos.map(|c| c.max(0.0));
-                    let mut vel = [0.0; 3].map(|_| rng.random_range(-0.5..0.5));
-                    if scene.dimensions == 2 {
-                        pos[2] = 0.0;
-                        vel[2] = 0.0;
-                    }
-                    p.position.push(pos);
-                    p.velocity.push(vel);
-                    let boundary = y == 0;
-                    p.boundary.push(boundary);
-                    p.weight.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });
-                    p.density.push(model.rest_density * rng.random_range(0.98..1.03));
-                }
-            }
-        }
-        let n = p.position.len();
-        let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning).unwrap();
-        upload(&mut pipeline, &p);
-        pipeline.find_neighbours().unwrap();
-        pipeline.compute_forces().unwrap();
-        let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
-        let sorted = sorted_reference(&p, &ids);
+        let p = jittered_lattice(&mut rng, &scene, &model);
+        let mut placed = place(&model, &p, &[], tuning);
+        let nf = placed.fluid_count();
+        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.compute_forces(false).unwrap();
+        let sorted = placed.sorted_reference(&p);
         let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
         // nothing integrated since the upload: the carried density stays
         let (density, pressure) = reference::density_pressure(&model, &sorted, &neighbours, 0.0);
-        let label = format!("seed {seed}, {:?}, {:?}", scene.physics.kernel, scene.physics.density);
-        check_density_pressure(&pipeline, &model, &density, &pressure, &vec![0.0; n], &label);
-        if let DensityMethod::Continuity { .. } = model.density {
-            check_density_rate(&pipeline, &reference::density_rate(&model, &sorted, &neighbours), &label);
-        }
+        let label = format!("seed {seed}, {label}");
+        check_density_pressure(&placed.pipeline, &model, &density[..nf], &pressure[..nf], &vec![0.0; nf], &label);
         let want = reference::acceleration(&model, &sorted, &neighbours, &density, &pressure);
-        let got: Vec<[f64; 3]> = pipeline
-            .read(|b| &b.acceleration)
-            .unwrap()
-            .iter()
-            .map(|a| [a[0] as f64, a[1] as f64, a[2] as f64])
-            .collect();
-        let err = worst_error(&got, &want);
+        let got = read_vectors(&placed.pipeline, |b| &b.acceleration);
+        let err = worst_error(&got[..nf], &want[..nf]);
         // pressure differences of nearly equal f32 pressures: 1e-3 of the RMS
         assert!(err < 1e-3, "{label}: acceleration error {err}");
+        if let DensityMethod::Continuity { .. } = model.density {
+            // the density a step of 1 s advances is the carried one plus the rate
+            placed.pipeline.write_record(&record_with_dt(1.0)).unwrap();
+            placed.pipeline.compute_forces(true).unwrap();
+            let advanced = placed.pipeline.read(|b| &b.state.density).unwrap();
+            let rate: Vec<f64> = (0..nf).map(|i| advanced[i] as f64 - sorted.density[i] as f32 as f64).collect();
+            check_density_rate(&rate, &reference::density_rate(&model, &sorted, &neighbours)[..nf], &label);
+            placed.upload(&p);
+            placed.pipeline.find_neighbours().unwrap();
+            placed.pipeline.compute_forces(false).unwrap();
+        }
 
         let dt = 2e-3;
-        pipeline.integrate(dt).unwrap();
-        let state = pipeline.read_state().unwrap();
+        placed.pipeline.write_record(&record_with_dt(dt)).unwrap();
+        placed.pipeline.integrate().unwrap();
+        let state = placed.pipeline.read_state().unwrap();
         let mut moved = sorted.clone();
         reference::integrate(&model, &mut moved, &got, dt, &[]);
-        for i in 0..n {
+        for i in 0..nf {
             for a in 0..3 {
                 let x = state.position[i][a] as f64;
                 assert!((x - moved.position[i][a]).abs() < 1e-5, "{label}: position {i} axis {a}");
@@ -364,26 +475,28 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
 
         // the next force computation advances the carried density over dt by
         // its rate at the new positions and velocities
-        let before = Particles {
-            density: pipeline.read(|b| &b.state.density).unwrap().iter().map(|&d| d as f64).collect(),
-            ..device_particles(&state)
-        };
-        pipeline.find_neighbours().unwrap();
-        pipeline.compute_forces().unwrap();
-        let order = pipeline.read(|b| &b.state.particle_id).unwrap();
+        let mut before = device_particles(&state);
+        before.density = placed.pipeline.read(|b| &b.state.density).unwrap().iter().map(|&d| d as f64).collect();
+        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.compute_forces(true).unwrap();
+        let order = placed.pipeline.read(|b| &b.state.particle_id).unwrap();
         let slot: std::collections::HashMap<u32, usize> =
             state.particle_id.iter().enumerate().map(|(k, &id)| (id, k)).collect();
-        let next = reorder(&before, &order.iter().map(|id| slot[id]).collect::<Vec<_>>());
+        let fluid_now: Vec<usize> = order.iter().map(|id| slot[id]).collect();
+        let mut next = reorder(&before, &fluid_now);
+        let walls = sorted.position.len() - nf;
+        append(&mut next, &reorder(&sorted, &(nf..nf + walls).collect::<Vec<_>>()));
         let neighbours = reference::neighbours(&model.grid, &next.position, model.kernel.support_radius);
         let (density, pressure) = reference::density_pressure(&model, &next, &neighbours, dt);
         // the rate's f32 error (1e-3 of it, as above) carried over dt
         let slack: Vec<f64> =
             reference::density_rate(&model, &next, &neighbours).iter().map(|r| 1e-3 * (r * dt).abs()).collect();
-        check_density_pressure(&pipeline, &model, &density, &pressure, &slack, &format!("{label}, next step"));
+        let next_label = format!("{label}, next step");
+        check_density_pressure(&placed.pipeline, &model, &density[..nf], &pressure[..nf], &slack[..nf], &next_label);
     }
 }
 
-/// The device's densities and pressures against the reference's, each
+/// The device's fluid densities and pressures against the reference's, each
 /// density within `slack` (kg/m^3) more than f32 summation allows.
 fn check_density_pressure(
     pipeline: &Pipeline,
@@ -418,9 +531,8 @@ fn check_density_pressure(
     }
 }
 
-/// The device's continuity density rates against the reference's.
-fn check_density_rate(pipeline: &Pipeline, want: &[f64], label: &str) {
-    let got: Vec<f64> = pipeline.read(|b| &b.density_rate).unwrap().iter().map(|&r| r as f64).collect();
+/// Continuity density rates against the reference's.
+fn check_density_rate(got: &[f64], want: &[f64], label: &str) {
     let rms = (want.iter().map(|r| r * r).sum::<f64>() / want.len() as f64).sqrt();
     for i in 0..want.len() {
         // f32 sums of ~70 terms of both signs: 1e-3 of the RMS rate
@@ -428,27 +540,37 @@ fn check_density_rate(pipeline: &Pipeline, want: &[f64], label: &str) {
     }
 }
 
-/// The device state as reference particles (exact f32 values, sorted order).
+/// The device's fluid state as reference particles (exact f32 values, sorted order).
 fn device_particles(state: &super::DeviceParticles) -> Particles {
     let xyz = |v: &[f32; 4]| [v[0] as f64, v[1] as f64, v[2] as f64];
     Particles {
         position: state.position.iter().map(xyz).collect(),
         velocity: state.velocity.iter().map(xyz).collect(),
         weight: state.position.iter().map(|p| p[3] as f64).collect(),
-        boundary: state.velocity.iter().map(|v| v[3] > 0.5).collect(),
+        boundary: vec![false; state.position.len()],
         density: vec![],
     }
 }
 
 /// `p` taken in the order `indices`.
 fn reorder(p: &Particles, indices: &[usize]) -> Particles {
+    let density = |k: usize| p.density.get(k).copied().unwrap_or(0.0);
     Particles {
         position: indices.iter().map(|&k| p.position[k]).collect(),
         velocity: indices.iter().map(|&k| p.velocity[k]).collect(),
         weight: indices.iter().map(|&k| p.weight[k]).collect(),
         boundary: indices.iter().map(|&k| p.boundary[k]).collect(),
-        density: indices.iter().map(|&k| p.density[k]).collect(),
+        density: indices.iter().map(|&k| density(k)).collect(),
     }
+}
+
+/// Appends the particles of `more` to `p`.
+fn append(p: &mut Particles, more: &Particles) {
+    p.position.extend_from_slice(&more.position);
+    p.velocity.extend_from_slice(&more.velocity);
+    p.weight.extend_from_slice(&more.weight);
+    p.boundary.extend_from_slice(&more.boundary);
+    p.density.extend_from_slice(&more.density);
 }
 
 /// A jittered lattice filling a periodic box of `cells` spacings a side
@@ -483,7 +605,7 @@ fn particle_shifting_matches_the_reference_and_wraps_across_periodic_faces() {
     let (mut rng, seed) = seeded();
     let tait =
         EquationOfState::Tait { speed_of_sound: 10.0, gamma: 7.0, clamp_negative: false, background_pressure: 0.0 };
-    for (index, dimensions) in [2, 3].into_iter().enumerate() {
+    for (index, (dimensions, search)) in [2, 3].into_iter().flat_map(|d| SEARCHES.map(|s| (d, s))).enumerate() {
         let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
         let cells = if dimensions == 2 { 20 } else { 10 };
         let mut scene = scene(KernelChoice::Wendland, tait, Viscosity::None, Periodic { x: true, y: true, z: true });
@@ -494,33 +616,46 @@ fn particle_shifting_matches_the_reference_and_wraps_across_periodic_faces() {
         scene.fluid = vec![FluidBlock { min: [0.0; 3], max: scene.domain.max, velocity: InitialVelocity::Rest }];
         scene.physics.smoothing_length = SmoothingLength::Spacings(1.5);
         scene.physics.shifting = Shifting::Fickian { coefficient: 16.0 };
+        let scene = with_search(scene, search);
         scene.validate().unwrap();
         let model = Model::new(&scene);
         let p = periodic_jittered_lattice(&mut rng, &scene, &model, cells);
         let n = p.position.len();
-        let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning).unwrap();
-        upload(&mut pipeline, &p);
-        pipeline.find_neighbours().unwrap();
-        pipeline.compute_forces().unwrap();
-        let ids = pipeline.read(|b| &b.state.particle_id).unwrap();
-        let sorted = sorted_reference(&p, &ids);
+        let mut placed = place(&model, &p, &[], tuning);
+        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.compute_forces(false).unwrap();
+        let sorted = placed.sorted_reference(&p);
         let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
         let (density, _) = reference::density_pressure(&model, &sorted, &neighbours, 0.0);
         let want = reference::concentration_gradient(&model, &sorted, &neighbours, &density);
-        let got: Vec<[f64; 3]> =
-            pipeline.read(|b| &b.shift).unwrap().iter().map(|g| [g[0] as f64, g[1] as f64, g[2] as f64]).collect();
-        let label = format!("seed {seed}, {dimensions}D");
+        let got = read_vectors(&placed.pipeline, |b| &b.shift);
+        let label = format!("seed {seed}, {dimensions}D, {search:?}");
         // f32 sums of ~30 (2D) to ~110 (3D) terms that nearly cancel: 1e-3 of the RMS
         let err = worst_error(&got, &want);
         assert!(err < 1e-3, "{label}: concentration gradient error {err}");
 
-        // a shift of up to 0.3 spacings, so particles on the faces cross them
+        // a shift of up to 0.3 spacings, so particles on the faces cross them:
+        // D = A h |v|max dt, with |v|max and dt in the record
         let largest = got.iter().map(|g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt()).fold(0.0, f64::max);
         let coefficient = 0.3 * scene.spacing / largest;
-        pipeline.shift(coefficient).unwrap();
-        let state = pipeline.read_state().unwrap();
+        let dt = 1e-3;
+        let max_speed = coefficient / (16.0 * model.kernel.smoothing_length * dt);
+        let record = StepRecord { max_speed: max_speed as f32, ..record_with_dt(dt) };
+        placed.pipeline.write_record(&record).unwrap();
+        let zeros = vec![Float4::new(0.0, 0.0, 0.0, 0.0); n];
+        let still = vec![Float4::new(0.0, 0.0, 0.0, 0.0); n];
+        // no motion of its own: velocities and accelerations zero, so the shift alone moves them
+        placed.pipeline.write_acceleration(&zeros).unwrap();
+        let state = placed.pipeline.read_state().unwrap();
+        let positions: Vec<Float4> = state.position.iter().map(|q| Float4::new(q[0], q[1], q[2], q[3])).collect();
+        let ids = state.particle_id.clone();
+        let densities = placed.pipeline.read(|b| &b.state.density).unwrap();
+        placed.pipeline.upload(&positions, &still, &ids, &densities).unwrap();
+        placed.pipeline.integrate().unwrap();
+        let state = placed.pipeline.read_state().unwrap();
         let mut moved = sorted.clone();
-        reference::shift(&model, &mut moved, &got, coefficient);
+        let applied = 16.0 * model.kernel.smoothing_length * (max_speed as f32 as f64) * (dt as f32 as f64);
+        reference::shift(&model, &mut moved, &got, applied);
         let mut wrapped = 0;
         for i in 0..n {
             let x = state.position[i].map(|c| c as f64);
@@ -538,45 +673,43 @@ fn particle_shifting_matches_the_reference_and_wraps_across_periodic_faces() {
 
 #[test]
 fn boundary_weights_match_the_reference() {
-    let mut scene = models().remove(1);
-    scene.physics.walls = Walls::BoundaryParticles { layers: 2 };
-    scene.spacing = 0.05;
-    scene.physics.smoothing_length = SmoothingLength::Spacings(1.3);
-    scene.physics.neighbours_to_find = 128;
-    let layout = Layout::new(&scene);
-    let sim = super::Simulation::new(opencl(), &scene).unwrap();
-    let state = sim.pipeline().read_state().unwrap();
-    let model = sim.model();
-    let mut p = Particles::default();
-    for i in 0..state.position.len() {
-        let pos = state.position[i];
-        p.position.push([pos[0] as f64, pos[1] as f64, pos[2] as f64]);
-        p.velocity.push([0.0; 3]);
-        p.weight.push(pos[3] as f64);
-        p.boundary.push(state.velocity[i][3] > 0.5);
-    }
-    assert_eq!(p.boundary.iter().filter(|&&b| b).count(), layout.len() - layout.fluid_count);
-    let neighbours = reference::neighbours(&model.grid, &p.position, model.kernel.support_radius);
-    let want = reference::boundary_weights(model, &p, &neighbours);
-    for i in 0..p.position.len() {
-        if p.boundary[i] {
-            assert!(
-                (p.weight[i] - want[i]).abs() <= 1e-5 * want[i],
-                "boundary weight {i}: {} vs {}",
-                p.weight[i],
-                want[i]
-            );
+    for search in SEARCHES {
+        let mut scene = with_search(models().remove(1), search);
+        scene.physics.walls = Walls::BoundaryParticles { layers: 2 };
+        scene.spacing = 0.05;
+        scene.physics.smoothing_length = SmoothingLength::Spacings(1.3);
+        if search.0 == NeighbourSearch::OctantMap {
+            scene.physics.neighbours_to_find = Some(128);
         }
-    }
-    // the continuity equation keeps rho0 times the lattice cell's volume
-    scene.physics.density = DensityMethod::Continuity { diffusion: 0.1 };
-    let sim = super::Simulation::new(opencl(), &scene).unwrap();
-    let state = sim.pipeline().read_state().unwrap();
-    for (i, &id) in state.particle_id.iter().enumerate() {
-        let id = id as usize;
-        if id >= layout.fluid_count {
-            let want = scene.physics.rest_density * layout.volumes[id];
-            assert!((state.position[i][3] as f64 - want).abs() <= 1e-6 * want, "boundary particle {id}");
+        let layout = Layout::new(&scene);
+        let sim = super::Simulation::new(opencl(), &scene).unwrap();
+        let pipeline = sim.pipeline();
+        let stored = pipeline.read(|b| &b.boundary_position).unwrap();
+        let model = sim.model();
+        let walls = layout.len() - layout.fluid_count;
+        assert_eq!(pipeline.boundary_count(), walls);
+        // the boundary particles in their stored order, as the reference sees them
+        let mut p = Particles::default();
+        for &b in pipeline.boundary_order() {
+            let x = layout.positions[layout.fluid_count + b as usize];
+            p.position.push(x.map(|c| c as f32 as f64));
+            p.velocity.push([0.0; 3]);
+            p.weight.push(0.0);
+            p.boundary.push(true);
+        }
+        let neighbours = reference::neighbours(&model.grid, &p.position, model.kernel.support_radius);
+        let want = reference::boundary_weights(model, &p, &neighbours);
+        for (b, w) in want.iter().enumerate() {
+            let got = stored[b][3] as f64;
+            assert!((got - w).abs() <= 1e-5 * w, "{search:?}: boundary weight {b}: {got} vs {w}");
+        }
+        // the continuity equation keeps rho0 times the lattice cell's volume
+        scene.physics.density = DensityMethod::Continuity { diffusion: 0.1 };
+        let sim = super::Simulation::new(opencl(), &scene).unwrap();
+        let stored = sim.pipeline().read(|b| &b.boundary_position).unwrap();
+        for (k, &b) in sim.pipeline().boundary_order().iter().enumerate() {
+            let want = scene.physics.rest_density * layout.volumes[layout.fluid_count + b as usize];
+            assert!((stored[k][3] as f64 - want).abs() <= 1e-6 * want, "{search:?}: boundary particle {b}");
         }
     }
 }
@@ -592,17 +725,16 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
     let fluid: Vec<usize> = (0..n).filter(|&i| !p.boundary[i]).collect();
     p.position[fluid[0]][0] = scene.domain.max[0] + 0.1;
     p.position[fluid[1]][1] = scene.domain.min[1] - 0.1;
-    let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning()).unwrap();
-    upload(&mut pipeline, &p);
-    pipeline.find_neighbours().unwrap();
-    pipeline.compute_forces().unwrap();
-    let health = pipeline.health().unwrap();
-    let velocity = pipeline.read(|b| &b.state.velocity).unwrap();
-    let acceleration = pipeline.read(|b| &b.acceleration).unwrap();
-    let density = pipeline.read(|b| &b.state.density).unwrap();
+    let mut placed = place(&model, &p, &[], tuning());
+    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.compute_forces(false).unwrap();
+    let health = placed.pipeline.health().unwrap();
+    let velocity = placed.pipeline.read(|b| &b.state.velocity).unwrap();
+    let acceleration = placed.pipeline.read(|b| &b.acceleration).unwrap();
+    let density = placed.pipeline.read(|b| &b.state.density).unwrap();
     let norm = |v: &Float4| ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) as f64).sqrt();
-    let fluid_sorted: Vec<usize> = (0..n).filter(|&i| velocity[i][3] < 0.5).collect();
-    let max = |f: &dyn Fn(usize) -> f64| fluid_sorted.iter().map(|&i| f(i)).fold(0.0, f64::max);
+    let nf = placed.fluid_count();
+    let max = |f: &dyn Fn(usize) -> f64| (0..nf).map(f).fold(0.0, f64::max);
     let speed = max(&|i| norm(&velocity[i]));
     let accel = max(&|i| norm(&acceleration[i]));
     let compression = max(&|i| (density[i] as f64 / model.rest_density - 1.0).max(0.0));
@@ -615,8 +747,8 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
     );
     assert!((health.max_compression - compression).abs() <= 1e-6, "seed {seed}");
     assert_eq!((health.escaped, health.non_finite), (2, 0), "seed {seed}");
-    // f32 terms summed in f32 per group of 64 (up to ~4e-6 relative), the groups in f64
-    let sorted = sorted_reference(&p, &pipeline.read(|b| &b.state.particle_id).unwrap());
+    // f32 terms summed in f32, per group of 64 and then over the groups
+    let sorted = placed.sorted_reference(&p);
     let (kinetic, potential) = reference::energies(&model, &sorted);
     assert!(kinetic > 0.0 && potential > 0.0, "seed {seed}");
     let close = |got: f64, want: f64| (got - want).abs() <= 1e-5 * want;
@@ -625,10 +757,10 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
 
     // a NaN velocity (this model has no viscosity, so it stays in one particle)
     p.velocity[fluid[2]][0] = f64::NAN;
-    upload(&mut pipeline, &p);
-    pipeline.find_neighbours().unwrap();
-    pipeline.compute_forces().unwrap();
-    let health = pipeline.health().unwrap();
+    placed.upload(&p);
+    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.compute_forces(false).unwrap();
+    let health = placed.pipeline.health().unwrap();
     assert_eq!(health.non_finite, 1, "seed {seed}");
     assert!(health.kinetic_energy.is_finite() && health.potential_energy.is_finite(), "seed {seed}: {health:?}");
 }
@@ -649,49 +781,51 @@ fn a_particle_whose_pressure_alone_is_not_finite_is_counted() {
     let lone = (0..n).find(|&i| !p.boundary[i]).unwrap();
     p.position[lone][1] = 0.48;
     p.density[lone] = -1.0;
-    let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning()).unwrap();
-    upload(&mut pipeline, &p);
-    pipeline.find_neighbours().unwrap();
-    pipeline.compute_forces().unwrap();
-    let pressure = pipeline.read(|b| &b.pressure).unwrap();
-    assert_eq!(pressure.iter().filter(|x| !x.is_finite()).count(), 1, "seed {seed}");
-    assert_eq!(pipeline.health().unwrap().non_finite, 1, "seed {seed}");
+    let mut placed = place(&model, &p, &[], tuning());
+    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.compute_forces(false).unwrap();
+    let pressure = placed.pipeline.read(|b| &b.pressure).unwrap();
+    let nf = placed.fluid_count();
+    assert_eq!(pressure[..nf].iter().filter(|x| !x.is_finite()).count(), 1, "seed {seed}");
+    assert_eq!(placed.pipeline.health().unwrap().non_finite, 1, "seed {seed}");
 }
 
 #[test]
 fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
     let (mut rng, seed) = seeded();
     // summation (density recomputed, not saved) and continuity (density carried, saved)
-    for scene in [models().remove(1), models().remove(3)] {
+    for scene in [models().remove(1), with_search(models().remove(3), SEARCHES[1])] {
         let model = Model::new(&scene);
-        let n = 900;
-        let p = random_particles(&mut rng, &scene, &model, n);
-        let mut pipeline = Pipeline::new(opencl(), &model, n, &[], tuning()).unwrap();
-        upload(&mut pipeline, &p);
+        let p = random_particles(&mut rng, &scene, &model, 900);
+        let mut placed = place(&model, &p, &[], tuning());
+        let pipeline = &mut placed.pipeline;
         pipeline.find_neighbours().unwrap();
-        pipeline.compute_forces().unwrap();
+        pipeline.compute_forces(false).unwrap();
+        pipeline.write_record(&record_with_dt(0.01)).unwrap();
         let saved = (pipeline.read_state().unwrap(), pipeline.read(|b| &b.state.density).unwrap());
         let snapshot = pipeline.new_snapshot().unwrap();
         pipeline.save_state(&snapshot).unwrap();
         // move, re-sort (a new order, the other ping-pong buffers) and move again
         for _ in 0..2 {
-            pipeline.integrate(0.01).unwrap();
+            pipeline.integrate().unwrap();
             pipeline.find_neighbours().unwrap();
-            pipeline.compute_forces().unwrap();
+            pipeline.compute_forces(true).unwrap();
         }
         let moved = pipeline.read_state().unwrap();
         assert_ne!(moved.position, saved.0.position, "seed {seed}: nothing moved");
+        pipeline.write_record(&StepRecord::start()).unwrap();
         pipeline.restore_state(&snapshot).unwrap();
         let restored = pipeline.read_state().unwrap();
         assert_eq!(restored.position, saved.0.position, "seed {seed}");
         assert_eq!(restored.velocity, saved.0.velocity, "seed {seed}");
         assert_eq!(restored.particle_id, saved.0.particle_id, "seed {seed}");
+        assert_eq!(pipeline.read_record().unwrap(), record_with_dt(0.01), "seed {seed}: the record");
         if let DensityMethod::Continuity { .. } = model.density {
             assert_eq!(pipeline.read(|b| &b.state.density).unwrap(), saved.1, "seed {seed}");
         }
         // and the step from it is the step from the saved state
         pipeline.find_neighbours().unwrap();
-        pipeline.compute_forces().unwrap();
+        pipeline.compute_forces(false).unwrap();
         assert_eq!(pipeline.read(|b| &b.state.density).unwrap(), saved.1, "seed {seed}: density recomputed");
     }
 }
@@ -721,16 +855,16 @@ fn integrate_pushes_particles_out_of_box_obstacles_like_the_reference() {
             p.boundary.push(false);
             p.density.push(model.rest_density);
         }
-        let mut pipeline =
-            Pipeline::new(opencl(), &model, n, &[corner(obstacle[0]), corner(obstacle[1])], tuning()).unwrap();
-        upload(&mut pipeline, &p);
+        let placed = place(&model, &p, &[corner(obstacle[0]), corner(obstacle[1])], tuning());
+        let mut pipeline = placed.pipeline;
         // no forces: zero the acceleration buffer by hand, then move
         let zeros = vec![Float4::new(0.0, 0.0, 0.0, 0.0); n];
         pipeline.write_acceleration(&zeros).unwrap();
         let dt = 0.01;
-        pipeline.integrate(dt).unwrap();
+        pipeline.write_record(&record_with_dt(dt)).unwrap();
+        pipeline.integrate().unwrap();
         let state = pipeline.read_state().unwrap();
-        let mut moved = sorted_reference(&p, &(0..n as u32).collect::<Vec<_>>());
+        let mut moved = rounded(&p);
         reference::integrate(&model, &mut moved, &vec![[0.0; 3]; n], dt, &[obstacle]);
         let mut pushed = 0;
         for i in 0..n {
@@ -742,7 +876,7 @@ fn integrate_pushes_particles_out_of_box_obstacles_like_the_reference() {
             let inside = (0..3).all(|a| moved.position[i][a] > obstacle[0][a] && moved.position[i][a] < obstacle[1][a]);
             assert!(!inside, "seed {seed}: particle {i} ended inside the obstacle {obstacle:?}");
             assert!(moved.position[i][1] >= floor, "seed {seed}: particle {i} pushed into the floor");
-            pushed += (moved.velocity[i] != sorted_reference(&p, &[i as u32]).velocity[0]) as usize;
+            pushed += (moved.velocity[i] != rounded(&p).velocity[i]) as usize;
         }
         assert!(pushed > 10, "seed {seed}: only {pushed} particles met the obstacle {obstacle:?}");
     }

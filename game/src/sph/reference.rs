@@ -17,8 +17,8 @@ pub struct Particles {
     pub density: Vec<f64>,
 }
 
-/// `find_voxel_neighbours`: per cell and octant (quadrant in 2D) the 2^D
-/// cells to search, -1 outside.
+/// `find_voxel_neighbours`: per cell and octant (quadrant in 2D) the keys
+/// of the 2^D cells to search, -1 outside.
 pub fn voxel_neighbours(grid: &Grid) -> Vec<i32> {
     let search = grid.search_cells();
     let mut out = Vec::with_capacity(grid.cell_count() * grid.search_table());
@@ -41,16 +41,16 @@ pub fn voxel_neighbours(grid: &Grid) -> Vec<i32> {
                     }
                     c[a] = v.max(0) as usize;
                 }
-                out.push(if valid { grid.cell_index(c) as i32 } else { -1 });
+                out.push(if valid { grid.cell_key(c) as i32 } else { -1 });
             }
         }
     }
     out
 }
 
-/// `hash_particles`: the cell of each particle.
+/// `hash_particles`: the cell key of each particle.
 pub fn hash(grid: &Grid, position: &[[f64; 3]]) -> Vec<u32> {
-    position.iter().map(|&p| grid.cell_index(grid.cell_coords(p)) as u32).collect()
+    position.iter().map(|&p| grid.cell_key(grid.cell_coords(p)) as u32).collect()
 }
 
 /// The stable sort by cell: particle indices in sorted order.
@@ -60,10 +60,10 @@ pub fn sort_by_cell(cells: &[u32]) -> Vec<u32> {
     order
 }
 
-/// `find_index` + `index_post_pass`: `cell_start[c]` is the first sorted
-/// index at or after cell c; `cell_start[cells] = N`.
-pub fn cell_start(cell_count: usize, sorted_cells: &[u32]) -> Vec<u32> {
-    (0..=cell_count).map(|c| sorted_cells.partition_point(|&s| (s as usize) < c) as u32).collect()
+/// `find_index` + `index_post_pass`: `cell_start[k]` is the first sorted
+/// index at or after key k; `cell_start[keys] = N`.
+pub fn cell_start(key_count: usize, sorted_keys: &[u32]) -> Vec<u32> {
+    (0..=key_count).map(|k| sorted_keys.partition_point(|&s| (s as usize) < k) as u32).collect()
 }
 
 /// All neighbours within the support radius (self excluded), brute force.

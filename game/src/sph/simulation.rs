@@ -1,6 +1,15 @@
-//! `Simulation`: the front type of the SPH step (`step()`), owning the
+//! `Simulation`: the front type of the SPH step (`advance()`), owning the
 //! device pipeline, the clock, the instability watch and, with the adaptive
 //! time step, the snapshot that lets a failed step be retried.
+//!
+//! Steps are enqueued in batches without a read between them: the time
+//! step, the clock and the watch run on the device (kernels/step_control.cl)
+//! and the host reads the step record once per batch. A batch stops on the
+//! device at the first step that fails the watch or reaches the batch's
+//! target time, so a run stops, samples and fails at the same step as if
+//! every step were checked.
+
+use std::time::Instant;
 
 use ocl::prm::Float4;
 use thiserror::Error;
@@ -8,10 +17,10 @@ use thiserror::Error;
 use engine::compute::{ComputeError, OpenCLSystem};
 
 use super::{
-    Backoff, Cause, FluidView, Health, Instability, Model, ParticleState, Pipeline, Tuning, Watch, adaptive_dt,
-    elastic_energy,
+    Backoff, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, StepRecord, StepStatus,
+    Tuning, Watch, elastic_energy,
 };
-use crate::scene::{DensityMethod, Layout, Scene, TimeStep, count_boundary, fluid_upper_bound, initial_pressure};
+use crate::scene::{DensityMethod, Layout, Scene, count_boundary, fluid_upper_bound, initial_pressure};
 
 #[derive(Debug, Error)]
 pub enum SimulationError {
@@ -38,6 +47,39 @@ pub struct Frame {
     pub mass: Vec<f64>,
 }
 
+/// The share of a batch's time its check (the host's read of the record and,
+/// with retries, the snapshot) may take: the batch is made long enough.
+const CHECK_SHARE: f64 = 0.05;
+
+/// The most steps enqueued between two checks.
+pub const MAX_BATCH_STEPS: u64 = 256;
+
+/// How many steps a batch holds: enough that the check costs at most
+/// `CHECK_SHARE` of the steps it covers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Batching {
+    /// Wall seconds of one check, measured at the start.
+    check: f64,
+    /// Wall seconds per step, from the last batch (0 before the first).
+    step: f64,
+}
+
+impl Batching {
+    fn steps(&self) -> u64 {
+        if self.step <= 0.0 {
+            return 1;
+        }
+        ((self.check / (CHECK_SHARE * self.step)).ceil() as u64).clamp(1, MAX_BATCH_STEPS)
+    }
+
+    /// A batch of `steps` steps took `wall` seconds, its check included.
+    fn observe(&mut self, steps: u64, wall: f64) {
+        if steps > 0 {
+            self.step = ((wall - self.check) / steps as f64).max(wall / steps as f64 * 0.5).max(1e-9);
+        }
+    }
+}
+
 /// One SPH simulation of one scene on one device.
 pub struct Simulation {
     scene: Scene,
@@ -52,10 +94,13 @@ pub struct Simulation {
     /// Of the current state.
     health: Health,
     watch: Watch,
-    /// The state before the last integrate (adaptive time step only).
-    snapshot: Option<ParticleState>,
+    /// The state and record at the start of the batch in flight (adaptive time step only).
+    snapshot: Option<Snapshot>,
     backoff: Backoff,
     retries: u32,
+    batching: Batching,
+    /// The instability the simulation stopped at: its state is the failed one.
+    failure: Option<Box<Instability>>,
 }
 
 impl Simulation {
@@ -68,8 +113,12 @@ impl Simulation {
     /// As [`Simulation::new`], with the device launch choices given.
     pub fn with_tuning(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
         let model = Model::new(scene);
-        let boundary = count_boundary(scene);
-        check_fits(cl, &model, fluid_upper_bound(scene) as usize + boundary)?;
+        let counts = Counts {
+            fluid: fluid_upper_bound(scene) as usize,
+            boundary: count_boundary(scene),
+            obstacles: scene.obstacles.len(),
+        };
+        check_fits(cl, &model, counts)?;
         let layout = Layout::new(scene);
         let obstacles: Vec<Float4> = scene
             .obstacles
@@ -81,106 +130,184 @@ impl Simulation {
             })
             .map(|p| Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, 0.0))
             .collect();
-        let mut pipeline = Pipeline::new(cl, &model, layout.len(), &obstacles, tuning)?;
+        let fluid = layout.fluid_count;
+        let boundary: Vec<Float4> = (fluid..layout.len())
+            .map(|i| {
+                let p = layout.positions[i];
+                let weight = model.rest_density * layout.volumes[i];
+                Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, weight as f32)
+            })
+            .collect();
+        let mut pipeline = Pipeline::new(cl, &model, fluid, &boundary, &obstacles, tuning)?;
         let density = initial_density(scene, &model, &layout);
-        let (position, velocity) = initial_state(&layout, &density, model.rest_density);
-        let ids: Vec<u32> = (0..layout.len() as u32).collect();
-        let density: Vec<f32> = density.iter().map(|&rho| rho as f32).collect();
+        let (position, velocity) = initial_state(&layout, &density);
+        let ids: Vec<u32> = (0..fluid as u32).collect();
+        let density: Vec<f32> = density[..fluid].iter().map(|&rho| rho as f32).collect();
         pipeline.upload(&position, &velocity, &ids, &density)?;
-        if boundary > 0 && model.density == DensityMethod::Summation {
-            pipeline.compute_boundary_volume()?;
-        }
-        let (last_dt, snapshot) = match model.time_step {
-            TimeStep::Fixed(dt) => (dt, None),
-            TimeStep::Adaptive { max, .. } => (max, Some(pipeline.new_snapshot()?)),
-        };
-        let health = examine(&mut pipeline)?;
-        let velocity = pipeline.read(|b| &b.state.velocity)?;
+        let snapshot = model.keeps_snapshot().then(|| pipeline.new_snapshot()).transpose()?;
+        // the initial state's health (the energy bound follows from it)
+        pipeline.set_watch(scene.physics.max_compression, 0.0, f64::INFINITY)?;
+        examine(&mut pipeline, false)?;
+        let record = pipeline.read_record()?;
+        let health = record.health();
         let density = pipeline.read(|b| &b.state.density)?;
-        let fluid_density = velocity.iter().zip(&density).filter(|(v, _)| v[3] < 0.5).map(|(_, &rho)| rho as f64);
-        let elastic = elastic_energy(&model, fluid_density);
-        let watch = Watch::new(scene, &model, layout.fluid_count, &health, elastic);
-        Ok(Self {
+        let elastic = elastic_energy(&model, density.iter().map(|&rho| rho as f64));
+        let watch = Watch::new(scene, &model, fluid, &health, elastic);
+        let (max_compression, initial_energy, allowed_gain) = watch.bounds();
+        pipeline.set_watch(max_compression, initial_energy, allowed_gain)?;
+        let batching = Batching { check: measure_check(&mut pipeline, snapshot.as_ref())?, step: 0.0 };
+        let mut sim = Self {
             scene: scene.clone(),
             model,
             pipeline,
-            fluid_count: layout.fluid_count,
-            boundary_positions: layout.positions[layout.fluid_count..].iter().map(|p| p.map(|x| x as f32)).collect(),
+            fluid_count: fluid,
+            boundary_positions: layout.positions[fluid..].iter().map(|p| p.map(|x| x as f32)).collect(),
             time: 0.0,
             steps: 0,
-            last_dt,
+            last_dt: record.next_dt as f64,
             health,
             watch,
             snapshot,
             backoff: Backoff::default(),
             retries: 0,
-        })
+            batching,
+            failure: None,
+        };
+        if let Some(cause) = sim.watch.check(&health) {
+            sim.failure = Some(sim.instability(cause)?);
+        }
+        Ok(sim)
     }
 
-    /// Advances by one time step and checks the result: a NaN or infinity,
-    /// a density runaway (compression over the scene's `max_compression`),
-    /// fluid outside the domain or mechanical energy growing without a
-    /// source ([`Watch`]) fails the step, and the neighbours, forces and
-    /// health of the new state are then ready for the next one. With the
-    /// adaptive time step a failed step is put back from the device snapshot
-    /// and retried with dt halved, up to `MAX_HALVINGS` times, and dt grows
-    /// back afterwards ([`Backoff`]); with a fixed one, or when the halvings
-    /// run out, the step returns [`SimulationError::Unstable`] with the step,
-    /// the time, the cause and the worst particle, and the simulation holds
-    /// the failed state (a further call fails again). The initial state is
-    /// checked by the first call.
+    /// Advances by one time step ([`Simulation::advance`]).
     pub fn step(&mut self) -> Result<(), SimulationError> {
-        if let Some(cause) = self.watch.check(&self.health) {
-            return Err(self.unstable(cause)?);
+        self.advance(1, f64::INFINITY)
+    }
+
+    /// Advances by up to `max_steps` time steps, stopping after the first
+    /// step that reaches `until` seconds (or at once if the clock is there).
+    /// Every step is checked: a NaN or infinity, a density runaway
+    /// (compression over the scene's `max_compression`), fluid outside the
+    /// domain or mechanical energy growing without a source ([`Watch`])
+    /// fails it. With the adaptive time step a failed batch is put back from
+    /// the device snapshot of its start and stepped again one step at a time
+    /// with dt halved, up to `MAX_HALVINGS` times, and dt grows back
+    /// afterwards ([`Backoff`]); with a fixed one, or when the halvings run
+    /// out, it returns [`SimulationError::Unstable`] with the step, the time,
+    /// the cause and the worst particle, and the simulation holds the failed
+    /// state (a further call fails again). The initial state is checked by
+    /// the first call.
+    pub fn advance(&mut self, max_steps: u64, until: f64) -> Result<(), SimulationError> {
+        if let Some(failure) = &self.failure {
+            return Err(SimulationError::Unstable(failure.clone()));
         }
-        let (time, steps) = (self.time, self.steps);
+        let first = self.steps;
+        while self.steps - first < max_steps && self.time < until - 1e-12 {
+            if self.backoff.factor() < 1.0 {
+                self.careful_step(until)?;
+            } else {
+                let left = max_steps - (self.steps - first);
+                let steps = left.min(self.batching.steps()).min(self.predicted_steps(until));
+                self.batch(steps, until)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Steps enough, at the last time step, to reach `until` (and one more,
+    /// for the steps shrinking on the way; the device stops at the target).
+    fn predicted_steps(&self, until: f64) -> u64 {
+        if !until.is_finite() || self.last_dt <= 0.0 {
+            return u64::MAX;
+        }
+        ((until - self.time) / self.last_dt).ceil().max(0.0) as u64 + 1
+    }
+
+    /// The steps the next batch holds, at most: as many as make its check cheap.
+    pub fn batch_steps(&self) -> u64 {
+        self.batching.steps()
+    }
+
+    /// `steps` steps without a read, then the check.
+    fn batch(&mut self, steps: u64, until: f64) -> Result<(), SimulationError> {
+        let started = Instant::now();
+        self.pipeline.begin_batch(until, 1.0)?;
         if let Some(snapshot) = &self.snapshot {
             self.pipeline.save_state(snapshot)?;
         }
+        for _ in 0..steps {
+            one_step(&mut self.pipeline)?;
+        }
+        let record = self.pipeline.read_record()?;
+        self.batching.observe(steps, started.elapsed().as_secs_f64());
+        if record.status() != StepStatus::Failed {
+            self.take(&record);
+            return Ok(());
+        }
+        let Some(snapshot) = &self.snapshot else {
+            self.take(&record);
+            return Err(self.fail(&record)?);
+        };
+        // back to the batch's start, to step on one step at a time with dt halved
+        self.pipeline.restore_state(snapshot)?;
+        examine(&mut self.pipeline, false)?;
+        self.retries += 1;
+        self.backoff.halve();
+        Ok(())
+    }
+
+    /// One checked step with the backed-off time step: retried from its
+    /// snapshot with dt halved until it passes or the halvings run out.
+    fn careful_step(&mut self, until: f64) -> Result<(), SimulationError> {
+        let snapshot = self.snapshot.as_ref().expect("a backed-off time step is adaptive, with a snapshot");
+        self.pipeline.begin_batch(until, self.backoff.factor())?;
+        self.pipeline.save_state(snapshot)?;
         loop {
-            let dt = match self.model.time_step {
-                TimeStep::Fixed(dt) => dt,
-                TimeStep::Adaptive { cfl, max } => {
-                    adaptive_dt(&self.model, &self.health, cfl, max) * self.backoff.factor()
-                }
-            };
-            self.pipeline.integrate(dt)?;
-            if let Some(coefficient) = self.model.shift_coefficient(dt, self.health.max_speed) {
-                self.pipeline.shift(coefficient)?;
-            }
-            self.health = examine(&mut self.pipeline)?;
-            self.last_dt = dt;
-            self.time = time + dt;
-            self.steps = steps + 1;
-            let Some(cause) = self.watch.check(&self.health) else {
+            one_step(&mut self.pipeline)?;
+            let record = self.pipeline.read_record()?;
+            if record.status() != StepStatus::Failed {
                 self.backoff.grow();
+                self.take(&record);
                 return Ok(());
-            };
-            let retry = self.snapshot.as_ref().filter(|_| self.backoff.halve());
-            let Some(snapshot) = retry else {
-                return Err(self.unstable(cause)?);
-            };
+            }
+            if !self.backoff.halve() {
+                self.take(&record);
+                return Err(self.fail(&record)?);
+            }
             self.retries += 1;
             self.pipeline.restore_state(snapshot)?;
-            self.health = examine(&mut self.pipeline)?;
+            examine(&mut self.pipeline, false)?;
+            self.pipeline.begin_batch(until, self.backoff.factor())?;
         }
+    }
+
+    /// The clock and health of a record read at the end of a batch.
+    fn take(&mut self, record: &StepRecord) {
+        self.time = record.time();
+        self.steps += record.steps as u64;
+        if record.steps > 0 {
+            self.last_dt = record.last_dt as f64;
+        }
+        self.health = record.health();
+    }
+
+    /// The instability of a failed record, kept: the state stays the failed one.
+    fn fail(&mut self, record: &StepRecord) -> Result<SimulationError, SimulationError> {
+        let cause = self.watch.cause_of(record).expect("a failed record has a cause");
+        let instability = self.instability(cause)?;
+        self.failure = Some(instability.clone());
+        Ok(SimulationError::Unstable(instability))
     }
 
     /// The instability of the current state, with its worst particle (read
     /// back from the device: only a failed step pays for it).
-    fn unstable(&self, cause: Cause) -> Result<SimulationError, SimulationError> {
+    fn instability(&self, cause: super::Cause) -> Result<Box<Instability>, SimulationError> {
         let particles = self.pipeline.read_state()?;
         let acceleration = self.pipeline.read(|b| &b.acceleration)?;
         let density = self.pipeline.read(|b| &b.state.density)?;
         let pressure = self.pipeline.read(|b| &b.pressure)?;
         let worst = self.watch.worst_particle(&cause, &particles, &acceleration, &density, &pressure);
-        Ok(SimulationError::Unstable(Box::new(Instability {
-            step: self.steps,
-            time: self.time,
-            cause,
-            worst,
-            retries: self.retries,
-        })))
+        Ok(Box::new(Instability { step: self.steps, time: self.time, cause, worst, retries: self.retries }))
     }
 
     pub fn scene(&self) -> &Scene {
@@ -225,18 +352,24 @@ impl Simulation {
         self.fluid_count
     }
 
+    /// Device bytes of every buffer (snapshot and sort scratch included).
+    pub fn device_bytes(&self) -> u64 {
+        self.pipeline.device_bytes(self.snapshot.as_ref())
+    }
+
     /// Where the boundary particles (walls, obstacles) are; they never move.
     pub fn boundary_positions(&self) -> &[[f32; 3]] {
         &self.boundary_positions
     }
 
+    /// Fluid and boundary particles.
     pub fn particle_count(&self) -> usize {
-        self.pipeline.particle_count()
+        self.fluid_count + self.boundary_positions.len()
     }
 
-    /// The fluid as a viewer draws it: four buffers read in device order,
-    /// boundary particles left out (about 5x cheaper than [`Simulation::frame`]
-    /// at 1M particles, BENCHMARKS.md).
+    /// The fluid as a viewer draws it: four buffers read in device order
+    /// (about 5x cheaper than [`Simulation::frame`] at 1M particles,
+    /// BENCHMARKS.md).
     pub fn fluid_view(&self) -> Result<FluidView, SimulationError> {
         let position = self.pipeline.read(|b| &b.state.position)?;
         let velocity = self.pipeline.read(|b| &b.state.velocity)?;
@@ -249,12 +382,12 @@ impl Simulation {
             densities: Vec::with_capacity(n),
             pressures: Vec::with_capacity(n),
         };
-        let particles = position.iter().zip(&velocity).zip(density.iter().zip(&pressure));
-        for ((p, v), (&rho, &pressure)) in particles.filter(|((_, v), _)| v[3] < 0.5) {
+        for i in 0..n {
+            let (p, v) = (position[i], velocity[i]);
             view.positions.push([p[0], p[1], p[2]]);
             view.speeds.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
-            view.densities.push(rho);
-            view.pressures.push(pressure);
+            view.densities.push(density[i]);
+            view.pressures.push(pressure[i]);
         }
         Ok(view)
     }
@@ -276,24 +409,47 @@ impl Simulation {
         };
         for (i, &id) in state.particle_id.iter().enumerate() {
             let id = id as usize;
-            if id < n {
-                let (p, v) = (state.position[i], state.velocity[i]);
-                frame.position[id] = [p[0] as f64, p[1] as f64, p[2] as f64];
-                frame.velocity[id] = [v[0] as f64, v[1] as f64, v[2] as f64];
-                frame.density[id] = density[i] as f64;
-                frame.pressure[id] = pressure[i] as f64;
-                frame.mass[id] = p[3] as f64;
-            }
+            let (p, v) = (state.position[i], state.velocity[i]);
+            frame.position[id] = [p[0] as f64, p[1] as f64, p[2] as f64];
+            frame.velocity[id] = [v[0] as f64, v[1] as f64, v[2] as f64];
+            frame.density[id] = density[i] as f64;
+            frame.pressure[id] = pressure[i] as f64;
+            frame.mass[id] = p[3] as f64;
         }
         Ok(frame)
     }
 }
 
-/// The neighbours, forces and health of the pipeline's current state.
-fn examine(pipeline: &mut Pipeline) -> Result<Health, ComputeError> {
+/// One step: move, find the neighbours of the moved state, its forces and
+/// health, advance the clock and watch it.
+fn one_step(pipeline: &mut Pipeline) -> Result<(), ComputeError> {
+    pipeline.integrate()?;
+    examine(pipeline, true)
+}
+
+/// The neighbours, forces and health of the pipeline's current state (the
+/// clock advanced by the step that led to it, with `advance`).
+fn examine(pipeline: &mut Pipeline, advance: bool) -> Result<(), ComputeError> {
     pipeline.find_neighbours()?;
-    pipeline.compute_forces()?;
-    pipeline.health()
+    pipeline.compute_forces(advance)?;
+    pipeline.finish_step(advance)
+}
+
+/// Wall seconds a check costs: the read of the record once the queue is
+/// idle and, with retries, the snapshot the batch starts with (the least
+/// of a few tries).
+fn measure_check(pipeline: &mut Pipeline, snapshot: Option<&Snapshot>) -> Result<f64, ComputeError> {
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        pipeline.read_record()?;
+        let started = Instant::now();
+        if let Some(snapshot) = snapshot {
+            pipeline.save_state(snapshot)?;
+        }
+        pipeline.read_record()?;
+        best = best.min(started.elapsed().as_secs_f64());
+    }
+    Ok(best)
 }
 
 /// Each fluid particle starts at the hydrostatic density at its depth under
@@ -332,47 +488,55 @@ fn initial_density(scene: &Scene, model: &Model, layout: &Layout) -> Vec<f64> {
     density
 }
 
-/// Positions carry the particle's weight in w, velocities the kind. A fluid
-/// particle's weight is its mass, its initial density times its lattice
-/// cell's volume (m = rho V), so the lattice sums to the density it starts
-/// at; a uniform mass rho0 V on a uniform lattice would leave the carried
-/// hydrostatic density and the particles' arrangement out of step, and the
-/// pressure gradient of the symmetric form 2-3% too weak at rest (the tank
-/// then settled with its pressure up to 3% over its weight). A boundary particle's
-/// is rho0 V_b, the mass of the fluid its lattice cell would hold at rest
-/// (summation density replaces it by Akinci's Psi_b, kernels/density.cl).
-fn initial_state(layout: &Layout, density: &[f64], rest_density: f64) -> (Vec<Float4>, Vec<Float4>) {
-    let mut position = Vec::with_capacity(layout.len());
-    let mut velocity = Vec::with_capacity(layout.len());
-    for (i, (p, v)) in layout.positions.iter().zip(&layout.velocities).enumerate() {
-        let fluid = i < layout.fluid_count;
-        let weight = if fluid { density[i] } else { rest_density } * layout.volumes[i];
-        position.push(Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, weight as f32));
-        velocity.push(Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, if fluid { 0.0 } else { 1.0 }));
-    }
+/// Fluid positions carry the particle's weight in w: its mass, its initial
+/// density times its lattice cell's volume (m = rho V), so the lattice sums
+/// to the density it starts at; a uniform mass rho0 V on a uniform lattice
+/// would leave the carried hydrostatic density and the particles'
+/// arrangement out of step, and the pressure gradient of the symmetric form
+/// 2-3% too weak at rest (the tank then settled with its pressure up to 3%
+/// over its weight). A boundary particle's is rho0 V_b, the mass of the
+/// fluid its lattice cell would hold at rest (summation density replaces it
+/// by Akinci's Psi_b, kernels/density.cl).
+fn initial_state(layout: &Layout, density: &[f64]) -> (Vec<Float4>, Vec<Float4>) {
+    let fluid = 0..layout.fluid_count;
+    let position = fluid
+        .clone()
+        .map(|i| {
+            let (p, weight) = (layout.positions[i], density[i] * layout.volumes[i]);
+            Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, weight as f32)
+        })
+        .collect();
+    let velocity =
+        fluid.map(|i| layout.velocities[i]).map(|v| Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, 0.0)).collect();
     (position, velocity)
 }
 
 /// Refuses, before any allocation, a scene that does not fit the device.
-fn check_fits(cl: &OpenCLSystem, model: &Model, particles: usize) -> Result<(), SimulationError> {
+fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<(), SimulationError> {
     let device = cl.device();
-    let needed = model.device_bytes(particles);
-    let largest = particles as u64 * 4 * model.neighbours_to_find as u64;
+    let plan = BufferPlan::new(model, counts);
+    // the sort's scratch: keys and values twins and its per-tile histogram
+    let needed = plan.device_bytes() + 9 * counts.fluid.max(counts.boundary) as u64;
+    let largest = counts.fluid as u64 * 4 * plan.list_slots as u64;
     let too_big = needed as f64 > 0.9 * device.global_memory_bytes as f64 || largest > device.max_allocation_bytes;
     if too_big {
         let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        let advice = if plan.list_slots > 0 {
+            "; coarsen `spacing` or lower `physics.neighbours_to_find`"
+        } else {
+            "; coarsen `spacing`"
+        };
         let hint = if largest > device.max_allocation_bytes {
             format!(
-                " (the neighbour map alone is {:.0} MiB, over the device's largest allocation of {:.0} MiB); \
-                 coarsen `spacing` or lower `physics.neighbours_to_find`",
+                " (the neighbour map alone is {:.0} MiB, over the device's largest allocation of {:.0} MiB){advice}",
                 mib(largest),
                 mib(device.max_allocation_bytes)
             )
         } else {
-            "; coarsen `spacing` or lower `physics.neighbours_to_find`".to_string()
+            advice.to_string()
         };
         return Err(SimulationError::TooLarge {
-            particles,
+            particles: counts.fluid + counts.boundary,
             needed_mib: mib(needed),
             available_mib: mib(device.global_memory_bytes),
             device: device.label(),

@@ -25,7 +25,6 @@ fn base_scene() -> Scene {
                 viscosity: Artificial(alpha: 0.1),
                 walls: Reflect(restitution: 0.5),
                 time_step: Fixed(0.0002),
-                neighbours_to_find: 96,
             ),
         )"#,
     )
@@ -123,7 +122,6 @@ fn periodic_lattice(dimensions: u32, kernel: KernelChoice, smoothing: f64) -> Sc
     scene.fluid = vec![FluidBlock { min: [0.0; 3], max: [0.4; 3], velocity: InitialVelocity::Rest }];
     scene.physics.kernel = kernel;
     scene.physics.smoothing_length = SmoothingLength::Spacings(smoothing);
-    scene.physics.neighbours_to_find = 256;
     scene
 }
 
@@ -254,7 +252,6 @@ fn colliding_blocks(time_step: TimeStep) -> Scene {
                 viscosity: Artificial(alpha: 0.02),
                 walls: Reflect(restitution: 0.5),
                 time_step: Fixed(0.004),
-                neighbours_to_find: 48,
                 max_compression: 0.2,
             ),
         )"#,
@@ -297,7 +294,9 @@ fn the_same_step_fixed_is_reported_unstable_with_the_step_time_and_worst_particl
     let mut sim = Simulation::new(opencl(), &colliding_blocks(TimeStep::Fixed(0.004))).unwrap();
     let failure = run_until_unstable(&mut sim, 100);
     assert_eq!(failure.retries, 0, "a fixed step is never retried");
-    assert!(failure.step >= 1 && (failure.time - failure.step as f64 * 0.004).abs() < 1e-12, "{failure}");
+    // the clock sums the f32 steps the device integrated
+    let step = 0.004f32 as f64;
+    assert!(failure.step >= 1 && (failure.time - failure.step as f64 * step).abs() < 1e-12, "{failure}");
     let Cause::DensityRunaway { compression, bound } = failure.cause else { panic!("{failure}") };
     assert!(compression > bound);
     let worst = failure.worst.clone().unwrap();
@@ -310,6 +309,69 @@ fn the_same_step_fixed_is_reported_unstable_with_the_step_time_and_worst_particl
     assert!(failure.to_string().starts_with(&format!("unstable at step {} (t = ", failure.step)));
     // a failed simulation stays failed
     assert_eq!(run_until_unstable(&mut sim, 100), failure);
+    // and in one batch of steps the device stops at the same step
+    let mut batched = Simulation::new(opencl(), &colliding_blocks(TimeStep::Fixed(0.004))).unwrap();
+    match batched.advance(100, f64::INFINITY) {
+        Err(SimulationError::Unstable(instability)) => assert_eq!(*instability, failure),
+        other => panic!("the batch ended with {other:?}"),
+    }
+}
+
+#[test]
+fn a_batch_of_steps_is_the_same_steps_one_at_a_time() {
+    // the dam break (continuity density, boundary particles, adaptive dt),
+    // coarse, stepped one at a time and in batches: the device computes the
+    // same sums in the same order, so the states are equal bit for bit
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_2d.ron");
+    let scene = load_scene(&path).unwrap().at_spacing(0.05).unwrap();
+    let mut single = Simulation::new(opencl(), &scene).unwrap();
+    for _ in 0..60 {
+        single.step().unwrap();
+    }
+    let mut batched = Simulation::new(opencl(), &scene).unwrap();
+    while batched.steps() < 60 {
+        batched.advance(60 - batched.steps(), f64::INFINITY).unwrap();
+    }
+    assert_eq!((batched.steps(), batched.time()), (single.steps(), single.time()));
+    let (a, b) = (single.frame().unwrap(), batched.frame().unwrap());
+    assert_eq!(a.position, b.position);
+    assert_eq!(a.velocity, b.velocity);
+    assert_eq!(a.density, b.density);
+    // stopping at a time: the first step that reaches it, as one at a time
+    let target = 0.8 * single.time();
+    let mut stopped = Simulation::new(opencl(), &scene).unwrap();
+    stopped.advance(u64::MAX, target).unwrap();
+    assert!(stopped.time() >= target && stopped.time() - stopped.last_dt() < target, "{}", stopped.time());
+    let mut counted = Simulation::new(opencl(), &scene).unwrap();
+    while counted.time() < target {
+        counted.step().unwrap();
+    }
+    assert_eq!((stopped.steps(), stopped.time()), (counted.steps(), counted.time()));
+}
+
+#[test]
+fn the_device_chooses_the_reference_time_step() {
+    // the adaptive step of a moving state (Courant and force limits) and of a
+    // viscous one (the viscous limit), and a fixed step
+    for (viscosity, time_step) in [
+        (Viscosity::Artificial { alpha: 0.02 }, TimeStep::Adaptive { cfl: 0.3, max: 0.01 }),
+        (Viscosity::Morris { dynamic_viscosity: 20.0 }, TimeStep::Adaptive { cfl: 0.3, max: 0.01 }),
+        (Viscosity::Artificial { alpha: 0.02 }, TimeStep::Fixed(0.0015)),
+    ] {
+        let mut scene = colliding_blocks(time_step);
+        scene.physics.viscosity = viscosity;
+        let mut sim = Simulation::new(opencl(), &scene).unwrap();
+        for _ in 0..3 {
+            sim.advance(4, f64::INFINITY).unwrap();
+            let record = sim.pipeline_mut().read_record().unwrap();
+            let want = match time_step {
+                TimeStep::Adaptive { cfl, max } => super::adaptive_dt(sim.model(), &record.health(), cfl, max),
+                TimeStep::Fixed(dt) => dt,
+            };
+            let got = record.next_dt as f64;
+            assert!((got - want).abs() <= 1e-6 * want, "{viscosity:?} {time_step:?}: {got} vs {want}");
+        }
+    }
 }
 
 #[test]
@@ -355,16 +417,15 @@ fn a_tank_at_rest_starts_in_balance_at_its_floor_walls_and_corners() {
     let mut sim = Simulation::new(opencl(), &scene).unwrap();
     let pipeline = sim.pipeline_mut();
     pipeline.find_neighbours().unwrap();
-    pipeline.compute_forces().unwrap();
+    pipeline.compute_forces(false).unwrap();
     let state = pipeline.read_state().unwrap();
     let acceleration = pipeline.read(|b| &b.acceleration).unwrap();
     let support = sim.model().kernel.support_radius;
     let g = 9.81;
     let mut checked = 0;
-    for (i, a) in acceleration.iter().enumerate() {
-        let (p, fluid) = (state.position[i], state.velocity[i][3] < 0.5);
+    for (p, a) in state.position.iter().zip(&acceleration) {
         // the free surface's own truncated kernel is not at issue here
-        if fluid && 0.5 - p[1] as f64 > support {
+        if 0.5 - p[1] as f64 > support {
             let a = ((a[0] * a[0] + a[1] * a[1]) as f64).sqrt();
             // the lattice's gradient moment leaves 0.26% of g; Akinci's single
             // wall term left 12 g on the floor's first row (at 0.0125 m)

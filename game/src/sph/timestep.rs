@@ -3,15 +3,13 @@
 
 use super::{Health, Model};
 
-/// dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 / nu), capped at `max`.
+/// dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 / nu), capped at `max`
+/// (the f64 twin of `choose_time_step` in kernels/step_control.cl).
 pub fn adaptive_dt(model: &Model, health: &Health, cfl: f64, max: f64) -> f64 {
     let h = model.kernel.smoothing_length;
     let courant = cfl * h / (model.speed_of_sound() + health.max_speed);
     let force = if health.max_acceleration > 0.0 { 0.25 * (h / health.max_acceleration).sqrt() } else { f64::INFINITY };
-    let viscous = match model.viscosity.dynamic_viscosity() {
-        Some(mu) if mu > 0.0 => 0.125 * h * h * model.rest_density / mu,
-        _ => f64::INFINITY,
-    };
+    let viscous = model.viscous_time_step().unwrap_or(f64::INFINITY);
     courant.min(force).min(viscous).min(max)
 }
 
@@ -75,7 +73,7 @@ mod tests {
                     spacing: 0.02,
                     fluid: [(min: (0.0, 0.0, 0.0), max: (0.5, 0.5, 0.5))],
                     physics: (smoothing_length: Metres({h}), kernel: Wendland, equation_of_state: Tait(speed_of_sound: 10.0),
-                              viscosity: {viscosity}, time_step: Adaptive(cfl: 1.0, max: 1.0), neighbours_to_find: 200),
+                              viscosity: {viscosity}, time_step: Adaptive(cfl: 1.0, max: 1.0)),
                 )"#
             );
             let model = Model::new(&parse_scene(std::path::Path::new("inline"), &text).unwrap());

@@ -8,7 +8,8 @@ use std::fmt;
 use ocl::prm::Float4;
 use serde::Serialize;
 
-use super::{DeviceParticles, Health, Model};
+use super::step_record::WatchCode;
+use super::{DeviceParticles, Health, Model, StepRecord, StepStatus};
 use crate::scene::{Aabb, Scene};
 
 /// The energy watch trips when the fluid's mechanical energy
@@ -213,6 +214,34 @@ impl Watch {
             Some(Cause::EnergyGrowth { energy: h.mechanical_energy(), initial: self.initial_energy, allowed })
         } else {
             None
+        }
+    }
+
+    /// The bounds the device's watch is given: the largest compression, the
+    /// initial mechanical energy and the gain allowed over it.
+    pub fn bounds(&self) -> (f64, f64, f64) {
+        (self.max_compression, self.initial_energy, self.allowed_gain)
+    }
+
+    /// The cause of a step the device's watch failed (kernels/step_control.cl),
+    /// with the values of the record's health; `None` for a record that did not fail.
+    pub fn cause_of(&self, record: &StepRecord) -> Option<Cause> {
+        let h = record.health();
+        let allowed = self.allowed_gain;
+        if record.status() != StepStatus::Failed {
+            return None;
+        }
+        match record.watch_code() {
+            WatchCode::NonFinite => Some(Cause::NonFinite { particles: h.non_finite }),
+            WatchCode::DensityRunaway => {
+                Some(Cause::DensityRunaway { compression: h.max_compression, bound: self.max_compression })
+            }
+            WatchCode::Escaped => Some(Cause::Escaped { particles: h.escaped }),
+            WatchCode::EnergyGrowth => {
+                Some(Cause::EnergyGrowth { energy: h.mechanical_energy(), initial: self.initial_energy, allowed })
+            }
+            // a failed record always carries a cause; should one not, the host's twin names it
+            WatchCode::None => self.check(&h),
         }
     }
 

@@ -1,7 +1,7 @@
 //! One configuration of a study: a base scene with its sound speed, time
 //! step, resolution, kernel and neighbour cap changed.
 
-use crate::scene::{EquationOfState, KernelChoice, Scene, SceneIssue, TimeStep};
+use crate::scene::{EquationOfState, KernelChoice, NeighbourSearch, Scene, SceneIssue, TimeStep};
 
 /// The two families of physics a study compares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +40,7 @@ pub struct Variant {
     /// The CFL number of an adaptive step (ignored with a fixed one).
     pub cfl: Option<f64>,
     pub kernel: Option<KernelChoice>,
+    /// A neighbour cap: the octant map's stored lists of this length.
     pub neighbours_to_find: Option<u32>,
 }
 
@@ -63,7 +64,8 @@ impl Variant {
             physics.kernel = kernel;
         }
         if let Some(n) = self.neighbours_to_find {
-            physics.neighbours_to_find = n;
+            physics.neighbour_search = NeighbourSearch::OctantMap;
+            physics.neighbours_to_find = Some(n);
         }
         if let Some(multiple) = self.sound_multiple {
             let c0 = multiple * expected_speed(base);

@@ -1,0 +1,114 @@
+// The step's clock and instability watch, on the device, so that a run
+// enqueues many steps without the host reading anything between them. One
+// StepRecord (declared by the host, game/src/sph/step_record.rs) holds the
+// simulated time, the time step, the health of the current state and the
+// batch's status; the host reads it once per batch. Codes STEP_* and WATCH_*
+// come from the host too.
+
+inline int step_running(__global const StepRecord* record) {
+    return record->status == STEP_RUNNING;
+}
+
+// The time step the next integrate takes: the one chosen for the current
+// state, times the host's back-off after a failed step.
+inline float step_dt(__global const StepRecord* record) {
+    return record->next_dt * record->backoff;
+}
+
+// The adaptive time step (Monaghan 1992; Morris, Fox & Zhu 1997),
+//   dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 rho0 / mu, max),
+// or the scene's fixed one. Twin: sph::adaptive_dt.
+inline float choose_time_step(float max_speed, float max_acceleration) {
+#if TIME_STEP_FIXED
+    return FIXED_TIME_STEP;
+#else
+    float dt = CFL * SMOOTHING_LENGTH / (SPEED_OF_SOUND + max_speed);
+    if (max_acceleration > 0.0f) dt = fmin(dt, 0.25f * sqrt(SMOOTHING_LENGTH / max_acceleration));
+#if HAS_VISCOUS_TIME_STEP
+    dt = fmin(dt, VISCOUS_TIME_STEP);
+#endif
+    return fmin(dt, MAX_TIME_STEP);
+#endif
+}
+
+// Starts a batch: running, no steps yet, stopping at the first step that
+// reaches the target time (target_hi + target_lo), with the back-off given.
+__kernel void begin_batch(__global StepRecord* record, float target_hi, float target_lo, float backoff) {
+    if (get_global_id(0) != 0) return;
+    record->status = STEP_RUNNING;
+    record->cause = WATCH_NONE;
+    record->steps = 0;
+    record->target_hi = target_hi;
+    record->target_lo = target_lo;
+    record->backoff = backoff;
+}
+
+#define FINISH_GROUP 256
+
+// Ends a step: combines reduce_health's partials into the record's health,
+// advances the clock by the step's dt (when `advance` is set: not for the
+// state a run starts from, or one put back from a snapshot), runs the
+// watch (twin: sph::Watch::check) and chooses the next time step. A failed
+// watch or a reached target stops the batch: the steps after it change
+// nothing (integrate and the density update skip, the rest recomputes
+// the same state).
+__kernel __attribute__((reqd_work_group_size(FINISH_GROUP, 1, 1)))
+void finish_step(__global const float4* partial, uint groups, __global StepRecord* record, float max_compression,
+                 float initial_energy, float allowed_gain, uint advance) {
+    __local float4 maxima[FINISH_GROUP];
+    __local float4 sums[FINISH_GROUP];
+    uint l = get_local_id(0);
+    float4 m = (float4)(0.0f);
+    float4 s = (float4)(0.0f);
+    for (uint g = l; g < groups; g += FINISH_GROUP) {
+        m = combine_maxima(m, partial[2 * g]);
+        s += partial[2 * g + 1];
+    }
+    maxima[l] = m;
+    sums[l] = s;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    for (uint half_size = FINISH_GROUP / 2; half_size > 0; half_size >>= 1) {
+        if (l < half_size) {
+            maxima[l] = combine_maxima(maxima[l], maxima[l + half_size]);
+            sums[l] += sums[l + half_size];
+        }
+        barrier(CLK_LOCAL_MEM_FENCE);
+    }
+    if (l != 0 || !step_running(record)) return;
+    if (advance) {
+        // simulated time as a double-single sum: Knuth's TwoSum gives the
+        // exact rounding error of hi + dt, which the low word keeps (Dekker
+        // 1971), so the clock drifts by ~1e-14 s a step, not f32's 1e-7 s
+        float dt = step_dt(record);
+        float hi = record->time_hi;
+        float s = hi + dt;
+        float v = s - hi;
+        float low = record->time_lo + ((hi - (s - v)) + (dt - v));
+        float sum = s + low;
+        record->time_lo = low - (sum - s);
+        record->time_hi = sum;
+        record->last_dt = dt;
+        record->steps += 1;
+    }
+    m = maxima[0];
+    s = sums[0];
+    record->max_speed = m.x;
+    record->max_acceleration = m.y;
+    record->max_compression = m.z;
+    record->non_finite = (uint)m.w;
+    record->escaped = (uint)s.x;
+    record->kinetic_energy = s.y;
+    record->potential_energy = s.z;
+    uint cause = WATCH_NONE;
+    if (m.w > 0.0f) cause = WATCH_NON_FINITE;
+    else if (m.z > max_compression) cause = WATCH_DENSITY_RUNAWAY;
+    else if (s.x > 0.0f) cause = WATCH_ESCAPED;
+    else if (s.y + s.z - initial_energy > allowed_gain) cause = WATCH_ENERGY_GROWTH;
+    if (cause != WATCH_NONE) {
+        record->status = STEP_FAILED;
+        record->cause = cause;
+    } else if ((record->time_hi - record->target_hi) + (record->time_lo - record->target_lo) >= -1e-12f) {
+        record->status = STEP_REACHED;
+    }
+    record->next_dt = choose_time_step(m.x, m.y);
+}
