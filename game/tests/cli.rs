@@ -91,7 +91,7 @@ fn run_writes_frames_summary_and_preview() {
     assert_eq!(summary["steps"], 6);
     assert_eq!(summary["outcome"], "stable");
     assert_eq!(summary["particles"], 100); // the 2D tank: 0.5 m x 0.5 m at 0.05 m
-    assert!(summary["kernel_ms_per_step"]["neighbour_map"].as_f64().unwrap() > 0.0);
+    assert!(summary["kernel_ms_per_step"]["compute_acceleration"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

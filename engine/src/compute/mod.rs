@@ -4,6 +4,7 @@
 
 mod device;
 mod error;
+mod event_log;
 mod program;
 mod radix_sort;
 mod scan;
@@ -16,6 +17,7 @@ pub use work_group::fitting_work_group_size;
 
 pub use device::{DeviceEntry, DeviceKind, list_devices};
 pub use error::ComputeError;
+pub use event_log::EventLog;
 pub use program::{Defines, KernelSource};
 pub use radix_sort::RadixSort;
 pub use scan::PrefixScan;

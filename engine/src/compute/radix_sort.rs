@@ -13,7 +13,7 @@ use ocl::enums::{DeviceInfo, DeviceInfoResult};
 use ocl::{Buffer, Kernel, Queue};
 
 use super::work_group::{self, WORK_GROUP_SCAN};
-use super::{ComputeError, Defines, KernelSource, OpenCLSystem, PrefixScan};
+use super::{ComputeError, Defines, EventLog, KernelSource, OpenCLSystem, PrefixScan};
 
 const RADIX_SORT: KernelSource =
     KernelSource { name: "kernels/radix_sort.cl", text: include_str!("../../../kernels/radix_sort.cl") };
@@ -38,11 +38,12 @@ pub struct RadixSort {
     scratch: Option<Scratch>,
 }
 
-/// The two kernels of a pass and their work-group size.
+/// The two kernels of a pass, their work-group size and their events.
 struct PassKernels {
     count_digits: Kernel,
     scatter_digits: Kernel,
     local_size: usize,
+    events: EventLog,
 }
 
 /// The other half of the ping-pong and the per-tile digit counts.
@@ -94,11 +95,25 @@ impl RadixSort {
             .map_err(|e| ComputeError::ocl("creating kernel scatter_digits", e))?;
         Ok(Self {
             queue,
-            kernels: PassKernels { count_digits, scatter_digits, local_size },
+            kernels: PassKernels { count_digits, scatter_digits, local_size, events: EventLog::default() },
             scan: PrefixScan::new(cl)?,
             tile_len: local_size * sort_items(local_size, local_memory),
             scratch: None,
         })
+    }
+
+    /// Starts (or stops) keeping an event of every command a sort enqueues.
+    pub fn set_profiling(&self, on: bool) {
+        self.kernels.events.set_profiling(on);
+        self.scan.events.set_profiling(on);
+    }
+
+    /// The events of the commands enqueued since profiling was turned on or
+    /// last taken (each a kernel or copy of the sort or its scan).
+    pub fn take_events(&self) -> Vec<ocl::Event> {
+        let mut events = self.kernels.events.take();
+        events.extend(self.scan.events.take());
+        events
     }
 
     /// Device bytes of the sort's scratch as it stands (it grows to the
@@ -148,8 +163,10 @@ impl RadixSort {
         if passes % 2 == 1 {
             // The last pass wrote the scratch buffers.
             let copy = |e| ComputeError::ocl("copying the sorted pairs back", e);
-            scratch.keys.copy(keys, None, Some(len)).enq().map_err(copy)?;
-            scratch.values.copy(values, None, Some(len)).enq().map_err(copy)?;
+            for (from, to) in [(&scratch.keys, keys), (&scratch.values, values)] {
+                let cmd = from.copy(to, None, Some(len));
+                kernels.events.enqueue_buffer(cmd).map_err(copy)?;
+            }
         }
         Ok(())
     }
@@ -171,10 +188,8 @@ impl PassKernels {
         self.count_digits.set_arg("histogram", histogram).map_err(set)?;
         // SAFETY: all arguments are set; keys_in holds `len` keys and the
         // histogram RADIX_BUCKETS counts per tile, and the kernel touches no more.
-        unsafe {
-            self.count_digits.cmd().global_work_size(tiles * self.local_size).local_work_size(self.local_size).enq()
-        }
-        .map_err(|e| ComputeError::ocl("enqueueing count_digits", e))
+        let cmd = self.count_digits.cmd().global_work_size(tiles * self.local_size).local_work_size(self.local_size);
+        unsafe { self.events.enqueue_kernel(cmd) }.map_err(|e| ComputeError::ocl("enqueueing count_digits", e))
     }
 
     fn enqueue_scatter_digits(
@@ -197,10 +212,8 @@ impl PassKernels {
         // SAFETY: all arguments are set; the four pair buffers hold `len`
         // values each and are distinct, the offsets are the scanned counts of
         // these keys, so every pair goes to one position below `len`.
-        unsafe {
-            self.scatter_digits.cmd().global_work_size(tiles * self.local_size).local_work_size(self.local_size).enq()
-        }
-        .map_err(|e| ComputeError::ocl("enqueueing scatter_digits", e))
+        let cmd = self.scatter_digits.cmd().global_work_size(tiles * self.local_size).local_work_size(self.local_size);
+        unsafe { self.events.enqueue_kernel(cmd) }.map_err(|e| ComputeError::ocl("enqueueing scatter_digits", e))
     }
 }
 

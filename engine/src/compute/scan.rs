@@ -9,7 +9,7 @@
 use ocl::{Buffer, Kernel, Queue};
 
 use super::work_group::{self, WORK_GROUP_SCAN};
-use super::{ComputeError, Defines, KernelSource, OpenCLSystem};
+use super::{ComputeError, Defines, EventLog, KernelSource, OpenCLSystem};
 
 const SCAN: KernelSource = KernelSource { name: "kernels/scan.cl", text: include_str!("../../../kernels/scan.cl") };
 
@@ -32,6 +32,8 @@ pub struct PrefixScan {
     capacity: usize,
     /// The total of the last scan, one value.
     total: Buffer<u32>,
+    /// Each kernel's event, while profiling is on.
+    pub(crate) events: EventLog,
 }
 
 impl PrefixScan {
@@ -82,6 +84,7 @@ impl PrefixScan {
             level_sums: Vec::new(),
             capacity: 0,
             total,
+            events: EventLog::default(),
         })
     }
 
@@ -138,10 +141,8 @@ impl PrefixScan {
         self.scan_blocks.set_arg("block_sums", block_sums).map_err(set)?;
         // SAFETY: all arguments are set; buffers hold `len` values and one
         // block total per work-group, and the kernel reads and writes no more.
-        unsafe {
-            self.scan_blocks.cmd().global_work_size(blocks * self.local_size).local_work_size(self.local_size).enq()
-        }
-        .map_err(|e| ComputeError::ocl("enqueueing scan_blocks", e))?;
+        let cmd = self.scan_blocks.cmd().global_work_size(blocks * self.local_size).local_work_size(self.local_size);
+        unsafe { self.events.enqueue_kernel(cmd) }.map_err(|e| ComputeError::ocl("enqueueing scan_blocks", e))?;
         if blocks == 1 {
             return Ok(());
         }
@@ -151,14 +152,9 @@ impl PrefixScan {
         self.add_block_offsets.set_arg("len", len).map_err(set)?;
         self.add_block_offsets.set_arg("block_offsets", block_sums).map_err(set)?;
         // SAFETY: as for scan_blocks, one block offset per work-group.
-        unsafe {
-            self.add_block_offsets
-                .cmd()
-                .global_work_size(blocks * self.local_size)
-                .local_work_size(self.local_size)
-                .enq()
-        }
-        .map_err(|e| ComputeError::ocl("enqueueing add_block_offsets", e))
+        let cmd =
+            self.add_block_offsets.cmd().global_work_size(blocks * self.local_size).local_work_size(self.local_size);
+        unsafe { self.events.enqueue_kernel(cmd) }.map_err(|e| ComputeError::ocl("enqueueing add_block_offsets", e))
     }
 
     /// Makes the block-total buffers large enough for `len` values. A shorter

@@ -160,16 +160,14 @@ impl WaterApp {
         let Some(live) = &mut self.live else { return Ok(0.0) };
         let started = Instant::now();
         if self.unstable.is_none() {
-            for _ in 0..due {
-                match live.sim.step() {
-                    Ok(()) => {}
-                    Err(SimulationError::Unstable(instability)) => {
-                        eprintln!("{instability}; Backspace restarts");
-                        self.unstable = Some(format!("unstable: {}", instability.cause));
-                        break;
-                    }
-                    Err(e) => return Err(e.into()),
+            // the frame's steps as one batch on the device
+            match live.sim.advance(due as u64, f64::INFINITY) {
+                Ok(()) => {}
+                Err(SimulationError::Unstable(instability)) => {
+                    eprintln!("{instability}; Backspace restarts");
+                    self.unstable = Some(format!("unstable: {}", instability.cause));
                 }
+                Err(e) => return Err(e.into()),
             }
         }
         Ok(started.elapsed().as_secs_f64() * 1e3)

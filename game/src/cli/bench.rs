@@ -1,3 +1,5 @@
+use std::fmt::Write as _;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -5,8 +7,49 @@ use engine::compute::OpenCLSystem;
 
 use super::CliError;
 use super::run::scene_with_spacing;
-use crate::scene::SmoothingLength;
-use crate::sph::{Simulation, Stage, Tuning};
+use crate::output::OutputError;
+use crate::plot::{Axes, ChartText, Series, line_chart};
+use crate::scene::{CellOrder, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
+use crate::sph::{Simulation, Stage, StageTimings, Tuning};
+
+/// A neighbour search to time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SearchChoice {
+    /// The thesis's octant search with stored lists.
+    OctantMap,
+    /// The cell list, cells numbered x fastest.
+    CellList,
+    /// The cell list, cells in Morton order.
+    CellListMorton,
+}
+
+impl SearchChoice {
+    fn apply(self, scene: &mut Scene) {
+        let (search, order) = match self {
+            SearchChoice::OctantMap => (NeighbourSearch::OctantMap, CellOrder::Index),
+            SearchChoice::CellList => (NeighbourSearch::CellList, CellOrder::Index),
+            SearchChoice::CellListMorton => (NeighbourSearch::CellList, CellOrder::Morton),
+        };
+        scene.physics.neighbour_search = search;
+        scene.physics.cell_order = order;
+    }
+
+    fn of(scene: &Scene) -> Self {
+        match (scene.physics.neighbour_search, scene.physics.cell_order) {
+            (NeighbourSearch::OctantMap, _) => SearchChoice::OctantMap,
+            (NeighbourSearch::CellList, CellOrder::Index) => SearchChoice::CellList,
+            (NeighbourSearch::CellList, CellOrder::Morton) => SearchChoice::CellListMorton,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            SearchChoice::OctantMap => "octant-map",
+            SearchChoice::CellList => "cell-list",
+            SearchChoice::CellListMorton => "cell-list-morton",
+        }
+    }
+}
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -15,10 +58,13 @@ pub struct BenchArgs {
     pub device: Option<String>,
     /// The scene to time (its fluid volume sets the spacing for each size).
     #[arg(long, default_value = "data/scenes/dam_break_3d.ron")]
-    pub scene: std::path::PathBuf,
+    pub scene: PathBuf,
     /// Target fluid particle counts.
     #[arg(long, value_delimiter = ',', default_values_t = [16_000usize, 130_000, 1_000_000])]
     pub sizes: Vec<usize>,
+    /// Neighbour searches to time, each at every size (default: the scene's).
+    #[arg(long, value_delimiter = ',')]
+    pub searches: Vec<SearchChoice>,
     /// Timed steps per size.
     #[arg(long, default_value_t = 20)]
     pub steps: u64,
@@ -28,7 +74,7 @@ pub struct BenchArgs {
     /// Override the smoothing length, in spacings (e.g. 2.0 to match DualSPHysics's h = 2 dp).
     #[arg(long)]
     pub smoothing: Option<f64>,
-    /// Override neighbours_to_find (raise it with the smoothing length).
+    /// The octant map's list length (default: 1.6 times the lattice's neighbour count).
     #[arg(long)]
     pub neighbours: Option<u32>,
     /// Work-group size of the particle kernels (default: per device kind).
@@ -37,74 +83,224 @@ pub struct BenchArgs {
     /// Neighbour map layout: k-major (`true`) or particle-major (`false`); default per device kind.
     #[arg(long)]
     pub interleaved: Option<bool>,
+    /// Write the table as CSV.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Draw wall milliseconds per step against particles, log-log, one line per search, into this PNG.
+    #[arg(long)]
+    pub chart: Option<PathBuf>,
 }
 
-/// `sph bench`: ms per step per kernel and particle-steps per second at
-/// each size, on one device.
+/// One size and search, timed.
+struct Row {
+    search: SearchChoice,
+    fluid: usize,
+    boundary: usize,
+    spacing: f64,
+    timings: StageTimings,
+    wall_ms: f64,
+    bytes: u64,
+    overflow: u32,
+}
+
+impl Row {
+    fn particles(&self) -> usize {
+        self.fluid + self.boundary
+    }
+
+    /// Wall time not spent in kernels: launches, the checks, the host.
+    fn host_ms(&self) -> f64 {
+        (self.wall_ms - self.timings.total_per_step()).max(0.0)
+    }
+
+    fn fluid_rate(&self) -> f64 {
+        self.fluid as f64 / (self.wall_ms * 1e-3)
+    }
+
+    fn bytes_per_particle(&self) -> f64 {
+        self.bytes as f64 / self.particles() as f64
+    }
+}
+
+/// `sph bench`: ms per step per kernel, the host's share, particle-steps per
+/// second and device bytes per particle at each size and search, on one device.
 pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     let base = scene_with_spacing(&args.scene, None)?;
-    let volume: f64 = base.fluid.iter().map(|b| (0..3).map(|a| b.max[a] - b.min[a]).product::<f64>()).sum();
+    let dims = base.dimensions as usize;
+    // the fluid's volume (area in 2D), which holds `size` particles at spacing (volume / size)^(1/D)
+    let volume: f64 = base.fluid.iter().map(|b| (0..dims).map(|a| b.max[a] - b.min[a]).product::<f64>()).sum();
+    let default = Tuning::for_device(cl.device());
+    let tuning = Tuning {
+        work_group: args.work_group.unwrap_or(default.work_group),
+        interleaved_neighbours: args.interleaved.unwrap_or(default.interleaved_neighbours),
+    };
     println!("device: {}", cl.device().label());
     println!("scene: {} ({} timed steps after {} warm-up steps)", base.name, args.steps, args.warmup);
-    let default = Tuning::for_device(cl.device());
     println!(
         "work group {}, neighbour map {}",
-        args.work_group.unwrap_or(default.work_group),
-        if args.interleaved.unwrap_or(default.interleaved_neighbours) { "k-major" } else { "particle-major" }
+        tuning.work_group,
+        if tuning.interleaved_neighbours { "k-major" } else { "particle-major" }
     );
-    let mut header = format!("{:>9} {:>9} {:>9}", "fluid", "boundary", "spacing");
+    let searches = if args.searches.is_empty() { vec![SearchChoice::of(&base)] } else { args.searches.clone() };
+    println!("{}", header());
+    let mut rows = Vec::new();
+    for &search in &searches {
+        for &target in &args.sizes {
+            let spacing = (volume / target as f64).powf(1.0 / dims as f64);
+            let mut scene = scene_with_spacing(&args.scene, Some(spacing))?;
+            configure(&mut scene, search, args);
+            scene
+                .validate()
+                .map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
+            let row = time(&cl, &scene, search, spacing, tuning, args)?;
+            println!("{}", line(&row));
+            if row.overflow > 0 {
+                let cap = scene.physics.neighbour_list_length().unwrap_or(0);
+                println!("          ({} particles hit neighbours_to_find = {cap})", row.overflow);
+            }
+            rows.push(row);
+        }
+    }
+    println!(
+        "(per-kernel columns: device ms per step from profiling events, in a run of their own (the sort: all its \
+         kernels); wall: the same steps unprofiled, in batches; host: wall minus the kernels)"
+    );
+    if let Some(path) = &args.csv {
+        std::fs::write(path, csv(&rows)).map_err(OutputError::at(path))?;
+        println!("table: {}", path.display());
+    }
+    if let Some(path) = &args.chart {
+        chart(path, &rows, &base.name, &cl.device().label())?;
+        println!("chart: {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The scene's search, smoothing length and list length as the bench asks.
+fn configure(scene: &mut Scene, search: SearchChoice, args: &BenchArgs) {
+    search.apply(scene);
+    if let Some(k) = args.smoothing {
+        scene.physics.smoothing_length = SmoothingLength::Spacings(k);
+    }
+    scene.physics.neighbours_to_find = match search {
+        SearchChoice::OctantMap => {
+            let support = scene.support_radius() / scene.spacing;
+            let lattice = lattice_neighbours(scene.dimensions as usize, support) as f64;
+            // room for the compression of an impact (1.2 times the lattice overflowed in SPHERIC test 2)
+            Some(args.neighbours.unwrap_or(((1.6 * lattice / 8.0).ceil() * 8.0) as u32))
+        }
+        SearchChoice::CellList | SearchChoice::CellListMorton => None,
+    };
+}
+
+/// Warms up, times `args.steps` steps in batches, then the same number with
+/// a profiling event per kernel.
+fn time(
+    cl: &OpenCLSystem,
+    scene: &Scene,
+    search: SearchChoice,
+    spacing: f64,
+    tuning: Tuning,
+    args: &BenchArgs,
+) -> Result<Row, CliError> {
+    let mut sim = Simulation::with_tuning(cl, scene, tuning)?;
+    let run = |sim: &mut Simulation, steps: u64| -> Result<(), CliError> {
+        let end = sim.steps() + steps;
+        while sim.steps() < end {
+            sim.advance(end - sim.steps(), f64::INFINITY)?;
+        }
+        Ok(cl.finish()?)
+    };
+    run(&mut sim, args.warmup)?;
+    let started = Instant::now();
+    run(&mut sim, args.steps)?;
+    let wall_ms = started.elapsed().as_secs_f64() * 1e3 / args.steps as f64;
+    sim.pipeline_mut().enable_timings();
+    run(&mut sim, args.steps)?;
+    let timings = sim.pipeline().timings().cloned().unwrap_or_default();
+    Ok(Row {
+        search,
+        fluid: sim.fluid_count(),
+        boundary: sim.particle_count() - sim.fluid_count(),
+        spacing,
+        timings,
+        wall_ms,
+        bytes: sim.device_bytes(),
+        overflow: sim.pipeline().overflow()?,
+    })
+}
+
+fn header() -> String {
+    let mut header = format!("{:<16} {:>9} {:>9} {:>9}", "search", "fluid", "boundary", "spacing");
     for stage in Stage::ALL {
         header += &format!(" {:>9}", short(stage));
     }
-    header += &format!(" {:>9} {:>11} {:>11}", "total ms", "wall ms", "fluid p-s/s");
-    println!("{header}");
-    for &target in &args.sizes {
-        let spacing = (volume / target as f64).cbrt();
-        let mut scene = scene_with_spacing(&args.scene, Some(spacing))?;
-        if let Some(k) = args.smoothing {
-            scene.physics.smoothing_length = SmoothingLength::Spacings(k);
-        }
-        if let Some(n) = args.neighbours {
-            scene.physics.neighbours_to_find = Some(n);
-        }
-        scene.validate().map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
-        let default = Tuning::for_device(cl.device());
-        let tuning = Tuning {
-            work_group: args.work_group.unwrap_or(default.work_group),
-            interleaved_neighbours: args.interleaved.unwrap_or(default.interleaved_neighbours),
-        };
-        let mut sim = Simulation::with_tuning(&cl, &scene, tuning)?;
-        for _ in 0..args.warmup {
-            sim.step()?;
-        }
-        cl.finish()?;
-        sim.pipeline_mut().enable_timings();
-        let started = Instant::now();
-        for _ in 0..args.steps {
-            sim.step()?;
-        }
-        cl.finish()?;
-        let wall_ms = started.elapsed().as_secs_f64() * 1e3 / args.steps as f64;
-        let timings = sim.pipeline().timings().cloned().unwrap_or_default();
-        let mut line =
-            format!("{:>9} {:>9} {:>9.5}", sim.fluid_count(), sim.particle_count() - sim.fluid_count(), spacing);
-        for stage in Stage::ALL {
-            line += &format!(" {:>9.3}", timings.per_step(stage));
-        }
-        let rate = sim.fluid_count() as f64 / (wall_ms * 1e-3);
-        line += &format!(" {:>9.3} {:>11.3} {:>11.3e}", timings.total_per_step(), wall_ms, rate);
-        println!("{line}");
-        let overflow = sim.pipeline().overflow()?;
-        if overflow > 0 {
-            println!(
-                "          ({overflow} particles hit neighbours_to_find = {})",
-                scene.physics.neighbour_list_length().unwrap_or(0)
-            );
-        }
+    header + &format!(" {:>9} {:>9} {:>9} {:>11} {:>7}", "kernel ms", "wall ms", "host ms", "fluid p-s/s", "B/part")
+}
+
+fn line(row: &Row) -> String {
+    let mut line = format!("{:<16} {:>9} {:>9} {:>9.5}", row.search.name(), row.fluid, row.boundary, row.spacing);
+    for stage in Stage::ALL {
+        line += &format!(" {:>9.3}", row.timings.per_step(stage));
     }
-    println!("(per-kernel columns: device ms per step from profiling events; sort: host-timed around its kernels)");
-    Ok(ExitCode::SUCCESS)
+    line + &format!(
+        " {:>9.3} {:>9.3} {:>9.3} {:>11.3e} {:>7.1}",
+        row.timings.total_per_step(),
+        row.wall_ms,
+        row.host_ms(),
+        row.fluid_rate(),
+        row.bytes_per_particle()
+    )
+}
+
+fn csv(rows: &[Row]) -> String {
+    let mut text = String::from("search,fluid,boundary,spacing");
+    for stage in Stage::ALL {
+        text += &format!(",{}_ms", stage.name());
+    }
+    text += ",kernel_ms,wall_ms,host_ms,fluid_particle_steps_per_s,bytes_per_particle\n";
+    for row in rows {
+        let _ = write!(text, "{},{},{},{}", row.search.name(), row.fluid, row.boundary, row.spacing);
+        for stage in Stage::ALL {
+            let _ = write!(text, ",{:.5}", row.timings.per_step(stage));
+        }
+        let _ = writeln!(
+            text,
+            ",{:.5},{:.5},{:.5},{:.4e},{:.1}",
+            row.timings.total_per_step(),
+            row.wall_ms,
+            row.host_ms(),
+            row.fluid_rate(),
+            row.bytes_per_particle()
+        );
+    }
+    text
+}
+
+/// Wall ms per step against all particles, log-log, a line per search, and
+/// the slope of a constant cost per particle through the largest run.
+fn chart(path: &std::path::Path, rows: &[Row], scene: &str, device: &str) -> Result<(), CliError> {
+    let mut series = Vec::new();
+    let mut searches: Vec<SearchChoice> = rows.iter().map(|r| r.search).collect();
+    searches.dedup();
+    for search in searches {
+        let points = rows.iter().filter(|r| r.search == search).map(|r| (r.particles() as f64, r.wall_ms)).collect();
+        series.push(Series::line(search.name(), points));
+    }
+    if let Some(largest) = rows.iter().max_by_key(|r| r.particles()) {
+        let smallest = rows.iter().map(Row::particles).min().unwrap_or(1) as f64;
+        let per_particle = largest.wall_ms / largest.particles() as f64;
+        let points = vec![(smallest, smallest * per_particle), (largest.particles() as f64, largest.wall_ms)];
+        series.push(Series::line("constant cost per particle", points));
+    }
+    let text = ChartText {
+        title: format!("{scene}: wall time per step ({device})"),
+        x_label: "particles (fluid + boundary)".into(),
+        y_label: "ms per step".into(),
+    };
+    line_chart(path, &text, &series, Axes::LogLog)?;
+    Ok(())
 }
 
 fn short(stage: Stage) -> &'static str {

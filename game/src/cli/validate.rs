@@ -13,7 +13,7 @@ use engine::data::DataError;
 use super::run::progress_bar;
 use super::{CliError, csv_value, percent};
 use crate::output::{Outcome, OutputError};
-use crate::plot::{ChartText, Series, SeriesStyle, line_chart};
+use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};
 use crate::scene::{Scene, load_scene};
 use crate::sph::Stop;
 use crate::validation::{self, CaseRun, experiment};
@@ -415,7 +415,7 @@ impl CaseReport {
             self.charts[0].2[0].points = vec![(0.0, 1.0), (end, 1.0)];
         }
         for (file, text, series, log_y) in &self.charts {
-            line_chart(&dir.join(file), text, series, *log_y)?;
+            line_chart(&dir.join(file), text, series, if *log_y { Axes::LogY } else { Axes::Linear })?;
         }
         Ok(())
     }

@@ -10,19 +10,28 @@ use super::canvas::{self, LegendEntry, Swatch};
 use super::series::{self, Series, SeriesStyle};
 use super::{ChartText, DrawError, PlotError, font};
 
+/// Which axes of a line chart are logarithmic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axes {
+    Linear,
+    LogY,
+    /// Both (a power law is a straight line).
+    LogLog,
+}
+
 /// Draws `series` over shared axes into the PNG at `path`: lines as
 /// polylines, markers as circles, coloured by index from
 /// [`PALETTE`](super::PALETTE), with a legend of their names. The axes cover
-/// every plotted point with a 5% margin; `log_y` makes y logarithmic (and
-/// leaves out points with y <= 0). Points that are not finite are left out.
+/// every plotted point with a 5% margin; a logarithmic axis leaves out
+/// points at or below 0 on it. Points that are not finite are left out.
 /// Fails with [`PlotError::NoData`] when no point at all can be plotted.
-pub fn line_chart(path: &Path, text: &ChartText, series: &[Series], log_y: bool) -> Result<(), PlotError> {
-    draw(path, font::text_available().then_some(text), series, log_y)
+pub fn line_chart(path: &Path, text: &ChartText, series: &[Series], axes: Axes) -> Result<(), PlotError> {
+    draw(path, font::text_available().then_some(text), series, axes)
 }
 
 /// [`line_chart`], with text only when `text` is given.
-fn draw(path: &Path, text: Option<&ChartText>, series: &[Series], log_y: bool) -> Result<(), PlotError> {
-    let (x_scale, y_scale) = (Scale::Linear, Scale::log_if(log_y));
+fn draw(path: &Path, text: Option<&ChartText>, series: &[Series], axes: Axes) -> Result<(), PlotError> {
+    let (x_scale, y_scale) = (Scale::log_if(axes == Axes::LogLog), Scale::log_if(axes != Axes::Linear));
     let plotted: Vec<Vec<(f64, f64)>> = series
         .iter()
         .map(|s| s.points.iter().filter_map(|&(x, y)| Some((x_scale.position(x)?, y_scale.position(y)?))).collect())
@@ -30,7 +39,11 @@ fn draw(path: &Path, text: Option<&ChartText>, series: &[Series], log_y: bool) -
     let all = || plotted.iter().flatten();
     let (Some(x), Some(y)) = (Axis::covering(x_scale, all().map(|p| p.0)), Axis::covering(y_scale, all().map(|p| p.1)))
     else {
-        let what = if log_y { "no finite point with y > 0" } else { "no finite point" };
+        let what = match axes {
+            Axes::Linear => "no finite point",
+            Axes::LogY => "no finite point with y > 0",
+            Axes::LogLog => "no finite point with x > 0 and y > 0",
+        };
         return Err(PlotError::NoData { path: path.to_path_buf(), what: what.to_string() });
     };
     canvas::render(path, |plot, legend| {
@@ -117,7 +130,7 @@ mod tests {
     #[test]
     fn lines_and_markers_go_where_their_data_goes() {
         let path = temp_path("line_directions.png");
-        line_chart(&path, &text(), &rising_and_falling(), false).unwrap();
+        line_chart(&path, &text(), &rising_and_falling(), Axes::Linear).unwrap();
         let image = read_chart(&path);
         check_directions(&image);
         if font::text_available() {
@@ -133,7 +146,7 @@ mod tests {
         // (samples closer than a pixel, as SPHERIC's probes every 5 ms over 6 s)
         let spiky = (0..1200).map(|i| (i as f64 * 0.005, if i % 7 == 3 { 1e4 * (1.0 + (i % 5) as f64) } else { 0.0 }));
         let path = temp_path("line_spikes.png");
-        line_chart(&path, &text(), &[Series::line("P1", spiky.collect())], false).unwrap();
+        line_chart(&path, &text(), &[Series::line("P1", spiky.collect())], Axes::Linear).unwrap();
         let pixels = plot_pixels(&read_chart(&path), PALETTE[0]);
         let (top, bottom) = (pixels.iter().map(|p| p.1).min().unwrap(), pixels.iter().map(|p| p.1).max().unwrap());
         // the plot area lies inside the margin (20 px), below the caption and
@@ -144,7 +157,7 @@ mod tests {
     #[test]
     fn without_a_font_the_chart_is_drawn_without_text() {
         let path = temp_path("line_no_font.png");
-        draw(&path, None, &rising_and_falling(), false).unwrap();
+        draw(&path, None, &rising_and_falling(), Axes::Linear).unwrap();
         let image = read_chart(&path);
         check_directions(&image);
         assert!(image.enumerate_pixels().filter(|(x, ..)| *x >= PLOT_WIDTH).all(|(.., p)| p.0 == [255, 255, 255]));
@@ -159,14 +172,27 @@ mod tests {
         let height = crate::plot::HEIGHT as f64;
 
         let path = temp_path("line_log.png");
-        line_chart(&path, &text(), &series, true).unwrap();
+        line_chart(&path, &text(), &series, Axes::LogY).unwrap();
         let log_middle = mean_y(&plot_pixels(&read_chart(&path), PALETTE[0]), middle.clone());
         assert!((0.35 * height..0.65 * height).contains(&log_middle), "log: middle at y = {log_middle}");
 
         let path = temp_path("line_linear.png");
-        line_chart(&path, &text(), &series, false).unwrap();
+        line_chart(&path, &text(), &series, Axes::Linear).unwrap();
         let linear_middle = mean_y(&plot_pixels(&read_chart(&path), PALETTE[0]), middle);
         assert!(linear_middle > 0.8 * height, "linear: middle at y = {linear_middle}");
+    }
+
+    #[test]
+    fn log_log_straightens_a_power_law() {
+        // y = x^2 over four decades: on log-log axes a straight line, whose
+        // middle lies halfway up
+        let power: Vec<(f64, f64)> = (0..=40).map(|i| 10f64.powf(i as f64 / 10.0)).map(|x| (x, x * x)).collect();
+        let path = temp_path("line_log_log.png");
+        line_chart(&path, &text(), &[Series::line("x^2", power)], Axes::LogLog).unwrap();
+        let middle = PLOT_WIDTH / 2 - 20..PLOT_WIDTH / 2 + 20;
+        let height = crate::plot::HEIGHT as f64;
+        let y = mean_y(&plot_pixels(&read_chart(&path), PALETTE[0]), middle);
+        assert!((0.35 * height..0.65 * height).contains(&y), "log-log: middle at y = {y}");
     }
 
     #[test]
@@ -179,13 +205,13 @@ mod tests {
         }
         rising.push(Series::line("empty", vec![]));
         let path = temp_path("line_non_finite.png");
-        line_chart(&path, &text(), &rising, false).unwrap();
+        line_chart(&path, &text(), &rising, Axes::Linear).unwrap();
         check_directions(&read_chart(&path));
 
         // On a log axis, y <= 0 cannot be shown either; what is left still is.
         let with_zeros = vec![Series::markers("some", vec![(0.0, 0.0), (1.0, -3.0), (2.0, 5.0), (3.0, 50.0)])];
         let path = temp_path("line_log_zeros.png");
-        line_chart(&path, &text(), &with_zeros, true).unwrap();
+        line_chart(&path, &text(), &with_zeros, Axes::LogY).unwrap();
         assert!(!plot_pixels(&read_chart(&path), PALETTE[0]).is_empty());
     }
 
@@ -193,13 +219,14 @@ mod tests {
     fn nothing_to_plot_is_an_error_naming_the_file() {
         let path = temp_path("line_nothing.png");
         let cases = [
-            (vec![], false),
-            (vec![Series::line("empty", vec![])], false),
-            (vec![Series::line("nan", vec![(f64::NAN, 1.0), (2.0, f64::NAN)])], false),
-            (vec![Series::markers("not positive", vec![(1.0, 0.0), (2.0, -1.0)])], true),
+            (vec![], Axes::Linear),
+            (vec![Series::line("empty", vec![])], Axes::Linear),
+            (vec![Series::line("nan", vec![(f64::NAN, 1.0), (2.0, f64::NAN)])], Axes::Linear),
+            (vec![Series::markers("not positive", vec![(1.0, 0.0), (2.0, -1.0)])], Axes::LogY),
+            (vec![Series::markers("x not positive", vec![(0.0, 1.0), (-2.0, 3.0)])], Axes::LogLog),
         ];
-        for (series, log_y) in cases {
-            let error = line_chart(&path, &text(), &series, log_y).unwrap_err();
+        for (series, axes) in cases {
+            let error = line_chart(&path, &text(), &series, axes).unwrap_err();
             assert!(matches!(error, PlotError::NoData { .. }), "{error}");
             assert!(error.to_string().contains(&path.display().to_string()), "{error}");
             assert!(!path.exists());

@@ -29,6 +29,17 @@ impl Stop {
         }
     }
 
+    /// The next batch towards this stop and a sample due at `sample`
+    /// seconds: at most one batch's steps (the progress shows between
+    /// batches), ending at whichever comes first.
+    fn batch(self, sim: &Simulation, sample: f64) -> (u64, f64) {
+        let steps = sim.batch_steps();
+        match self {
+            Stop::Steps(n) => (steps.min(n - sim.steps()), sample),
+            Stop::Time(t) => (steps, sample.min(t)),
+        }
+    }
+
     fn progress(self, sim: &Simulation) -> u64 {
         match self {
             Stop::Steps(_) => sim.steps(),
@@ -45,7 +56,9 @@ pub trait Sampler<E> {
 }
 
 /// Steps `sim` until `stop` or an instability, calling each sampler when it
-/// is due (one frame read serves all samplers due at a step). An unstable
+/// is due (one frame read serves all samplers due at a step): batches of
+/// steps run on the device up to the next sample or the end, stopping at
+/// the first step that reaches it ([`Simulation::advance`]). An unstable
 /// end is returned as the [`Instability`], not as an error, and samples
 /// nothing after the failure, so no sampler sees a state that failed the
 /// watch.
@@ -76,7 +89,9 @@ pub fn drive<E: From<SimulationError>>(
         if done {
             return Ok(None);
         }
-        match sim.step() {
+        let sample = samplers.iter().zip(&next).filter(|(s, _)| s.interval() > 0.0).map(|(_, &n)| n);
+        let (steps, until) = stop.batch(sim, sample.fold(f64::INFINITY, f64::min));
+        match sim.advance(steps, until) {
             Ok(()) => {}
             Err(SimulationError::Unstable(instability)) => return Ok(Some(instability)),
             Err(e) => return Err(e.into()),

@@ -7,8 +7,7 @@
 //! step record (kernels/step_control.cl), which the host reads once per
 //! batch of steps.
 
-use std::time::Instant;
-
+use ocl::builders::BufferCmd;
 use ocl::enums::{ProfilingInfo, ProfilingInfoResult};
 use ocl::prm::Float4;
 use ocl::{Buffer, Event, Program};
@@ -98,8 +97,8 @@ impl Kernels {
     }
 }
 
-/// Enqueues kernels with the tuned work-group size, recording an event per
-/// stage while timings are on.
+/// Enqueues kernels with the tuned work-group size, and buffer commands,
+/// recording an event per command and its stage while timings are on.
 struct Launcher {
     work_group: usize,
     pending: Option<Vec<(Stage, Event)>>,
@@ -120,18 +119,36 @@ impl Launcher {
     ) -> Result<(), ComputeError> {
         let cmd = kernel.kernel().cmd().global_work_size(global).local_work_size(local);
         let failed = |e| ComputeError::ocl(format!("running {}", kernel.name()), e);
+        // SAFETY: every argument is bound (NamedKernel::new) to a buffer sized
+        // for the work-items launched, which check their index.
         match &mut self.pending {
             Some(pending) => {
                 let mut event = Event::empty();
-                // SAFETY: every argument is bound (NamedKernel::new) to a buffer
-                // sized for the work-items launched, which check their index.
                 unsafe { cmd.enew(&mut event).enq() }.map_err(failed)?;
                 pending.push((stage, event));
             }
-            // SAFETY: as above.
             None => unsafe { cmd.enq() }.map_err(failed)?,
         }
         Ok(())
+    }
+
+    /// A copy or fill.
+    fn buffer<T: ocl::OclPrm>(
+        &mut self,
+        stage: Stage,
+        cmd: BufferCmd<T>,
+        doing: &'static str,
+    ) -> Result<(), ComputeError> {
+        let done = match &mut self.pending {
+            Some(pending) => {
+                let mut event = Event::empty();
+                let done = cmd.enew(&mut event).enq();
+                pending.push((stage, event));
+                done
+            }
+            None => cmd.enq(),
+        };
+        done.map_err(ocl_err(doing))
     }
 }
 
@@ -274,6 +291,7 @@ impl Pipeline {
     pub fn enable_timings(&mut self) {
         self.timings = Some(StageTimings::default());
         self.launcher.pending = Some(Vec::new());
+        self.sort.set_profiling(true);
     }
 
     pub fn timings(&self) -> Option<&StageTimings> {
@@ -303,11 +321,13 @@ impl Pipeline {
         self.launcher.launch(Stage::SortPostPass, &self.kernels.sort_post_pass, n)?;
         std::mem::swap(&mut self.buffers.state, &mut self.buffers.sorted);
         self.bind_state()?;
-        self.buffers.cell_start.cmd().fill(u32::MAX, None).enq().map_err(ocl_err("clearing cell starts"))?;
+        let clear = self.buffers.cell_start.cmd().fill(u32::MAX, None);
+        self.launcher.buffer(Stage::FindIndex, clear, "clearing cell starts")?;
         self.launcher.launch(Stage::FindIndex, &self.kernels.find_index, n)?;
         self.launcher.launch(Stage::IndexPostPass, &self.kernels.index_post_pass, self.buffers.plan.cell_table)?;
         if let Some(map) = &self.kernels.neighbour_map {
-            self.buffers.overflow.cmd().fill(0, None).enq().map_err(ocl_err("clearing the overflow count"))?;
+            let clear = self.buffers.overflow.cmd().fill(0, None);
+            self.launcher.buffer(Stage::NeighbourMap, clear, "clearing the overflow count")?;
             self.launcher.launch(Stage::NeighbourMap, map, n)?;
         }
         Ok(())
@@ -361,7 +381,11 @@ impl Pipeline {
         self.launcher.launch_sized(Stage::Health, &k.reduce_health, groups * HEALTH_GROUP, HEALTH_GROUP)?;
         debug_assert!(n <= groups * HEALTH_GROUP);
         k.finish_step.set_arg("advance", Binding::Uint(advance as u32))?;
-        self.launcher.launch_sized(Stage::Health, &k.finish_step, FINISH_GROUP, FINISH_GROUP)
+        self.launcher.launch_sized(Stage::Health, &k.finish_step, FINISH_GROUP, FINISH_GROUP)?;
+        if let (true, Some(timings)) = (advance, self.timings.as_mut()) {
+            timings.finish_step();
+        }
+        Ok(())
     }
 
     /// The bounds of the watch finish_step runs (see [`super::Watch`]).
@@ -415,18 +439,19 @@ impl Pipeline {
     /// continuity equation, the carried density (summation recomputes it);
     /// and the record.
     pub fn save_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
-        let timed = self.launcher.pending.as_mut().map(|p| (p, Stage::Snapshot));
-        copy_state(&self.buffers.state, &snapshot.state, self.model.density, timed)?;
-        copy_buffer(&self.buffers.record, &snapshot.record, None)
+        copy_state(&mut self.launcher, &self.buffers.state, &snapshot.state, self.model.density)?;
+        let copy = self.buffers.record.copy(&snapshot.record, None, None);
+        self.launcher.buffer(Stage::Snapshot, copy, "saving the record")
     }
 
     /// Puts a saved state and record back. The neighbours, forces and health
     /// are then stale until [`Pipeline::find_neighbours`],
     /// [`Pipeline::compute_forces`] and [`Pipeline::finish_step`] run on it
     /// (without advancing).
-    pub fn restore_state(&self, snapshot: &Snapshot) -> Result<(), ComputeError> {
-        copy_state(&snapshot.state, &self.buffers.state, self.model.density, None)?;
-        copy_buffer(&snapshot.record, &self.buffers.record, None)
+    pub fn restore_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
+        copy_state(&mut self.launcher, &snapshot.state, &self.buffers.state, self.model.density)?;
+        let copy = snapshot.record.copy(&self.buffers.record, None, None);
+        self.launcher.buffer(Stage::Snapshot, copy, "restoring the record")
     }
 
     /// Overwrites the accelerations (tests drive `integrate` alone with it).
@@ -490,17 +515,8 @@ impl Pipeline {
     }
 
     fn sort_by_cell(&mut self) -> Result<(), ComputeError> {
-        let started = self.timings.is_some().then(|| {
-            let _ = self.cl.finish();
-            Instant::now()
-        });
         let b = &self.buffers;
-        self.sort.sort(&b.particle_cell, &b.particle_index, self.particle_count(), self.model.grid.key_bits())?;
-        if let (Some(started), Some(timings)) = (started, self.timings.as_mut()) {
-            self.cl.finish()?;
-            timings.add(Stage::Sort, started.elapsed().as_secs_f64() * 1e3);
-        }
-        Ok(())
+        self.sort.sort(&b.particle_cell, &b.particle_index, self.particle_count(), self.model.grid.key_bits())
     }
 
     /// Points every kernel argument bound to the fluid state at the current buffers.
@@ -515,7 +531,8 @@ impl Pipeline {
         let (Some(timings), Some(pending)) = (self.timings.as_mut(), self.launcher.pending.as_mut()) else {
             return Ok(());
         };
-        for (stage, event) in pending.drain(..) {
+        let sort = self.sort.take_events().into_iter().map(|event| (Stage::Sort, event));
+        for (stage, event) in pending.drain(..).chain(sort) {
             event.wait_for().map_err(ocl_err("waiting for a kernel"))?;
             let time = |what| match event.profiling_info(what) {
                 Ok(ProfilingInfoResult::Start(t) | ProfilingInfoResult::End(t)) => t,
@@ -528,39 +545,21 @@ impl Pipeline {
     }
 }
 
-/// Enqueues device copies of the state buffers `integrate` changes; with
-/// `timed`, records an event for each.
+/// Enqueues device copies of the state buffers `integrate` changes.
 fn copy_state(
+    launcher: &mut Launcher,
     from: &super::ParticleState,
     to: &super::ParticleState,
     density: DensityMethod,
-    mut timed: Option<(&mut Vec<(Stage, Event)>, Stage)>,
 ) -> Result<(), ComputeError> {
-    copy_buffer(&from.position, &to.position, timed.as_mut().map(|(p, s)| (&mut **p, *s)))?;
-    copy_buffer(&from.velocity, &to.velocity, timed.as_mut().map(|(p, s)| (&mut **p, *s)))?;
-    copy_buffer(&from.particle_id, &to.particle_id, timed.as_mut().map(|(p, s)| (&mut **p, *s)))?;
+    let doing = "copying the particle state";
+    launcher.buffer(Stage::Snapshot, from.position.copy(&to.position, None, None), doing)?;
+    launcher.buffer(Stage::Snapshot, from.velocity.copy(&to.velocity, None, None), doing)?;
+    launcher.buffer(Stage::Snapshot, from.particle_id.copy(&to.particle_id, None, None), doing)?;
     if let DensityMethod::Continuity { .. } = density {
-        copy_buffer(&from.density, &to.density, timed)?;
+        launcher.buffer(Stage::Snapshot, from.density.copy(&to.density, None, None), doing)?;
     }
     Ok(())
-}
-
-fn copy_buffer<T: ocl::OclPrm>(
-    from: &Buffer<T>,
-    to: &Buffer<T>,
-    timed: Option<(&mut Vec<(Stage, Event)>, Stage)>,
-) -> Result<(), ComputeError> {
-    let cmd = from.copy(to, None, None);
-    let done = match timed {
-        Some((pending, stage)) => {
-            let mut event = Event::empty();
-            let done = cmd.enew(&mut event).enq();
-            pending.push((stage, event));
-            done
-        }
-        None => cmd.enq(),
-    };
-    done.map_err(ocl_err("copying the particle state"))
 }
 
 impl Kernels {

@@ -79,6 +79,7 @@ impl StageTimings {
         self.milliseconds[stage as usize] += milliseconds;
     }
 
+    /// Counts a step enqueued (the times of its commands add up as they are read).
     pub fn finish_step(&mut self) {
         self.steps += 1;
     }
