@@ -1,21 +1,5 @@
 // Density (by kernel summation, or carried by the continuity equation) and
-// pressure by the equation of state.
-
-inline float equation_of_state(float rho) {
-#if EOS_LINEAR
-    // Desbrun & Gascuel 1996, as in Mueller et al. 2003 and the thesis.
-    return STIFFNESS * (rho - REST_DENSITY);
-#elif EOS_TAIT
-    // Monaghan 1994; Becker & Teschner 2007.
-    float p = TAIT_B * (powr(rho / REST_DENSITY, TAIT_GAMMA) - 1.0f) + BACKGROUND_PRESSURE;
-#if CLAMP_NEGATIVE_PRESSURE
-    p = fmax(p, 0.0f);
-#endif
-    return p;
-#else
-#error "no equation of state chosen (EOS_LINEAR or EOS_TAIT)"
-#endif
-}
+// pressure by the equation of state (equation_of_state.cl).
 
 #if DENSITY_SUMMATION
 // Summation: rho_i = m_i W(0) + sum_j m_j W(|x_i - x_j|) + sum_b Psi_b W(|x_i - x_b|),
@@ -71,18 +55,37 @@ __kernel void compute_boundary_volume(__global float4* boundary_position, __glob
 // neighbours add no diffusion, no density flux through a wall: a boundary
 // particle's state is the fluid particle's extrapolated along gravity
 // (pressure_term.cl), whose density difference is all hydrostatic part.
-//
-// The carried density is then advanced by this rate over the step that
-// moved the particles here (the record's, when `advance` is set and the
-// batch runs): new_density = density + dt d rho/dt, and the pressure follows.
-// The rate of the new positions and velocities makes (v, rho) a symplectic
-// Euler pair, as (v, x) already is (Hairer, Lubich & Wanner 2006, sec.
-// VI.3): the density of a summation is likewise that of the end-of-step
+inline float rate_term(float m_j, float3 v_ij, float3 grad) {
+    return m_j * dot(v_ij, grad);
+}
+
+inline float diffusion_term(float m_j, float rho_i, float rho_j, float3 d, float3 grad) {
+#if DENSITY_DIFFUSION
+    float hydrostatic = REST_DENSITY * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d)
+                        / (SPEED_OF_SOUND * SPEED_OF_SOUND);
+    return DIFFUSION_DELTA * SMOOTHING_LENGTH * SPEED_OF_SOUND * 2.0f * (rho_j - rho_i - hydrostatic) * dot(-d, grad)
+           / (dot(d, d) + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH) * m_j / rho_j;
+#else
+    return 0.0f;
+#endif
+}
+
+// The carried density advanced by `rate` over the step the record says
+// moved the particles here, when `advance` is set and the batch runs.
+inline float advanced_density(float rho, float rate, __global const StepRecord* record, uint advance) {
+    return (advance && step_running(record)) ? rho + step_dt(record) * rate : rho;
+}
+
+// The density rate of fluid particle i (`Separate`): the carried density is
+// then advanced by it, new_density = density + dt d rho/dt, and the pressure
+// follows. The rate of the new positions and velocities makes (v, rho) a
+// symplectic Euler pair, as (v, x) already is (Hairer, Lubich & Wanner 2006,
+// sec. VI.3): the density of a summation is likewise that of the end-of-step
 // positions. With the rate of the old velocities (explicit Euler in rho)
-// every acoustic mode grows by (omega dt)^2 / 2 per step, and a tank at rest
-// heats up. The neighbours' densities are read from `density` while the
-// new ones go to `new_density` (the host swaps the two), so no work-item
-// reads a density another has advanced.
+// every acoustic mode grows by (omega dt)^2 / 2 per step, and a tank at
+// rest heats up. The neighbours' densities are read from `density` while
+// the new ones go to `new_density` (the host swaps the two), so no
+// work-item reads a density another has advanced.
 __kernel void compute_density_rate(__global const float4* position, __global const float4* velocity,
                                    __global const float* density, __global float* new_density,
                                    __global float* pressure, __global const StepRecord* record, uint advance,
@@ -95,21 +98,57 @@ __kernel void compute_density_rate(__global const float4* position, __global con
     float rate = 0.0f;
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
         float3 grad = kernel_grad(d, r);
-        rate += p_j.w * dot(v_i - velocity[j].xyz, grad);
-#if DENSITY_DIFFUSION
-        float rho_j = density[j];
-        float hydrostatic = REST_DENSITY * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d)
-                            / (SPEED_OF_SOUND * SPEED_OF_SOUND);
-        rate += DIFFUSION_DELTA * SMOOTHING_LENGTH * SPEED_OF_SOUND * 2.0f * (rho_j - rho_i - hydrostatic)
-                * dot(-d, grad) / (dot(d, d) + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH) * p_j.w / rho_j;
-#endif
+        rate += rate_term(p_j.w, v_i - velocity[j].xyz, grad) + diffusion_term(p_j.w, rho_i, density[j], d, grad);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
-        rate += p_b.w * dot(v_i, kernel_grad(d, r));
+        rate += rate_term(p_b.w, v_i, kernel_grad(d, r));
     END_FOR_EACH_NEIGHBOUR
-    float rho = rho_i;
-    if (advance && step_running(record)) rho += step_dt(record) * rate;
+    float rho = advanced_density(rho_i, rate, record, advance);
     new_density[i] = rho;
     pressure[i] = equation_of_state(rho);
+}
+#endif
+
+#if INTERACTION_FUSED
+// One pass for the density rate and the forces (`Fused`), as DualSPHysics's
+// interaction kernel, sharing each pair's kernel gradient. The forces take
+// the pressures sort_post_pass predicted from the carried density and the
+// last step's rate, p~ = p(rho + dt d rho/dt) (the density the separate
+// passes would advance to, but for the rate's change over one step, which
+// damps acoustic modes by about (omega dt)^2 a step instead of letting them
+// grow); the rate found here then advances the carried density as the
+// separate pass does, and is kept for the next prediction.
+__kernel void compute_interaction(__global const float4* position, __global const float4* velocity,
+                                  __global const float* density, __global float* new_density,
+                                  __global const float* predicted_pressure, __global float* pressure,
+                                  __global float* density_rate, __global float4* acceleration,
+                                  __global const StepRecord* record, uint advance, NEIGHBOUR_SEARCH_ARGS,
+                                  uint particle_count) {
+    uint i = get_global_id(0);
+    if (i >= particle_count) return;
+    float4 p_i = position[i];
+    float3 v_i = velocity[i].xyz;
+    float rho_i = density[i];
+    float pressure_i = predicted_pressure[i];
+    float rate = 0.0f;
+    float3 a = (float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z);
+    FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
+        float3 grad = kernel_grad(d, r);
+        float rho_j = density[j];
+        float3 v_ij = v_i - velocity[j].xyz;
+        rate += rate_term(p_j.w, v_ij, grad) + diffusion_term(p_j.w, rho_i, rho_j, d, grad);
+        a += pressure_term(p_j.w, pressure_i, rho_i, predicted_pressure[j], rho_j) * grad;
+        a += viscosity_term(d, r, grad, v_ij, p_j.w, rho_i, rho_j);
+    END_FOR_EACH_NEIGHBOUR
+    FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
+        float3 grad = kernel_grad(d, r);
+        rate += rate_term(p_b.w, v_i, grad);
+        a += wall_pressure_term(p_b.w, pressure_i, rho_i, v_i, d, r) * grad;
+    END_FOR_EACH_NEIGHBOUR
+    float rho = advanced_density(rho_i, rate, record, advance);
+    new_density[i] = rho;
+    pressure[i] = equation_of_state(rho);
+    density_rate[i] = rate;
+    acceleration[i] = (float4)(a, 0.0f);
 }
 #endif

@@ -54,12 +54,20 @@ __kernel void hash_particles(__global const float4* position, __global uint* par
 }
 
 // Gathers the fluid state into the sorted order (the density too when the
-// continuity equation carries it from step to step).
+// continuity equation carries it from step to step). With the fused
+// interaction it also predicts each particle's pressure for the forces,
+// p(rho + dt d rho/dt) with the last step's rate over the step just taken
+// (with `advance`; a state a run starts from, or one put back, takes p(rho)).
 __kernel void sort_post_pass(__global const uint* particle_index, __global const float4* position,
                              __global const float4* velocity, __global const uint* particle_id,
                              __global const float* density, __global float4* sorted_position,
                              __global float4* sorted_velocity, __global uint* sorted_particle_id,
-                             __global float* sorted_density, uint particle_count) {
+                             __global float* sorted_density,
+#if INTERACTION_FUSED
+                             __global const float* density_rate, __global float* predicted_pressure,
+                             __global const StepRecord* record, uint advance,
+#endif
+                             uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
     uint from = particle_index[i];
@@ -67,7 +75,12 @@ __kernel void sort_post_pass(__global const uint* particle_index, __global const
     sorted_velocity[i] = velocity[from];
     sorted_particle_id[i] = particle_id[from];
 #if DENSITY_CONTINUITY
-    sorted_density[i] = density[from];
+    float rho = density[from];
+    sorted_density[i] = rho;
+#if INTERACTION_FUSED
+    float dt = advance ? step_dt(record) : 0.0f;
+    predicted_pressure[i] = equation_of_state(rho + dt * density_rate[from]);
+#endif
 #endif
 }
 

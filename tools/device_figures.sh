@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # The GPU figures of BENCHMARKS.md and docs/VALIDATION.md, on one device:
 #   tools/device_figures.sh BINARY OUT PART [DEVICE]
-# PART `speed`: sph devices, sph bench (dam break 16k/130k/1M), SPHERIC test 2
-# at 0.01 and 0.006 m, both studies. PART `validate`: sph validate all.
+# PART `speed`: sph devices; sph bench of the dam break at 16k/130k/1M fluid
+#   particles and of SPHERIC test 2 at 0.01 and 0.006 m (h = 1.3 dp and, as
+#   DualSPHysics, 2 dp), each search; the 2D dam break's per-step overhead;
+#   the scaling chart from 1e4 to 1e7 particles.
+# PART `studies`: both studies (their wall time is in the logs).
+# PART `validate`: sph validate all.
+# PART `baseline`: the bench commands an older binary (before `--searches`)
+#   understands, to compare within one lease.
 # DEVICE is a substring of the OpenCL device label (default: nvidia).
 # Each command's output goes to OUT/NAME.log; charts and CSVs into OUT/.
 # Chart text needs a TTF font: on a machine without fonts, set SPH_FONT to
@@ -18,19 +24,35 @@ step() {
     "$bin" "$@" 2>&1 | tee "$out/$name.log" | grep -v -E '^\s*$|\[' | tail -40
     echo "    ($((SECONDS - started)) s)"
 }
+spheric=(--scene data/scenes/spheric_test2.ron --sizes 675400,3126000 --steps 20 --warmup 5)
 case $part in
 speed)
     step devices devices
-    step bench bench --device "$device"
-    step bench_spheric bench --device "$device" --scene data/scenes/spheric_test2.ron --sizes 675400,3126000 --steps 20
+    step bench bench --device "$device" --searches cell-list,cell-list-fused,octant-map,cell-list-morton --csv "$out/bench.csv"
+    step bench_2d bench --device "$device" --scene data/scenes/dam_break_2d.ron --sizes 1250 --steps 2000 --warmup 100 \
+        --searches cell-list,cell-list-fused,octant-map
+    step bench_spheric bench --device "$device" "${spheric[@]}" --searches cell-list,cell-list-fused,octant-map \
+        --csv "$out/bench_spheric.csv"
+    step bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --searches cell-list,cell-list-fused,octant-map \
+        --csv "$out/bench_spheric_h2.csv"
+    step scaling bench --device "$device" --sizes 10000,30000,100000,300000,1000000,3000000,10000000 --steps 10 \
+        --searches cell-list,octant-map --csv "$out/scaling.csv" --chart "$out/scaling.png"
+    ;;
+studies)
     step speed_accuracy study speed-accuracy --device "$device" --resolutions 25,50,100 --out "$out/speed_accuracy"
     step stability study stability --device "$device" --out "$out/stability"
     ;;
 validate)
     step validate validate all --device "$device" --out "$out/validate"
     ;;
+baseline)
+    step base_bench bench --device "$device"
+    step base_bench_spheric bench --device "$device" "${spheric[@]}"
+    step base_bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --neighbours 320
+    step base_run_2d run data/scenes/dam_break_2d.ron --headless --device "$device" --steps 3000 --out /tmp/base_2d
+    ;;
 *)
-    echo "PART must be speed or validate" >&2
+    echo "PART must be speed, studies, validate or baseline" >&2
     exit 1
     ;;
 esac

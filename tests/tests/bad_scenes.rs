@@ -70,10 +70,12 @@ fn absurd_particle_counts_are_refused_by_arithmetic() {
 fn a_scene_too_big_for_the_device_is_refused_before_allocation() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_3d.ron");
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.contains("spacing: 0.02,") && text.contains("neighbours_to_find: 96"));
+    let step = "time_step: Adaptive(cfl: 0.2, max: 0.001),";
+    assert!(text.contains("spacing: 0.02,") && text.contains(step));
+    // the octant map's lists of 1024 neighbours for 1e8 particles
     let text = text
         .replace("spacing: 0.02,", "spacing: 0.00135,")
-        .replace("neighbours_to_find: 96", "neighbours_to_find: 1024");
+        .replace(step, &format!("{step} neighbour_search: OctantMap, neighbours_to_find: 1024,"));
     let scene = parse_scene(&path, &text).unwrap();
     let cl = OpenCLSystem::new(None).unwrap();
     match Simulation::new(&cl, &scene) {

@@ -9,10 +9,10 @@ use super::CliError;
 use super::run::scene_with_spacing;
 use crate::output::OutputError;
 use crate::plot::{Axes, ChartText, Series, line_chart};
-use crate::scene::{CellOrder, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
+use crate::scene::{CellOrder, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
 use crate::sph::{Simulation, Stage, StageTimings, Tuning};
 
-/// A neighbour search to time.
+/// A neighbour search (and, for the cell list, how the passes are made) to time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum SearchChoice {
     /// The thesis's octant search with stored lists.
@@ -21,24 +21,31 @@ pub enum SearchChoice {
     CellList,
     /// The cell list, cells in Morton order.
     CellListMorton,
+    /// The cell list with the density rate and forces in one pass
+    /// (`interaction: Fused`; continuity density).
+    CellListFused,
 }
 
 impl SearchChoice {
     fn apply(self, scene: &mut Scene) {
-        let (search, order) = match self {
-            SearchChoice::OctantMap => (NeighbourSearch::OctantMap, CellOrder::Index),
-            SearchChoice::CellList => (NeighbourSearch::CellList, CellOrder::Index),
-            SearchChoice::CellListMorton => (NeighbourSearch::CellList, CellOrder::Morton),
+        let (search, order, interaction) = match self {
+            SearchChoice::OctantMap => (NeighbourSearch::OctantMap, CellOrder::Index, Interaction::Separate),
+            SearchChoice::CellList => (NeighbourSearch::CellList, CellOrder::Index, Interaction::Separate),
+            SearchChoice::CellListMorton => (NeighbourSearch::CellList, CellOrder::Morton, Interaction::Separate),
+            SearchChoice::CellListFused => (NeighbourSearch::CellList, CellOrder::Index, Interaction::Fused),
         };
         scene.physics.neighbour_search = search;
         scene.physics.cell_order = order;
+        scene.physics.interaction = interaction;
     }
 
     fn of(scene: &Scene) -> Self {
-        match (scene.physics.neighbour_search, scene.physics.cell_order) {
-            (NeighbourSearch::OctantMap, _) => SearchChoice::OctantMap,
-            (NeighbourSearch::CellList, CellOrder::Index) => SearchChoice::CellList,
-            (NeighbourSearch::CellList, CellOrder::Morton) => SearchChoice::CellListMorton,
+        let physics = &scene.physics;
+        match (physics.neighbour_search, physics.cell_order, physics.interaction) {
+            (NeighbourSearch::OctantMap, ..) => SearchChoice::OctantMap,
+            (NeighbourSearch::CellList, _, Interaction::Fused) => SearchChoice::CellListFused,
+            (NeighbourSearch::CellList, CellOrder::Index, _) => SearchChoice::CellList,
+            (NeighbourSearch::CellList, CellOrder::Morton, _) => SearchChoice::CellListMorton,
         }
     }
 
@@ -47,6 +54,7 @@ impl SearchChoice {
             SearchChoice::OctantMap => "octant-map",
             SearchChoice::CellList => "cell-list",
             SearchChoice::CellListMorton => "cell-list-morton",
+            SearchChoice::CellListFused => "cell-list-fused",
         }
     }
 }
@@ -190,7 +198,7 @@ fn configure(scene: &mut Scene, search: SearchChoice, args: &BenchArgs) {
             // room for the compression of an impact (1.2 times the lattice overflowed in SPHERIC test 2)
             Some(args.neighbours.unwrap_or(((1.6 * lattice / 8.0).ceil() * 8.0) as u32))
         }
-        SearchChoice::CellList | SearchChoice::CellListMorton => None,
+        SearchChoice::CellList | SearchChoice::CellListMorton | SearchChoice::CellListFused => None,
     };
 }
 
@@ -314,6 +322,7 @@ fn short(stage: Stage) -> &'static str {
         Stage::DensityRate => "rate",
         Stage::DensityPressure => "density",
         Stage::Acceleration => "accel",
+        Stage::Interaction => "interact",
         Stage::Health => "health",
         Stage::Snapshot => "snapshot",
         Stage::Integrate => "integrate",

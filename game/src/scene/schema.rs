@@ -125,6 +125,9 @@ pub struct Physics {
     /// How the cells of the search are numbered, which is the order particles are sorted in.
     #[serde(default)]
     pub cell_order: CellOrder,
+    /// How many neighbour passes a step makes with the continuity density.
+    #[serde(default)]
+    pub interaction: Interaction,
     /// The most neighbours a particle stores (`neighbours_to_find` of the
     /// thesis; `OctantMap` only, default 64).
     #[serde(default)]
@@ -179,6 +182,22 @@ pub enum NeighbourSearch {
     /// of sorted particles (3^(D-1) ranges a particle).
     #[default]
     CellList,
+}
+
+/// The neighbour passes of a step with the continuity density.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub enum Interaction {
+    /// A pass for the density rate, which advances the density, and one for
+    /// the forces, whose pressure is that of the advanced density (a
+    /// symplectic Euler step in velocity and density).
+    #[default]
+    Separate,
+    /// One pass for both, as DualSPHysics's interaction kernel: the forces
+    /// take the pressure of the density extrapolated over the step by the
+    /// last step's rate, and the rate found in the same pass advances the
+    /// density. Continuity density only.
+    Fused,
 }
 
 /// How the grid's cells are numbered: the order particles are sorted in.

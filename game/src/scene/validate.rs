@@ -326,6 +326,13 @@ impl Physics {
         {
             return Err(issue(&["physics", "diffusion"], format!("must be in [0, 1], found {diffusion}")));
         }
+        if self.interaction == Interaction::Fused && self.density == DensityMethod::Summation {
+            return Err(issue(
+                &["physics", "interaction"],
+                "Fused computes the density rate of the continuity equation with the forces: it needs \
+                 density: Continuity(...) (summation needs its density before the forces)",
+            ));
+        }
         match self.viscosity {
             Viscosity::None => {}
             Viscosity::Laplacian { dynamic_viscosity } | Viscosity::Morris { dynamic_viscosity } => {

@@ -36,10 +36,13 @@ impl ParticleState {
     pub const BYTES_PER_PARTICLE: u64 = 16 + 16 + 4 + 4;
 }
 
-/// A copy of the state and the record to go back to when a step fails.
+/// A copy of the state and the record to go back to when a step fails
+/// (and, with the fused interaction, of the density rate its next
+/// prediction extrapolates with).
 pub struct Snapshot {
     pub state: ParticleState,
     pub record: Buffer<StepRecord>,
+    pub density_rate: Option<Buffer<f32>>,
 }
 
 /// The names of the arguments bound to the fluid state, which follow it
@@ -80,6 +83,8 @@ pub struct BufferPlan {
     pub health_groups: usize,
     pub shifting: bool,
     pub snapshot: bool,
+    /// The fused interaction's density rate and predicted pressure.
+    pub fused: bool,
 }
 
 impl BufferPlan {
@@ -93,6 +98,7 @@ impl BufferPlan {
             health_groups: counts.fluid.div_ceil(HEALTH_GROUP).max(1),
             shifting: model.shifting.is_on(),
             snapshot: model.keeps_snapshot(),
+            fused: model.fused(),
         }
     }
 
@@ -106,6 +112,8 @@ impl BufferPlan {
         let list =
             (self.counts.fluid * self.list_slots).max(1) as u64 * 4 + if self.list_slots > 0 { n } else { 1 } * 8;
         let shift = if self.shifting { n } else { 1 } * f4;
+        // the density rate (and its snapshot) and the predicted pressure
+        let fused = if self.fused { n * if self.snapshot { 3 } else { 2 } } else { 2 } * 4;
         n * per_fluid
             + self.counts.boundary.max(1) as u64 * f4
             + 2 * 4 * self.cell_table as u64
@@ -116,6 +124,7 @@ impl BufferPlan {
             + f4 * 2 * self.health_groups as u64
             + records * size_of::<StepRecord>() as u64
             + shift
+            + fused
     }
 }
 
@@ -151,6 +160,10 @@ pub struct Buffers {
     pub record: Buffer<StepRecord>,
     /// grad C of particle shifting (one entry without shifting).
     pub shift: Buffer<Float4>,
+    /// The fused interaction's last density rate and the pressure it
+    /// predicts for the forces (one entry each otherwise).
+    pub density_rate: Buffer<f32>,
+    pub predicted_pressure: Buffer<f32>,
 }
 
 impl Buffers {
@@ -180,12 +193,19 @@ impl Buffers {
             health: buffer(queue, 2 * plan.health_groups)?,
             record: buffer(queue, 1)?,
             shift: buffer(queue, if plan.shifting { n } else { 1 })?,
+            density_rate: buffer(queue, if plan.fused { n } else { 1 })?,
+            predicted_pressure: buffer(queue, if plan.fused { n } else { 1 })?,
         })
     }
 
     /// A snapshot's buffers (as many particles as the state).
     pub fn new_snapshot(&self, queue: &Queue) -> Result<Snapshot, ComputeError> {
-        Ok(Snapshot { state: ParticleState::new(queue, self.plan.counts.fluid)?, record: buffer(queue, 1)? })
+        let n = self.plan.counts.fluid;
+        Ok(Snapshot {
+            state: ParticleState::new(queue, n)?,
+            record: buffer(queue, 1)?,
+            density_rate: self.plan.fused.then(|| buffer(queue, n)).transpose()?,
+        })
     }
 
     /// The buffer or value a kernel argument of this name is bound to.
@@ -215,6 +235,8 @@ impl Buffers {
             "partial" => Binding::Float4s(&self.health),
             "record" => Binding::Records(&self.record),
             "shift" => Binding::Float4s(&self.shift),
+            "density_rate" => Binding::Floats(&self.density_rate),
+            "predicted_pressure" => Binding::Floats(&self.predicted_pressure),
             "particle_count" => Binding::Uint(self.plan.counts.fluid as u32),
             "boundary_count" => Binding::Uint(self.plan.counts.boundary as u32),
             "obstacle_count" => Binding::Uint(self.plan.counts.obstacles as u32),
@@ -249,7 +271,9 @@ impl Buffers {
             + bytes(&self.health)
             + bytes(&self.record)
             + bytes(&self.shift)
-            + snapshot.map_or(0, |s| state(&s.state) + bytes(&s.record))
+            + bytes(&self.density_rate)
+            + bytes(&self.predicted_pressure)
+            + snapshot.map_or(0, |s| state(&s.state) + bytes(&s.record) + s.density_rate.as_ref().map_or(0, bytes))
     }
 }
 

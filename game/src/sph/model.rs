@@ -5,8 +5,8 @@ use engine::compute::Defines;
 
 use super::{Grid, SmoothingKernel, StepRecord};
 use crate::scene::{
-    CellOrder, DensityMethod, EquationOfState, KernelChoice, NeighbourSearch, Scene, Shifting, TimeStep, Viscosity,
-    Walls,
+    CellOrder, DensityMethod, EquationOfState, Interaction, KernelChoice, NeighbourSearch, Scene, Shifting, TimeStep,
+    Viscosity, Walls,
 };
 
 /// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
@@ -37,6 +37,7 @@ pub struct Model {
     pub time_step: TimeStep,
     pub shifting: Shifting,
     pub search: NeighbourSearch,
+    pub interaction: Interaction,
     /// The octant map's list length (0 with the cell list, which stores none).
     pub neighbours_to_find: u32,
     /// The box integrate keeps particles in: the domain, whose faces are the
@@ -65,6 +66,7 @@ impl Model {
             time_step: physics.time_step,
             shifting: physics.shifting,
             search: physics.neighbour_search,
+            interaction: physics.interaction,
             neighbours_to_find: physics.neighbour_list_length().unwrap_or(0),
             wall_min: scene.domain.min,
             wall_max: scene.domain.max,
@@ -174,6 +176,11 @@ impl Model {
         }
     }
 
+    /// Whether the density rate and the forces share one neighbour pass.
+    pub fn fused(&self) -> bool {
+        self.interaction == Interaction::Fused
+    }
+
     /// Whether a failed step can be retried: the adaptive time step keeps a
     /// snapshot of the state to go back to.
     pub fn keeps_snapshot(&self) -> bool {
@@ -265,6 +272,7 @@ impl Model {
             }
         }
         d.set("CELL_ORDER_MORTON", (g.order == CellOrder::Morton) as u32);
+        d.set("INTERACTION_FUSED", self.fused() as u32);
         let bits = g.axis_key_bits();
         d.set("KEY_BITS_X", bits[0]).set("KEY_BITS_Y", bits[1]).set("KEY_BITS_Z", bits[2]);
         d.set("KEY_LEVELS", bits.iter().max().copied().unwrap_or(0));

@@ -27,15 +27,16 @@ macro_rules! source {
 }
 
 /// The OpenCL C sources of the step, in build order.
-pub const SOURCES: [KernelSource; 14] = [
+pub const SOURCES: [KernelSource; 15] = [
     STEP_RECORD_SOURCE,
     source!("common.cl"),
     source!("smoothing.cl"),
+    source!("equation_of_state.cl"),
     source!("search.cl"),
-    source!("grid.cl"),
-    source!("neighbours.cl"),
     source!("health.cl"),
     source!("step_control.cl"),
+    source!("grid.cl"),
+    source!("neighbours.cl"),
     source!("pressure_term.cl"),
     source!("viscosity_term.cl"),
     source!("density.cl"),
@@ -63,9 +64,11 @@ struct Kernels {
     index_post_pass: NamedKernel,
     /// The octant map only.
     neighbour_map: Option<NamedKernel>,
-    /// compute_density_pressure (summation) or compute_density_rate (continuity).
+    /// compute_density_pressure (summation), compute_density_rate
+    /// (continuity) or compute_interaction (continuity, fused).
     density: NamedKernel,
-    compute_acceleration: NamedKernel,
+    /// None with the fused interaction, which finds the forces with the density rate.
+    compute_acceleration: Option<NamedKernel>,
     integrate: NamedKernel,
     reduce_health: NamedKernel,
     finish_step: NamedKernel,
@@ -84,7 +87,7 @@ impl Kernels {
             Some(&self.index_post_pass),
             self.neighbour_map.as_ref(),
             Some(&self.density),
-            Some(&self.compute_acceleration),
+            self.compute_acceleration.as_ref(),
             Some(&self.integrate),
             Some(&self.reduce_health),
             Some(&self.finish_step),
@@ -310,15 +313,23 @@ impl Pipeline {
         state.density.write(density).enq().map_err(ocl_err("uploading densities"))?;
         state.position.write(position).enq().map_err(ocl_err("uploading positions"))?;
         state.velocity.write(velocity).enq().map_err(ocl_err("uploading velocities"))?;
-        state.particle_id.write(particle_id).enq().map_err(ocl_err("uploading particle ids"))
+        state.particle_id.write(particle_id).enq().map_err(ocl_err("uploading particle ids"))?;
+        // no rate yet to predict the first pressures with
+        self.buffers.density_rate.cmd().fill(0.0, None).enq().map_err(ocl_err("clearing the density rate"))
     }
 
-    /// Stages 2-7: hash, sort, reorder, cell table and (octant map) the neighbour map.
-    pub fn find_neighbours(&mut self) -> Result<(), ComputeError> {
+    /// Stages 2-7: hash, sort, reorder, cell table and (octant map) the
+    /// neighbour map. `advance`: the state was just moved by a step (the
+    /// fused interaction predicts its pressures over that step).
+    pub fn find_neighbours(&mut self, advance: bool) -> Result<(), ComputeError> {
         let n = self.particle_count();
         self.launcher.launch(Stage::HashParticles, &self.kernels.hash_particles, n)?;
         self.sort_by_cell()?;
-        self.launcher.launch(Stage::SortPostPass, &self.kernels.sort_post_pass, n)?;
+        let reorder = &self.kernels.sort_post_pass;
+        if reorder.has("advance") {
+            reorder.set_arg("advance", Binding::Uint(advance as u32))?;
+        }
+        self.launcher.launch(Stage::SortPostPass, reorder, n)?;
         std::mem::swap(&mut self.buffers.state, &mut self.buffers.sorted);
         self.bind_state()?;
         let clear = self.buffers.cell_start.cmd().fill(u32::MAX, None);
@@ -347,14 +358,17 @@ impl Pipeline {
             DensityMethod::Summation => self.launcher.launch(Stage::DensityPressure, &k.density, n)?,
             DensityMethod::Continuity { .. } => {
                 k.density.set_arg("advance", Binding::Uint(advance as u32))?;
-                self.launcher.launch(Stage::DensityRate, &k.density, n)?;
+                let stage = if self.model.fused() { Stage::Interaction } else { Stage::DensityRate };
+                self.launcher.launch(stage, &k.density, n)?;
                 let b = &mut self.buffers;
                 std::mem::swap(&mut b.state.density, &mut b.sorted.density);
                 self.bind_state()?;
             }
         }
         let k = &self.kernels;
-        self.launcher.launch(Stage::Acceleration, &k.compute_acceleration, n)?;
+        if let Some(acceleration) = &k.compute_acceleration {
+            self.launcher.launch(Stage::Acceleration, acceleration, n)?;
+        }
         if let Some(shift) = &k.compute_shift {
             self.launcher.launch(Stage::Shift, shift, n)?;
         }
@@ -440,6 +454,10 @@ impl Pipeline {
     /// and the record.
     pub fn save_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
         copy_state(&mut self.launcher, &self.buffers.state, &snapshot.state, self.model.density)?;
+        if let Some(rate) = &snapshot.density_rate {
+            let copy = self.buffers.density_rate.copy(rate, None, None);
+            self.launcher.buffer(Stage::Snapshot, copy, "saving the density rate")?;
+        }
         let copy = self.buffers.record.copy(&snapshot.record, None, None);
         self.launcher.buffer(Stage::Snapshot, copy, "saving the record")
     }
@@ -450,6 +468,10 @@ impl Pipeline {
     /// (without advancing).
     pub fn restore_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
         copy_state(&mut self.launcher, &snapshot.state, &self.buffers.state, self.model.density)?;
+        if let Some(rate) = &snapshot.density_rate {
+            let copy = rate.copy(&self.buffers.density_rate, None, None);
+            self.launcher.buffer(Stage::Snapshot, copy, "restoring the density rate")?;
+        }
         let copy = snapshot.record.copy(&self.buffers.record, None, None);
         self.launcher.buffer(Stage::Snapshot, copy, "restoring the record")
     }
@@ -573,11 +595,12 @@ impl Kernels {
             find_index: kernel("find_index")?,
             index_post_pass: kernel("index_post_pass")?,
             neighbour_map: octant.then(|| kernel("neighbour_map")).transpose()?,
-            density: match model.density {
-                DensityMethod::Summation => kernel("compute_density_pressure")?,
-                DensityMethod::Continuity { .. } => kernel("compute_density_rate")?,
+            density: match (model.density, model.fused()) {
+                (DensityMethod::Summation, _) => kernel("compute_density_pressure")?,
+                (DensityMethod::Continuity { .. }, false) => kernel("compute_density_rate")?,
+                (DensityMethod::Continuity { .. }, true) => kernel("compute_interaction")?,
             },
-            compute_acceleration: kernel("compute_acceleration")?,
+            compute_acceleration: (!model.fused()).then(|| kernel("compute_acceleration")).transpose()?,
             integrate: kernel("integrate")?,
             reduce_health: kernel("reduce_health")?,
             finish_step: kernel("finish_step")?,

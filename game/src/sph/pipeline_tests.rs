@@ -43,6 +43,7 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
             time_step: TimeStep::Fixed(1e-3),
             neighbour_search: NeighbourSearch::OctantMap,
             cell_order: CellOrder::Index,
+            interaction: Interaction::Separate,
             neighbours_to_find: Some(512),
             max_compression: 1.0,
             shifting: Shifting::None,
@@ -86,13 +87,25 @@ fn models_and_searches() -> Vec<(Scene, String)> {
             SEARCHES.into_iter().map(move |search| {
                 let scene = with_search(scene.clone(), search);
                 let label = format!(
-                    "{}D {:?} {:?} {:?}, {:?} {:?}",
-                    scene.dimensions, scene.physics.kernel, scene.physics.density, scene.periodic, search.0, search.1
+                    "{}D {:?} {:?} {:?} {:?}, {:?} {:?}",
+                    scene.dimensions,
+                    scene.physics.kernel,
+                    scene.physics.density,
+                    scene.physics.interaction,
+                    scene.periodic,
+                    search.0,
+                    search.1
                 );
                 (scene, label)
             })
         })
         .collect()
+}
+
+/// `scene` with the density rate and the forces in one pass.
+fn fused(mut scene: Scene) -> Scene {
+    scene.physics.interaction = Interaction::Fused;
+    scene
 }
 
 fn models() -> Vec<Scene> {
@@ -101,6 +114,13 @@ fn models() -> Vec<Scene> {
     // the clamp also cuts the mirrored wall pressure (forces.cl)
     let clamped =
         EquationOfState::Tait { speed_of_sound: 30.0, gamma: 7.0, clamp_negative: true, background_pressure: 0.0 };
+    let continuity = Scene {
+        physics: Physics {
+            density: DensityMethod::Continuity { diffusion: 0.1 },
+            ..scene(KernelChoice::Wendland, clamped, Viscosity::Artificial { alpha: 0.05 }, Periodic::default()).physics
+        },
+        ..scene(KernelChoice::Wendland, tait, Viscosity::None, Periodic { x: false, y: true, z: false })
+    };
     vec![
         scene(
             KernelChoice::Mueller,
@@ -115,14 +135,7 @@ fn models() -> Vec<Scene> {
             Periodic { x: false, y: false, z: true },
         ),
         scene(KernelChoice::CubicSpline, tait, Viscosity::None, Periodic::default()),
-        Scene {
-            physics: Physics {
-                density: DensityMethod::Continuity { diffusion: 0.1 },
-                ..scene(KernelChoice::Wendland, clamped, Viscosity::Artificial { alpha: 0.05 }, Periodic::default())
-                    .physics
-            },
-            ..scene(KernelChoice::Wendland, tait, Viscosity::None, Periodic { x: false, y: true, z: false })
-        },
+        continuity.clone(),
         // two-dimensional: quadrant search, 2D normalisations
         planar(scene(
             KernelChoice::Mueller,
@@ -163,6 +176,9 @@ fn models() -> Vec<Scene> {
             Viscosity::Morris { dynamic_viscosity: 5.0 },
             Periodic { x: true, y: true, z: false },
         )),
+        // the continuity model (index 3) with the density rate and forces in one pass, in 3D and 2D
+        fused(continuity.clone()),
+        fused(planar(continuity)),
     ]
 }
 
@@ -312,7 +328,7 @@ fn grid_sort_cell_tables_and_neighbour_map_match_the_reference() {
         let model = Model::new(&scene);
         let p = random_particles(&mut rng, &scene, &model, 1500);
         let mut placed = place(&model, &p, &[], tuning);
-        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.find_neighbours(false).unwrap();
         let label = format!("seed {seed}, {label}");
         let order = placed.device_order();
         let rounded = rounded(&p);
@@ -370,7 +386,7 @@ fn neighbour_cap_overflow_is_counted() {
     let model = Model::new(&scene);
     let p = random_particles(&mut rng, &scene, &model, 800);
     let mut placed = place(&model, &p, &[], tuning());
-    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.find_neighbours(false).unwrap();
     let sorted = placed.sorted_reference(&p);
     let expected = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
     let over = expected.iter().zip(&sorted.boundary).filter(|(e, b)| !**b && e.len() > 8).count() as i64;
@@ -433,7 +449,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         let p = jittered_lattice(&mut rng, &scene, &model);
         let mut placed = place(&model, &p, &[], tuning);
         let nf = placed.fluid_count();
-        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.find_neighbours(false).unwrap();
         placed.pipeline.compute_forces(false).unwrap();
         let sorted = placed.sorted_reference(&p);
         let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
@@ -446,16 +462,23 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         let err = worst_error(&got[..nf], &want[..nf]);
         // pressure differences of nearly equal f32 pressures: 1e-3 of the RMS
         assert!(err < 1e-3, "{label}: acceleration error {err}");
+        let want_rate = reference::density_rate(&model, &sorted, &neighbours);
         if let DensityMethod::Continuity { .. } = model.density {
             // the density a step of 1 s advances is the carried one plus the rate
             placed.pipeline.write_record(&record_with_dt(1.0)).unwrap();
             placed.pipeline.compute_forces(true).unwrap();
             let advanced = placed.pipeline.read(|b| &b.state.density).unwrap();
             let rate: Vec<f64> = (0..nf).map(|i| advanced[i] as f64 - sorted.density[i] as f32 as f64).collect();
-            check_density_rate(&rate, &reference::density_rate(&model, &sorted, &neighbours)[..nf], &label);
+            check_density_rate(&rate, &want_rate[..nf], &label);
             placed.upload(&p);
-            placed.pipeline.find_neighbours().unwrap();
+            placed.pipeline.find_neighbours(false).unwrap();
             placed.pipeline.compute_forces(false).unwrap();
+        }
+        // the fused pass keeps the rate for the next step's prediction
+        let kept_rate: Vec<f64> =
+            placed.pipeline.read(|b| &b.density_rate).unwrap().iter().map(|&r| r as f64).collect();
+        if model.fused() {
+            check_density_rate(&kept_rate[..nf], &want_rate[..nf], &format!("{label}, kept"));
         }
 
         let dt = 2e-3;
@@ -477,7 +500,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         // its rate at the new positions and velocities
         let mut before = device_particles(&state);
         before.density = placed.pipeline.read(|b| &b.state.density).unwrap().iter().map(|&d| d as f64).collect();
-        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.find_neighbours(true).unwrap();
         placed.pipeline.compute_forces(true).unwrap();
         let order = placed.pipeline.read(|b| &b.state.particle_id).unwrap();
         let slot: std::collections::HashMap<u32, usize> =
@@ -493,6 +516,31 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
             reference::density_rate(&model, &next, &neighbours).iter().map(|r| 1e-3 * (r * dt).abs()).collect();
         let next_label = format!("{label}, next step");
         check_density_pressure(&placed.pipeline, &model, &density[..nf], &pressure[..nf], &slack[..nf], &next_label);
+        if model.fused() {
+            // the forces took the pressure of the carried density extrapolated
+            // by the kept rate over dt, in the new order
+            let predicted: Vec<f64> = (0..next.position.len())
+                .map(|k| if k < nf { model.pressure(next.density[k] + dt * kept_rate[fluid_now[k]]) } else { 0.0 })
+                .collect();
+            let got = placed.pipeline.read(|b| &b.predicted_pressure).unwrap();
+            let scale = model.pressure(model.rest_density * 1.01).abs().max(1.0);
+            for k in 0..nf {
+                let carried = (model.pressure(next.density[k] * (1.0 + 1e-5)) - model.pressure(next.density[k])).abs();
+                let tolerance = 1e-3 * scale
+                    + 2.0 * carried
+                    + (model.pressure(next.density[k] + slack[k]) - model.pressure(next.density[k])).abs();
+                assert!(
+                    (got[k] as f64 - predicted[k]).abs() <= tolerance,
+                    "{next_label}: predicted pressure {k}: {} vs {}",
+                    got[k],
+                    predicted[k]
+                );
+            }
+            let want = reference::acceleration(&model, &next, &neighbours, &next.density, &predicted);
+            let got = read_vectors(&placed.pipeline, |b| &b.acceleration);
+            let err = worst_error(&got[..nf], &want[..nf]);
+            assert!(err < 1e-3, "{next_label}: fused acceleration error {err}");
+        }
     }
 }
 
@@ -622,7 +670,7 @@ fn particle_shifting_matches_the_reference_and_wraps_across_periodic_faces() {
         let p = periodic_jittered_lattice(&mut rng, &scene, &model, cells);
         let n = p.position.len();
         let mut placed = place(&model, &p, &[], tuning);
-        placed.pipeline.find_neighbours().unwrap();
+        placed.pipeline.find_neighbours(false).unwrap();
         placed.pipeline.compute_forces(false).unwrap();
         let sorted = placed.sorted_reference(&p);
         let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
@@ -726,7 +774,7 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
     p.position[fluid[0]][0] = scene.domain.max[0] + 0.1;
     p.position[fluid[1]][1] = scene.domain.min[1] - 0.1;
     let mut placed = place(&model, &p, &[], tuning());
-    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.find_neighbours(false).unwrap();
     placed.pipeline.compute_forces(false).unwrap();
     let health = placed.pipeline.health().unwrap();
     let velocity = placed.pipeline.read(|b| &b.state.velocity).unwrap();
@@ -758,7 +806,7 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
     // a NaN velocity (this model has no viscosity, so it stays in one particle)
     p.velocity[fluid[2]][0] = f64::NAN;
     placed.upload(&p);
-    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.find_neighbours(false).unwrap();
     placed.pipeline.compute_forces(false).unwrap();
     let health = placed.pipeline.health().unwrap();
     assert_eq!(health.non_finite, 1, "seed {seed}");
@@ -782,7 +830,7 @@ fn a_particle_whose_pressure_alone_is_not_finite_is_counted() {
     p.position[lone][1] = 0.48;
     p.density[lone] = -1.0;
     let mut placed = place(&model, &p, &[], tuning());
-    placed.pipeline.find_neighbours().unwrap();
+    placed.pipeline.find_neighbours(false).unwrap();
     placed.pipeline.compute_forces(false).unwrap();
     let pressure = placed.pipeline.read(|b| &b.pressure).unwrap();
     let nf = placed.fluid_count();
@@ -799,7 +847,7 @@ fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
         let p = random_particles(&mut rng, &scene, &model, 900);
         let mut placed = place(&model, &p, &[], tuning());
         let pipeline = &mut placed.pipeline;
-        pipeline.find_neighbours().unwrap();
+        pipeline.find_neighbours(false).unwrap();
         pipeline.compute_forces(false).unwrap();
         pipeline.write_record(&record_with_dt(0.01)).unwrap();
         let saved = (pipeline.read_state().unwrap(), pipeline.read(|b| &b.state.density).unwrap());
@@ -808,7 +856,7 @@ fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
         // move, re-sort (a new order, the other ping-pong buffers) and move again
         for _ in 0..2 {
             pipeline.integrate().unwrap();
-            pipeline.find_neighbours().unwrap();
+            pipeline.find_neighbours(true).unwrap();
             pipeline.compute_forces(true).unwrap();
         }
         let moved = pipeline.read_state().unwrap();
@@ -824,7 +872,7 @@ fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
             assert_eq!(pipeline.read(|b| &b.state.density).unwrap(), saved.1, "seed {seed}");
         }
         // and the step from it is the step from the saved state
-        pipeline.find_neighbours().unwrap();
+        pipeline.find_neighbours(false).unwrap();
         pipeline.compute_forces(false).unwrap();
         assert_eq!(pipeline.read(|b| &b.state.density).unwrap(), saved.1, "seed {seed}: density recomputed");
     }

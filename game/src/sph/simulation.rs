@@ -430,7 +430,7 @@ fn one_step(pipeline: &mut Pipeline) -> Result<(), ComputeError> {
 /// The neighbours, forces and health of the pipeline's current state (the
 /// clock advanced by the step that led to it, with `advance`).
 fn examine(pipeline: &mut Pipeline, advance: bool) -> Result<(), ComputeError> {
-    pipeline.find_neighbours()?;
+    pipeline.find_neighbours(advance)?;
     pipeline.compute_forces(advance)?;
     pipeline.finish_step(advance)
 }

@@ -16,6 +16,8 @@ pub enum Stage {
     DensityRate,
     DensityPressure,
     Acceleration,
+    /// The fused density rate and acceleration (`compute_interaction`).
+    Interaction,
     Health,
     /// The device copy of the state before `integrate` (adaptive time step only).
     Snapshot,
@@ -25,7 +27,7 @@ pub enum Stage {
 }
 
 impl Stage {
-    pub const ALL: [Stage; 13] = [
+    pub const ALL: [Stage; 14] = [
         Stage::HashParticles,
         Stage::Sort,
         Stage::SortPostPass,
@@ -35,6 +37,7 @@ impl Stage {
         Stage::DensityRate,
         Stage::DensityPressure,
         Stage::Acceleration,
+        Stage::Interaction,
         Stage::Health,
         Stage::Snapshot,
         Stage::Integrate,
@@ -53,6 +56,7 @@ impl Stage {
             Stage::DensityRate => "compute_density_rate",
             Stage::DensityPressure => "compute_density_pressure",
             Stage::Acceleration => "compute_acceleration",
+            Stage::Interaction => "compute_interaction",
             Stage::Health => "reduce_health",
             Stage::Snapshot => "snapshot",
             Stage::Integrate => "integrate",

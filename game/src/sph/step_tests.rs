@@ -416,7 +416,7 @@ fn a_tank_at_rest_starts_in_balance_at_its_floor_walls_and_corners() {
     let scene = coarse_tank();
     let mut sim = Simulation::new(opencl(), &scene).unwrap();
     let pipeline = sim.pipeline_mut();
-    pipeline.find_neighbours().unwrap();
+    pipeline.find_neighbours(false).unwrap();
     pipeline.compute_forces(false).unwrap();
     let state = pipeline.read_state().unwrap();
     let acceleration = pipeline.read(|b| &b.acceleration).unwrap();
