@@ -5,6 +5,8 @@
 #   particles and of SPHERIC test 2 at 0.01 and 0.006 m (h = 1.3 dp and, as
 #   DualSPHysics, 2 dp), each search; the 2D dam break's per-step overhead;
 #   the scaling chart from 1e4 to 1e7 particles.
+# PART `render`: sph bench --render, whole frames headless at 130k and 1M
+#   fluid particles (the GPU's EGL must be set up, see the device README).
 # PART `studies`: both studies (their wall time is in the logs).
 # PART `validate`: sph validate all.
 # PART `baseline`: the bench commands an older binary (before `--searches`)
@@ -38,6 +40,11 @@ speed)
     step scaling bench --device "$device" --sizes 10000,30000,100000,300000,1000000,3000000,10000000 --steps 10 \
         --searches cell-list,octant-map --csv "$out/scaling.csv" --chart "$out/scaling.png"
     ;;
+render)
+    # headless EGL on the GPU (see the device tool's README: the glvnd loaders unpacked first)
+    step render bench --device "$device" --render --sizes 130000,1000000 --frames 30 --warmup 5 \
+        --searches cell-list,cell-list-fused
+    ;;
 studies)
     step speed_accuracy study speed-accuracy --device "$device" --resolutions 25,50,100 --out "$out/speed_accuracy"
     step stability study stability --device "$device" --out "$out/stability"
@@ -52,7 +59,7 @@ baseline)
     step base_run_2d run data/scenes/dam_break_2d.ron --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
 *)
-    echo "PART must be speed, studies, validate or baseline" >&2
+    echo "PART must be speed, render, studies, validate or baseline" >&2
     exit 1
     ;;
 esac

@@ -32,8 +32,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("renderer: {} at {WIDTH}x{HEIGHT}", renderer.renderer());
     println!("{:>10} {:>11} {:>12} {:>8}", "particles", "upload ms", "ms/frame", "frames");
     for n in sizes {
-        let (positions, values, radius) = lattice_cube(n);
-        let particles = Particles { positions: &positions, values: &values, value_range: [0.0, 1.0], radius };
+        let (points, radius) = lattice_cube(n);
+        let particles = Particles { points: &points, value_range: [0.0, 1.0], radius };
         let upload = Instant::now();
         renderer.upload(&particles)?;
         renderer.finish();
@@ -61,15 +61,15 @@ fn main() -> Result<(), Box<dyn Error>> {
 
 /// `n` particles on a cubic lattice filling the unit cube (the last layer
 /// partly filled), radius half the spacing, valued by height.
-fn lattice_cube(n: usize) -> (Vec<[f32; 3]>, Vec<f32>, f32) {
+fn lattice_cube(n: usize) -> (Vec<[f32; 4]>, f32) {
     let side = (n as f64).cbrt().ceil() as usize;
     let spacing = 1.0 / side as f32;
-    let positions: Vec<[f32; 3]> = (0..n)
+    let points = (0..n)
         .map(|i| {
             let (x, y, z) = (i % side, (i / side) % side, i / (side * side));
-            [x, y, z].map(|k| (k as f32 + 0.5) * spacing)
+            let [x, y, z] = [x, y, z].map(|k| (k as f32 + 0.5) * spacing);
+            [x, y, z, y]
         })
         .collect();
-    let values = positions.iter().map(|p| p[1]).collect();
-    (positions, values, 0.5 * spacing)
+    (points, 0.5 * spacing)
 }

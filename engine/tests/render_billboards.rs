@@ -74,7 +74,7 @@ fn check_radius(image: &RgbaImage, centre: u32, expected: f32, problems: &mut Ve
 fn orthographic_sphere_has_its_colour_at_the_centre_and_the_expected_radius() {
     // 65 pixels over [-2, 2]: the origin falls on the centre of pixel 32.
     let (size, half, radius) = (65, 2.0, 0.5);
-    let particles = Particles { positions: &[[0.0, 0.0, 0.0]], values: &[1.0], value_range: [0.0, 1.0], radius };
+    let particles = Particles { points: &[[0.0, 0.0, 0.0, 1.0]], value_range: [0.0, 1.0], radius };
     let (image, lighting) = render(size, &particles, orthographic_view(half));
 
     let mut problems = Vec::new();
@@ -93,7 +93,7 @@ fn orthographic_sphere_has_its_colour_at_the_centre_and_the_expected_radius() {
 
 #[test]
 fn a_tint_multiplies_the_mapped_colour() {
-    let particles = Particles { positions: &[[0.0, 0.0, 0.0]], values: &[0.5], value_range: [0.0, 1.0], radius: 0.5 };
+    let particles = Particles { points: &[[0.0, 0.0, 0.0, 0.5]], value_range: [0.0, 1.0], radius: 0.5 };
     let mut renderer = OffscreenRenderer::new(65, 65, Lighting::default()).expect("a headless EGL context (Mesa)");
     renderer.upload(&particles).expect("upload");
     renderer.set_tint(Vec3::new(0.45, 0.45, 0.5));
@@ -115,7 +115,7 @@ fn perspective_sphere_covers_its_tangent_cone() {
     let (size, fov, distance, radius) = (81, 60f32.to_radians(), 4.0f32, 1.0f32);
     let view = look_at_mat4(Vec3::new(0.0, 0.0, distance), Vec3::ZERO, Vec3::Y);
     let projection = opengl::perspective(fov, 1.0, 0.1, 20.0);
-    let particles = Particles { positions: &[[0.0, 0.0, 0.0]], values: &[0.0], value_range: [0.0, 1.0], radius };
+    let particles = Particles { points: &[[0.0, 0.0, 0.0, 0.0]], value_range: [0.0, 1.0], radius };
     let (image, lighting) = render(size, &particles, (view, projection));
 
     let mut problems = Vec::new();
@@ -138,11 +138,11 @@ fn the_nearer_surface_wins_where_spheres_overlap() {
     let pixel = |x: f32| ((x + half) / (2.0 * half) * size as f32 - 0.5).round() as u32;
     let red = |p: &Rgba<u8>| p.0[0] > 100 && p.0[2] < 20;
     let blue = |p: &Rgba<u8>| p.0[2] > 100 && p.0[0] < 20;
-    for (name, positions, values) in [
-        ("overlap_a_first", [[0.0, 0.0, 0.0], [1.0, 0.0, -0.2]], [1.0, 0.0]),
-        ("overlap_b_first", [[1.0, 0.0, -0.2], [0.0, 0.0, 0.0]], [0.0, 1.0]),
+    for (name, points) in [
+        ("overlap_a_first", [[0.0, 0.0, 0.0, 1.0], [1.0, 0.0, -0.2, 0.0]]),
+        ("overlap_b_first", [[1.0, 0.0, -0.2, 0.0], [0.0, 0.0, 0.0, 1.0]]),
     ] {
-        let particles = Particles { positions: &positions, values: &values, value_range: [0.0, 1.0], radius: 1.0 };
+        let particles = Particles { points: &points, value_range: [0.0, 1.0], radius: 1.0 };
         let (image, _) = render(size, &particles, orthographic_view(half));
         let row = pixel(0.0);
         let (at_a, at_b) = (image.get_pixel(pixel(0.1), row), image.get_pixel(pixel(0.9), row));
@@ -163,8 +163,7 @@ fn threads_render_side_by_side_each_with_its_own_context() {
         .map(|i| {
             std::thread::spawn(move || {
                 let value = i as f32 / 3.0;
-                let particles =
-                    Particles { positions: &[[0.0, 0.0, 0.0]], values: &[value], value_range: [0.0, 1.0], radius: 0.5 };
+                let particles = Particles { points: &[[0.0, 0.0, 0.0, value]], value_range: [0.0, 1.0], radius: 0.5 };
                 let (image, lighting) = render(33, &particles, orthographic_view(1.0));
                 let expected = facing_colour(value, lighting);
                 assert!(near(*image.get_pixel(16, 16), expected, 3), "thread {i}: {:?}", image.get_pixel(16, 16));
@@ -179,10 +178,7 @@ fn threads_render_side_by_side_each_with_its_own_context() {
 #[test]
 fn bad_input_is_an_error_not_a_crash() {
     let mut renderer = OffscreenRenderer::new(8, 8, Lighting::default()).expect("a headless EGL context (Mesa)");
-    let mismatched = Particles { positions: &[[0.0; 3]; 2], values: &[0.0], value_range: [0.0, 1.0], radius: 1.0 };
-    let error = renderer.upload(&mismatched).expect_err("2 positions, 1 value");
-    assert!(error.to_string().contains("2 particle positions but 1 values"), "{error}");
-    let flat = Particles { positions: &[[0.0; 3]], values: &[0.0], value_range: [0.0, 1.0], radius: 0.0 };
+    let flat = Particles { points: &[[0.0; 4]], value_range: [0.0, 1.0], radius: 0.0 };
     assert!(renderer.upload(&flat).expect_err("zero radius").to_string().contains("radius"));
     assert!(OffscreenRenderer::new(0, 8, Lighting::default()).is_err(), "a 0x8 target");
 }

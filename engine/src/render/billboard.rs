@@ -19,10 +19,10 @@ const FRAGMENT_SHADER: &str = include_str!("../../../shaders/billboard.frag");
 /// The particles of one draw, as plain data.
 #[derive(Debug, Clone, Copy)]
 pub struct Particles<'a> {
-    /// Centres, world units.
-    pub positions: &'a [[f32; 3]],
-    /// One scalar per particle, coloured through the [`ColorMap`].
-    pub values: &'a [f32],
+    /// Per particle its centre (x, y, z, world units) and one scalar (w),
+    /// coloured through the [`ColorMap`]: the vertex layout as it is, so a
+    /// device buffer packed the same way is uploaded without conversion.
+    pub points: &'a [[f32; 4]],
     /// The scalars at the map's blue and red ends; values outside are clamped.
     pub value_range: [f32; 2],
     /// Sphere radius, world units, > 0.
@@ -46,7 +46,9 @@ impl Default for Lighting {
     }
 }
 
-#[derive(Debug, Clone, Copy)]
+/// One point of [`Particles::points`], as the vertex shader reads it.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct ParticleVertex {
     position: [f32; 3],
     value: f32,
@@ -104,25 +106,13 @@ impl BillboardRenderer {
     /// Copies the particles to the GPU for the next draws (the buffer is
     /// reused while the count stays the same).
     pub fn upload(&mut self, facade: &impl Facade, particles: &Particles) -> Result<(), RenderError> {
-        if particles.positions.len() != particles.values.len() {
-            return Err(RenderError::InvalidInput(format!(
-                "{} particle positions but {} values",
-                particles.positions.len(),
-                particles.values.len()
-            )));
-        }
         if !(particles.radius > 0.0 && particles.radius.is_finite()) {
             return Err(RenderError::InvalidInput(format!("particle radius must be > 0 (got {})", particles.radius)));
         }
-        let data: Vec<ParticleVertex> = particles
-            .positions
-            .iter()
-            .zip(particles.values)
-            .map(|(&position, &value)| ParticleVertex { position, value })
-            .collect();
+        let data: &[ParticleVertex] = bytemuck::cast_slice(particles.points);
         match &mut self.vertices {
-            Some(buffer) if buffer.len() == data.len() => buffer.write(&data),
-            _ => self.vertices = Some(VertexBuffer::dynamic(facade, &data)?),
+            Some(buffer) if buffer.len() == data.len() => buffer.write(data),
+            _ => self.vertices = Some(VertexBuffer::dynamic(facade, data)?),
         }
         self.value_range = particles.value_range;
         self.radius = particles.radius;

@@ -48,6 +48,8 @@ struct Live {
     walls_uploaded: bool,
     sim: Simulation,
     cl: OpenCLSystem,
+    /// The packed view read each frame (its allocation reused).
+    points: Vec<[f32; 4]>,
 }
 
 /// The fluid app: implements the engine's [`AppLogic`].
@@ -178,15 +180,18 @@ impl WaterApp {
     fn draw(&mut self, window: &AppWindow) -> Result<(), CliError> {
         let Some(live) = &mut self.live else { return Ok(()) };
         let display = window.display();
-        let view = live.sim.fluid_view()?;
         let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
-        let fluid = WaterParticles::new(&view, &self.scene, &settings);
+        // one device copy of positions and the coloured field, uploaded as it is
+        let mut points = std::mem::take(&mut live.points);
+        live.sim.packed_view(WaterParticles::view_field(settings.color_field), &mut points)?;
+        let fluid = WaterParticles::packed(points, &self.scene, &settings);
         live.renderer.upload(display, &fluid.particles())?;
+        let radius = fluid.radius;
+        live.points = fluid.points;
         let show_walls = settings.show_boundary && !live.sim.boundary_positions().is_empty();
         if show_walls && !live.walls_uploaded {
-            let positions = live.sim.boundary_positions();
-            let values = vec![0.5; positions.len()];
-            let walls = Particles { positions, values: &values, value_range: [0.0, 1.0], radius: fluid.radius };
+            let points: Vec<[f32; 4]> = live.sim.boundary_positions().iter().map(|p| [p[0], p[1], p[2], 0.5]).collect();
+            let walls = Particles { points: &points, value_range: [0.0, 1.0], radius };
             live.walls.upload(display, &walls)?;
             live.walls_uploaded = true;
         }
@@ -303,7 +308,7 @@ impl AppLogic for WaterApp {
         if self.world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused) {
             events.trigger(AppPause { paused: true });
         }
-        self.live = Some(Live { renderer, walls, walls_uploaded: false, sim, cl });
+        self.live = Some(Live { renderer, walls, walls_uploaded: false, sim, cl, points: Vec::new() });
         Ok(())
     }
 

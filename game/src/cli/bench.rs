@@ -6,6 +6,7 @@ use std::time::Instant;
 use engine::compute::OpenCLSystem;
 
 use super::CliError;
+use super::bench_render::{FrameTimes, time_frames};
 use super::run::scene_with_spacing;
 use crate::output::OutputError;
 use crate::plot::{Axes, ChartText, Series, line_chart};
@@ -97,6 +98,16 @@ pub struct BenchArgs {
     /// Draw wall milliseconds per step against particles, log-log, one line per search, into this PNG.
     #[arg(long)]
     pub chart: Option<PathBuf>,
+    /// Time whole frames instead, as the app makes them, headless (EGL,
+    /// 1280 x 720): the substeps, the copy of the view to GL, the draw.
+    #[arg(long)]
+    pub render: bool,
+    /// SPH steps per frame, with --render.
+    #[arg(long, default_value_t = 1)]
+    pub substeps: u64,
+    /// Timed frames per size, with --render (after `--warmup` frames).
+    #[arg(long, default_value_t = 30)]
+    pub frames: u64,
 }
 
 /// One size and search, timed.
@@ -151,7 +162,12 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
         if tuning.interleaved_neighbours { "k-major" } else { "particle-major" }
     );
     let searches = if args.searches.is_empty() { vec![SearchChoice::of(&base)] } else { args.searches.clone() };
-    println!("{}", header());
+    if args.render {
+        println!("frames: {} SPH steps each, {} timed after {} (medians)", args.substeps, args.frames, args.warmup);
+        println!("{:<16} {}", "search", FrameTimes::header());
+    } else {
+        println!("{}", header());
+    }
     let mut rows = Vec::new();
     for &search in &searches {
         for &target in &args.sizes {
@@ -161,6 +177,11 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
             scene
                 .validate()
                 .map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
+            if args.render {
+                let frames = time_frames(&cl, &scene, tuning, args.substeps, args.warmup, args.frames)?;
+                println!("{:<16} {}", search.name(), frames.line());
+                continue;
+            }
             let row = time(&cl, &scene, search, spacing, tuning, args)?;
             println!("{}", line(&row));
             if row.overflow > 0 {
@@ -169,6 +190,12 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
             }
             rows.push(row);
         }
+    }
+    if args.render {
+        println!(
+            "(step: the frame's steps until the device is done; copy: the packed view device -> host -> GL; draw: until GL is done)"
+        );
+        return Ok(ExitCode::SUCCESS);
     }
     println!(
         "(per-kernel columns: device ms per step from profiling events, in a run of their own (the sort: all its \

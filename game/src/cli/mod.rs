@@ -2,6 +2,7 @@
 
 mod app;
 mod bench;
+mod bench_render;
 mod check;
 mod devices;
 mod run;
@@ -36,7 +37,7 @@ pub enum Command {
     App(app::AppArgs),
     /// Runs a scene without a window, writing frames and summary.json.
     Run(run::RunArgs),
-    /// Times the step on the dam break at about 16k, 130k and 1M particles.
+    /// Times the step (or, with --render, whole frames) on the dam break at about 16k, 130k and 1M particles.
     Bench(bench::BenchArgs),
     /// Validates actor and scene files; prints FILE:LINE:COL: message for each error.
     Check {

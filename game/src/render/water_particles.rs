@@ -5,7 +5,7 @@ use engine::render::Particles;
 
 use crate::components::{ColorField, WaterRenderDef};
 use crate::scene::Scene;
-use crate::sph::FluidView;
+use crate::sph::{FluidView, ViewField};
 
 /// Density is coloured over rest density * (1 -/+ this): blue where the
 /// fluid is 2% expanded, white at rest, red at 2% compressed.
@@ -23,20 +23,27 @@ pub const DENSITY_SPREAD: f64 = 0.02;
 /// scale 1 just touch on the initial lattice. 2D scenes lie in z = 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WaterParticles {
-    pub positions: Vec<[f32; 3]>,
-    pub values: Vec<f32>,
+    /// Position (xyz) and the coloured value (w) of each particle.
+    pub points: Vec<[f32; 4]>,
     pub value_range: [f32; 2],
     pub radius: f32,
 }
 
 impl WaterParticles {
+    /// From a fluid view read back from the device.
     pub fn new(view: &FluidView, scene: &Scene, settings: &WaterRenderDef) -> Self {
-        let positions = view.positions.clone();
         let values = match settings.color_field {
-            ColorField::Speed => view.speeds.clone(),
-            ColorField::Density => view.densities.clone(),
-            ColorField::Pressure => view.pressures.clone(),
+            ColorField::Speed => &view.speeds,
+            ColorField::Density => &view.densities,
+            ColorField::Pressure => &view.pressures,
         };
+        let points = view.positions.iter().zip(values).map(|(p, &v)| [p[0], p[1], p[2], v]).collect();
+        Self::packed(points, scene, settings)
+    }
+
+    /// From points already packed with the colour field's value
+    /// (`Simulation::packed_view` of [`WaterParticles::view_field`]).
+    pub fn packed(points: Vec<[f32; 4]>, scene: &Scene, settings: &WaterRenderDef) -> Self {
         let range = match settings.color_field {
             ColorField::Speed => [0.0, scene.reference_speed()],
             ColorField::Density => {
@@ -46,21 +53,24 @@ impl WaterParticles {
             ColorField::Pressure => [-scene.reference_pressure(), scene.reference_pressure()],
         };
         Self {
-            positions,
-            values,
+            points,
             value_range: range.map(|x| x as f32),
             radius: (0.5 * scene.spacing * settings.particle_scale as f64) as f32,
         }
     }
 
+    /// The quantity the device packs for a colour field.
+    pub fn view_field(field: ColorField) -> ViewField {
+        match field {
+            ColorField::Speed => ViewField::Speed,
+            ColorField::Density => ViewField::Density,
+            ColorField::Pressure => ViewField::Pressure,
+        }
+    }
+
     /// Borrowed as the engine's plain particle data.
     pub fn particles(&self) -> Particles<'_> {
-        Particles {
-            positions: &self.positions,
-            values: &self.values,
-            value_range: self.value_range,
-            radius: self.radius,
-        }
+        Particles { points: &self.points, value_range: self.value_range, radius: self.radius }
     }
 }
 
@@ -91,18 +101,22 @@ mod tests {
         let (scene, frame) = (scene(), frame());
         let of =
             |color_field| WaterParticles::new(&frame, &scene, &WaterRenderDef { color_field, ..Default::default() });
+        let values = |p: &WaterParticles| p.points.iter().map(|q| q[3]).collect::<Vec<_>>();
         let speed = of(ColorField::Speed);
-        assert_eq!(speed.values, [5.0, 0.0]);
+        assert_eq!(values(&speed), [5.0, 0.0]);
         assert_eq!(speed.value_range, [0.0, scene.reference_speed() as f32]);
         let density = of(ColorField::Density);
         let rho0 = scene.physics.rest_density as f32;
-        assert_eq!(density.values, [1000.0, 1010.0]);
+        assert_eq!(values(&density), [1000.0, 1010.0]);
         assert_eq!(density.value_range, [rho0 * 0.98, rho0 * 1.02]);
         let pressure = of(ColorField::Pressure);
-        assert_eq!(pressure.values, [-5.0, 2000.0]);
+        assert_eq!(values(&pressure), [-5.0, 2000.0]);
         let p_ref = scene.reference_pressure() as f32;
         assert_eq!(pressure.value_range, [-p_ref, p_ref]);
-        assert_eq!(speed.positions, [[0.5, 0.25, 0.0], [1.0, 0.5, 0.0]]);
+        assert_eq!(
+            speed.points.iter().map(|q| [q[0], q[1], q[2]]).collect::<Vec<_>>(),
+            [[0.5, 0.25, 0.0], [1.0, 0.5, 0.0]]
+        );
     }
 
     #[test]
@@ -111,6 +125,6 @@ mod tests {
         let settings = WaterRenderDef { particle_scale: 1.5, ..Default::default() };
         let particles = WaterParticles::new(&frame, &scene, &settings);
         assert!((particles.radius as f64 - 0.5 * scene.spacing * 1.5).abs() < 1e-9);
-        assert_eq!(particles.particles().positions.len(), 2);
+        assert_eq!(particles.particles().points.len(), 2);
     }
 }

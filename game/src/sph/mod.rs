@@ -28,7 +28,7 @@ pub use grid::Grid;
 pub use health::Health;
 pub use kernel::SmoothingKernel;
 pub use model::{Model, SearchSizes};
-pub use pipeline::{DeviceParticles, Pipeline, SOURCES};
+pub use pipeline::{DeviceParticles, Pipeline, SOURCES, ViewField};
 pub use simulation::{Frame, Simulation, SimulationError};
 pub use stage::{Stage, StageTimings};
 pub use step_record::{STEP_RECORD_SOURCE, StepRecord, StepStatus};

@@ -27,7 +27,7 @@ macro_rules! source {
 }
 
 /// The OpenCL C sources of the step, in build order.
-pub const SOURCES: [KernelSource; 15] = [
+pub const SOURCES: [KernelSource; 16] = [
     STEP_RECORD_SOURCE,
     source!("common.cl"),
     source!("smoothing.cl"),
@@ -43,10 +43,27 @@ pub const SOURCES: [KernelSource; 15] = [
     source!("forces.cl"),
     source!("integrate.cl"),
     source!("shifting.cl"),
+    source!("view.cl"),
 ];
 
 /// Work-group size of `finish_step` (FINISH_GROUP in kernels/step_control.cl).
 const FINISH_GROUP: usize = 256;
+
+/// The quantity a packed view carries beside each position (kernels/view.cl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ViewField {
+    Speed = 0,
+    Density = 1,
+    Pressure = 2,
+}
+
+impl ViewField {
+    const ALL: [(ViewField, &'static str); 3] = [
+        (ViewField::Speed, "VIEW_SPEED"),
+        (ViewField::Density, "VIEW_DENSITY"),
+        (ViewField::Pressure, "VIEW_PRESSURE"),
+    ];
+}
 
 /// The particle state read back, fluid only, in sorted order.
 #[derive(Clone, Debug, Default)]
@@ -168,6 +185,9 @@ pub struct Pipeline {
     /// The scene index (among the boundary particles given) of each boundary
     /// particle, in the order they are stored (sorted by cell once).
     boundary_order: Vec<u32>,
+    program: Program,
+    /// The packed view and its kernel, made when a view is first asked for.
+    view: Option<(Buffer<Float4>, NamedKernel)>,
 }
 
 fn ocl_err<E: std::fmt::Display>(doing: &'static str) -> impl Fn(E) -> ComputeError {
@@ -190,6 +210,9 @@ impl Pipeline {
         let mut defines = model.defines();
         defines.set("NEIGHBOURS_INTERLEAVED", tuning.interleaved_neighbours as u32);
         defines.set("BOUNDARY_PARTICLES", (!boundary.is_empty()) as u32);
+        for (field, name) in ViewField::ALL {
+            defines.set(name, field as u32);
+        }
         let program = cl.build_program(&SOURCES, &defines)?;
         let counts = Counts { fluid: fluid_count, boundary: boundary.len(), obstacles: obstacles.len() / 2 };
         let buffers = Buffers::new(cl.queue(), BufferPlan::new(model, counts), obstacles)?;
@@ -206,6 +229,8 @@ impl Pipeline {
             timings: None,
             interleaved: tuning.interleaved_neighbours,
             boundary_order: Vec::new(),
+            program: program.clone(),
+            view: None,
         };
         if model.search == NeighbourSearch::OctantMap {
             let voxel =
@@ -507,6 +532,37 @@ impl Pipeline {
         }
         let plain = |v: &Vec<Float4>| v.iter().map(|f| [f[0], f[1], f[2], f[3]]).collect();
         Ok(DeviceParticles { position: plain(&position), velocity: plain(&velocity), particle_id })
+    }
+
+    /// Each fluid particle's position and `field` (in the current sorted
+    /// order), packed on the device and read in one copy into `points`,
+    /// which is resized to the fluid count.
+    pub fn read_view(&mut self, field: ViewField, points: &mut Vec<[f32; 4]>) -> Result<(), ComputeError> {
+        let n = self.particle_count();
+        if self.view.is_none() {
+            let view: Buffer<Float4> = buffer(self.cl.queue(), n)?;
+            let b = &self.buffers;
+            let kernel = NamedKernel::new(&self.program, self.cl.queue(), "pack_view", |name| match name {
+                "view" => Some(Binding::Float4s(&view)),
+                "field" => Some(Binding::Uint(0)),
+                other => b.binding(other),
+            })?;
+            self.view = Some((view, kernel));
+        }
+        let (view, kernel) = self.view.as_ref().expect("made above");
+        kernel.rebind(&STATE_ARGUMENTS, |name| self.buffers.binding(name))?;
+        kernel.set_arg("field", Binding::Uint(field as u32))?;
+        let global = n.max(1).next_multiple_of(self.launcher.work_group);
+        let cmd = kernel.kernel().cmd().global_work_size(global).local_work_size(self.launcher.work_group);
+        // SAFETY: every argument is bound, the view holds a point per fluid particle.
+        unsafe { cmd.enq() }.map_err(ocl_err("running pack_view"))?;
+        points.resize(n, [0.0; 4]);
+        if n > 0 {
+            // SAFETY: [f32; 4] and Float4 are four f32 with the same layout.
+            let out: &mut [Float4] = unsafe { std::slice::from_raw_parts_mut(points.as_mut_ptr().cast(), n) };
+            view.read(out).enq().map_err(ocl_err("reading the view"))?;
+        }
+        Ok(())
     }
 
     /// The index, among the boundary particles given to [`Pipeline::new`],

@@ -18,7 +18,7 @@ use engine::compute::{ComputeError, OpenCLSystem};
 
 use super::{
     Backoff, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, StepRecord, StepStatus,
-    Tuning, Watch, elastic_energy,
+    Tuning, ViewField, Watch, elastic_energy,
 };
 use crate::scene::{DensityMethod, Layout, Scene, count_boundary, fluid_upper_bound, initial_pressure};
 
@@ -390,6 +390,13 @@ impl Simulation {
             view.pressures.push(pressure[i]);
         }
         Ok(view)
+    }
+
+    /// The fluid as the renderer draws it, packed on the device: each
+    /// particle's position and `field` in one copy (into `points`, reused
+    /// from frame to frame).
+    pub fn packed_view(&mut self, field: ViewField, points: &mut Vec<[f32; 4]>) -> Result<(), SimulationError> {
+        Ok(self.pipeline.read_view(field, points)?)
     }
 
     /// Reads the fluid back, ordered by particle id, with the density and
