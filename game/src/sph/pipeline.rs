@@ -315,6 +315,11 @@ impl Pipeline {
         self.buffers.device_bytes(snapshot) + self.sort.device_bytes()
     }
 
+    /// Device bytes of the sort's scratch (it grows to the largest sort so far).
+    pub fn sort_bytes(&self) -> u64 {
+        self.sort.device_bytes()
+    }
+
     /// Starts (or restarts) timing every stage with device events.
     pub fn enable_timings(&mut self) {
         self.timings = Some(StageTimings::default());

@@ -5,7 +5,10 @@
 use ocl::prm::Float4;
 
 use super::pipeline_tests::opencl;
-use super::{Cause, FluidView, Instability, MAX_HALVINGS, Quantity, Simulation, SimulationError, surge_front};
+use super::{
+    BufferPlan, Cause, Counts, FluidView, Instability, MAX_HALVINGS, Quantity, Simulation, SimulationError, ViewField,
+    surge_front,
+};
 use crate::probe::shepard_pressure;
 use crate::scene::*;
 
@@ -226,6 +229,47 @@ fn the_fluid_view_holds_the_frames_particles_in_device_order() {
     let frame_view = FluidView::from(&frame);
     assert!((total(&view.speeds) - total(&frame_view.speeds)).abs() < 1e-3 * total(&view.speeds));
     assert!((total(&view.densities) - total(&frame_view.densities)).abs() < 1e-6 * total(&view.densities));
+    // the packed view the renderer copies: the same particles in the same
+    // order, each with the field it asks for (the speed in f32 on the device)
+    let mut points = Vec::new();
+    for (field, values) in
+        [(ViewField::Speed, &view.speeds), (ViewField::Density, &view.densities), (ViewField::Pressure, &view.pressures)]
+    {
+        sim.packed_view(field, &mut points).unwrap();
+        assert_eq!(points.len(), view.len());
+        for (k, point) in points.iter().enumerate() {
+            assert_eq!([point[0], point[1], point[2]], view.positions[k], "{field:?} {k}");
+            assert!((point[3] - values[k]).abs() <= 1e-6 * values[k].abs().max(1.0), "{field:?} {k}");
+        }
+    }
+}
+
+#[test]
+fn the_buffers_allocated_are_the_bytes_planned() {
+    // what a scene is refused by before allocation is what it then allocates
+    for (search, interaction, time_step) in [
+        (NeighbourSearch::CellList, Interaction::Separate, TimeStep::Fixed(0.0002)),
+        (NeighbourSearch::CellList, Interaction::Fused, TimeStep::Adaptive { cfl: 0.2, max: 0.001 }),
+        (NeighbourSearch::OctantMap, Interaction::Separate, TimeStep::Adaptive { cfl: 0.2, max: 0.001 }),
+    ] {
+        let mut scene = base_scene();
+        scene.physics.walls = Walls::BoundaryParticles { layers: 2 };
+        scene.physics.density = DensityMethod::Continuity { diffusion: 0.1 };
+        scene.physics.neighbour_search = search;
+        scene.physics.interaction = interaction;
+        scene.physics.time_step = time_step;
+        scene.physics.neighbours_to_find = (search == NeighbourSearch::OctantMap).then_some(96);
+        scene.obstacles = vec![Aabb { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1] }];
+        let sim = Simulation::new(opencl(), &scene).unwrap();
+        let counts = Counts {
+            fluid: sim.fluid_count(),
+            boundary: sim.particle_count() - sim.fluid_count(),
+            obstacles: scene.obstacles.len(),
+        };
+        let planned = BufferPlan::new(sim.model(), counts).device_bytes();
+        let allocated = sim.device_bytes() - sim.pipeline().sort_bytes();
+        assert_eq!(planned, allocated, "{search:?} {interaction:?} {time_step:?}");
+    }
 }
 
 /// Two 2D blocks of 10 x 10 particles meeting head-on at 5 m/s each, without
