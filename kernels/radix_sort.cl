@@ -121,3 +121,52 @@ void scatter_digits(__global const uint* keys_in, __global const uint* values_in
         values_out[position] = tile_values[i];
     }
 }
+
+// Sorts `len` <= TILE_LEN pairs in place with one work-group: every pass of
+// scatter_digits within the one tile, in local memory, then one write. A
+// short sort (the fluid of a small scene) is then one launch instead of a
+// count, a scan and a scatter per pass.
+__kernel __attribute__((reqd_work_group_size(LOCAL_SIZE, 1, 1)))
+void sort_tile(__global uint* keys, __global uint* values, const uint len, const uint passes)
+{
+    __local uint tile_keys[TILE_LEN];
+    __local uint tile_values[TILE_LEN];
+    __local uint digit_counts[RADIX_BUCKETS * LOCAL_SIZE];
+    __local uint sums[LOCAL_SIZE];
+    const uint lid = get_local_id(0);
+    for (uint i = lid; i < len; i += LOCAL_SIZE) {
+        tile_keys[i] = keys[i];
+        tile_values[i] = values[i];
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+    const uint own = lid * SORT_ITEMS;
+    for (uint pass = 0; pass < passes; ++pass) {
+        const uint shift = pass * RADIX_BITS;
+        // each work-item takes its run, in the order of the last pass (stable)
+        clear_digit_counts(digit_counts);
+        uint key[SORT_ITEMS];
+        uint value[SORT_ITEMS];
+        for (uint i = 0; i < SORT_ITEMS; ++i) {
+            if (own + i < len) {
+                key[i] = tile_keys[own + i];
+                value[i] = tile_values[own + i];
+                digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid] += 1;
+            }
+        }
+        // every run is read before the scan's first barrier, so the ranks
+        // below may overwrite the tile
+        tile_scan_exclusive(digit_counts, RADIX_BUCKETS, sums);
+        for (uint i = 0; i < SORT_ITEMS; ++i) {
+            if (own + i < len) {
+                const uint rank = digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid]++;
+                tile_keys[rank] = key[i];
+                tile_values[rank] = value[i];
+            }
+        }
+        barrier(CLK_LOCAL_MEM_FENCE);
+    }
+    for (uint i = lid; i < len; i += LOCAL_SIZE) {
+        keys[i] = tile_keys[i];
+        values[i] = tile_values[i];
+    }
+}

@@ -52,6 +52,9 @@ inline int neighbour_cell(int c, int offset, int n, int periodic) {
 #endif
 // A scene without walls of boundary particles scans no boundary cells.
 #define BOUNDARY_ROWS (BOUNDARY_PARTICLES ? SEARCH_ROWS : 0)
+// Ranges per row: a row of the index order wraps across a periodic x face
+// in two parts.
+#define ROW_PARTS (!CELL_ORDER_MORTON && PERIODIC_X ? 2 : 1)
 
 // The particle ranges (x..y and z..w) of row `row` of the cells around
 // cell c in the cell table `starts`. With the cell index order a row is
@@ -108,7 +111,7 @@ inline uint4 row_ranges(__global const uint* starts, int4 c, int row) {
         int4 cell_ = cell_of(p_i);                                                                            \
         for (int row_ = 0; row_ < (rows); ++row_) {                                                           \
             uint4 ranges_ = row_ranges(starts, cell_, row_);                                                  \
-            for (int part_ = 0; part_ < 2; ++part_) {                                                         \
+            for (int part_ = 0; part_ < ROW_PARTS; ++part_) {                                                 \
                 uint end_ = part_ ? ranges_.w : ranges_.y;                                                    \
                 for (uint j = part_ ? ranges_.z : ranges_.x; j < end_; ++j) {                                 \
                     if (skip) continue;                                                                       \

@@ -53,6 +53,17 @@ fn typos_in_names_and_fields_list_what_was_expected() {
 }
 
 #[test]
+fn choices_that_do_not_go_together() {
+    let (line, col, message) = refused("cap_without_lists");
+    assert_eq!((line, col), (19, 9));
+    assert!(message.starts_with("physics.neighbours_to_find: the cell-list search"), "{message}");
+    assert!(message.contains("neighbour_search: OctantMap"), "{message}");
+    let (line, col, message) = refused("fused_summation");
+    assert_eq!((line, col), (19, 9));
+    assert!(message.starts_with("physics.interaction: Fused") && message.contains("Continuity"), "{message}");
+}
+
+#[test]
 fn out_of_range_model_parameters() {
     assert_eq!(refused("bad_cfl").2, "physics.cfl: must not exceed 1, found 1.5");
     assert_eq!(refused("zero_layers").2, "physics.layers: must be between 1 and 8, found 0");

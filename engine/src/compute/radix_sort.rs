@@ -7,7 +7,8 @@
 //! (digit, tile) run, and scatters each tile after ranking it stably and
 //! reordering it by digit in local memory, so that the writes of a run are
 //! consecutive. Every pass is stable, so the sort is: equal keys keep their
-//! input order.
+//! input order. Pairs that fit one tile are sorted by one work-group in one
+//! launch, every pass in local memory.
 
 use ocl::enums::{DeviceInfo, DeviceInfoResult};
 use ocl::{Buffer, Kernel, Queue};
@@ -38,10 +39,11 @@ pub struct RadixSort {
     scratch: Option<Scratch>,
 }
 
-/// The two kernels of a pass, their work-group size and their events.
+/// The two kernels of a pass, the one-tile sort, their work-group size and their events.
 struct PassKernels {
     count_digits: Kernel,
     scatter_digits: Kernel,
+    sort_tile: Kernel,
     local_size: usize,
     events: EventLog,
 }
@@ -62,7 +64,7 @@ impl RadixSort {
         let (program, local_size) = work_group::build_with_local_size(
             cl,
             &[WORK_GROUP_SCAN, RADIX_SORT],
-            &["count_digits", "scatter_digits"],
+            &["count_digits", "scatter_digits", "sort_tile"],
             |local_size| {
                 let mut defines = Defines::new();
                 defines.set("SORT_ITEMS", sort_items(local_size, local_memory));
@@ -93,9 +95,19 @@ impl RadixSort {
             .arg_named("values_out", None::<&Buffer<u32>>)
             .build()
             .map_err(|e| ComputeError::ocl("creating kernel scatter_digits", e))?;
+        let sort_tile = Kernel::builder()
+            .program(&program)
+            .name("sort_tile")
+            .queue(queue.clone())
+            .arg_named("keys", None::<&Buffer<u32>>)
+            .arg_named("values", None::<&Buffer<u32>>)
+            .arg_named("len", 0u32)
+            .arg_named("passes", 0u32)
+            .build()
+            .map_err(|e| ComputeError::ocl("creating kernel sort_tile", e))?;
         Ok(Self {
             queue,
-            kernels: PassKernels { count_digits, scatter_digits, local_size, events: EventLog::default() },
+            kernels: PassKernels { count_digits, scatter_digits, sort_tile, local_size, events: EventLog::default() },
             scan: PrefixScan::new(cl)?,
             tile_len: local_size * sort_items(local_size, local_memory),
             scratch: None,
@@ -148,6 +160,9 @@ impl RadixSort {
         if len < 2 || passes == 0 {
             return Ok(());
         }
+        if len <= self.tile_len {
+            return self.kernels.enqueue_sort_tile(keys, values, len, passes);
+        }
         let Self { queue, kernels, scan, tile_len, scratch } = self;
         let scratch = Scratch::reserve(scratch, queue, len, *tile_len)?;
         let tiles = len.div_ceil(*tile_len);
@@ -190,6 +205,24 @@ impl PassKernels {
         // histogram RADIX_BUCKETS counts per tile, and the kernel touches no more.
         let cmd = self.count_digits.cmd().global_work_size(tiles * self.local_size).local_work_size(self.local_size);
         unsafe { self.events.enqueue_kernel(cmd) }.map_err(|e| ComputeError::ocl("enqueueing count_digits", e))
+    }
+
+    fn enqueue_sort_tile(
+        &self,
+        keys: &Buffer<u32>,
+        values: &Buffer<u32>,
+        len: usize,
+        passes: u32,
+    ) -> Result<(), ComputeError> {
+        let set = |e| ComputeError::ocl("setting the arguments of sort_tile", e);
+        self.sort_tile.set_arg("keys", keys).map_err(set)?;
+        self.sort_tile.set_arg("values", values).map_err(set)?;
+        self.sort_tile.set_arg("len", len as u32).map_err(set)?;
+        self.sort_tile.set_arg("passes", passes).map_err(set)?;
+        let cmd = self.sort_tile.cmd().global_work_size(self.local_size).local_work_size(self.local_size);
+        // SAFETY: all arguments are set; both buffers hold `len` <= TILE_LEN
+        // pairs, which one work-group reads and writes, no more.
+        unsafe { self.events.enqueue_kernel(cmd) }.map_err(|e| ComputeError::ocl("enqueueing sort_tile", e))
     }
 
     fn enqueue_scatter_digits(

@@ -232,9 +232,11 @@ fn the_fluid_view_holds_the_frames_particles_in_device_order() {
     // the packed view the renderer copies: the same particles in the same
     // order, each with the field it asks for (the speed in f32 on the device)
     let mut points = Vec::new();
-    for (field, values) in
-        [(ViewField::Speed, &view.speeds), (ViewField::Density, &view.densities), (ViewField::Pressure, &view.pressures)]
-    {
+    for (field, values) in [
+        (ViewField::Speed, &view.speeds),
+        (ViewField::Density, &view.densities),
+        (ViewField::Pressure, &view.pressures),
+    ] {
         sim.packed_view(field, &mut points).unwrap();
         assert_eq!(points.len(), view.len());
         for (k, point) in points.iter().enumerate() {
