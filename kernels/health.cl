@@ -27,6 +27,22 @@ inline int escaped(float4 p) {
     return out;
 }
 
+// Combines the work-group's maxima m and sums s (a power-of-two `size` of
+// work-items) into maxima[0] and sums[0], through the local arrays given.
+void reduce_group(__local float4* maxima, __local float4* sums, float4 m, float4 s, uint size) {
+    uint l = get_local_id(0);
+    maxima[l] = m;
+    sums[l] = s;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    for (uint r = size / 2; r > 0; r >>= 1) {
+        if (l < r) {
+            maxima[l] = combine_maxima(maxima[l], maxima[l + r]);
+            sums[l] += sums[l + r];
+        }
+        barrier(CLK_LOCAL_MEM_FENCE);
+    }
+}
+
 __kernel __attribute__((reqd_work_group_size(HEALTH_GROUP, 1, 1)))
 void reduce_health(__global const float4* position, __global const float4* velocity,
                    __global const float4* acceleration, __global const float* density,
@@ -51,16 +67,7 @@ void reduce_health(__global const float4* position, __global const float4* veloc
         float potential = -p.w * dot(g, height);
         s = (float4)(escaped(p) ? 1.0f : 0.0f, finite ? kinetic : 0.0f, finite ? potential : 0.0f, 0.0f);
     }
-    maxima[l] = m;
-    sums[l] = s;
-    barrier(CLK_LOCAL_MEM_FENCE);
-    for (uint r = HEALTH_GROUP / 2; r > 0; r >>= 1) {
-        if (l < r) {
-            maxima[l] = combine_maxima(maxima[l], maxima[l + r]);
-            sums[l] += sums[l + r];
-        }
-        barrier(CLK_LOCAL_MEM_FENCE);
-    }
+    reduce_group(maxima, sums, m, s, HEALTH_GROUP);
     if (l == 0) {
         partial[2 * get_group_id(0)] = maxima[0];
         partial[2 * get_group_id(0) + 1] = sums[0];

@@ -29,6 +29,38 @@ void clear_digit_counts(__local uint* digit_counts)
     }
 }
 
+// Takes work-item lid's run of SORT_ITEMS pairs of the tile (its first
+// `count` pairs), in tile order, and counts their digits at `shift`.
+void take_run(__local const uint* tile_keys, __local const uint* tile_values, const uint count, const uint shift,
+              uint* key, uint* value, __local uint* digit_counts)
+{
+    const uint lid = get_local_id(0);
+    const uint own = lid * SORT_ITEMS;
+    for (uint i = 0; i < SORT_ITEMS; ++i) {
+        if (own + i < count) {
+            key[i] = tile_keys[own + i];
+            value[i] = tile_values[own + i];
+            digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid] += 1;
+        }
+    }
+}
+
+// Puts the run back into the tile at its ranks: digit_counts scanned holds
+// the rank of work-item lid's first key of each digit (stable: in run order).
+void place_run(__local uint* tile_keys, __local uint* tile_values, const uint count, const uint shift,
+               const uint* key, const uint* value, __local uint* digit_counts)
+{
+    const uint lid = get_local_id(0);
+    const uint own = lid * SORT_ITEMS;
+    for (uint i = 0; i < SORT_ITEMS; ++i) {
+        if (own + i < count) {
+            const uint rank = digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid]++;
+            tile_keys[rank] = key[i];
+            tile_values[rank] = value[i];
+        }
+    }
+}
+
 __kernel __attribute__((reqd_work_group_size(LOCAL_SIZE, 1, 1)))
 void count_digits(__global const uint* keys_in, const uint len, const uint shift, __global uint* histogram)
 {
@@ -81,16 +113,9 @@ void scatter_digits(__global const uint* keys_in, __global const uint* values_in
     }
     clear_digit_counts(digit_counts);
     barrier(CLK_LOCAL_MEM_FENCE);
-    const uint own = lid * SORT_ITEMS;
     uint key[SORT_ITEMS];
     uint value[SORT_ITEMS];
-    for (uint i = 0; i < SORT_ITEMS; ++i) {
-        if (own + i < count) {
-            key[i] = tile_keys[own + i];
-            value[i] = tile_values[own + i];
-            digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid] += 1;
-        }
-    }
+    take_run(tile_keys, tile_values, count, shift, key, value, digit_counts);
 
     // Scanned digit-major, digit_counts[digit * LOCAL_SIZE + lid] is the
     // number of the tile's keys with a smaller digit plus those with this
@@ -104,13 +129,7 @@ void scatter_digits(__global const uint* keys_in, __global const uint* values_in
     barrier(CLK_LOCAL_MEM_FENCE);
 
     // Rank in input order (stable) and reorder the tile by digit.
-    for (uint i = 0; i < SORT_ITEMS; ++i) {
-        if (own + i < count) {
-            const uint rank = digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid]++;
-            tile_keys[rank] = key[i];
-            tile_values[rank] = value[i];
-        }
-    }
+    place_run(tile_keys, tile_values, count, shift, key, value, digit_counts);
     barrier(CLK_LOCAL_MEM_FENCE);
 
     // Consecutive work-items write consecutive positions of a digit's run.
@@ -139,30 +158,17 @@ void sort_tile(__global uint* keys, __global uint* values, const uint len, const
         tile_values[i] = values[i];
     }
     barrier(CLK_LOCAL_MEM_FENCE);
-    const uint own = lid * SORT_ITEMS;
     for (uint pass = 0; pass < passes; ++pass) {
         const uint shift = pass * RADIX_BITS;
-        // each work-item takes its run, in the order of the last pass (stable)
+        // each work-item takes its run, in the order of the last pass (stable);
+        // every run is read before the scan's first barrier, so placing the
+        // runs at their ranks after it may overwrite the tile
         clear_digit_counts(digit_counts);
         uint key[SORT_ITEMS];
         uint value[SORT_ITEMS];
-        for (uint i = 0; i < SORT_ITEMS; ++i) {
-            if (own + i < len) {
-                key[i] = tile_keys[own + i];
-                value[i] = tile_values[own + i];
-                digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid] += 1;
-            }
-        }
-        // every run is read before the scan's first barrier, so the ranks
-        // below may overwrite the tile
+        take_run(tile_keys, tile_values, len, shift, key, value, digit_counts);
         tile_scan_exclusive(digit_counts, RADIX_BUCKETS, sums);
-        for (uint i = 0; i < SORT_ITEMS; ++i) {
-            if (own + i < len) {
-                const uint rank = digit_counts[DIGIT(key[i], shift) * LOCAL_SIZE + lid]++;
-                tile_keys[rank] = key[i];
-                tile_values[rank] = value[i];
-            }
-        }
+        place_run(tile_keys, tile_values, len, shift, key, value, digit_counts);
         barrier(CLK_LOCAL_MEM_FENCE);
     }
     for (uint i = lid; i < len; i += LOCAL_SIZE) {

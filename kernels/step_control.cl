@@ -64,16 +64,7 @@ void finish_step(__global const float4* partial, uint groups, __global StepRecor
         m = combine_maxima(m, partial[2 * g]);
         s += partial[2 * g + 1];
     }
-    maxima[l] = m;
-    sums[l] = s;
-    barrier(CLK_LOCAL_MEM_FENCE);
-    for (uint half_size = FINISH_GROUP / 2; half_size > 0; half_size >>= 1) {
-        if (l < half_size) {
-            maxima[l] = combine_maxima(maxima[l], maxima[l + half_size]);
-            sums[l] += sums[l + half_size];
-        }
-        barrier(CLK_LOCAL_MEM_FENCE);
-    }
+    reduce_group(maxima, sums, m, s, FINISH_GROUP);
     if (l != 0 || !step_running(record)) return;
     if (advance) {
         // simulated time as a double-single sum: Knuth's TwoSum gives the
