@@ -96,6 +96,16 @@ __kernel void find_index(__global const uint* particle_cell, __global uint* cell
     if (i == particle_count - 1) cell_start[KEY_COUNT] = particle_count;
 }
 
+// The first sorted index whose key is not below `key` (a binary search).
+inline uint lower_bound(__global const uint* particle_cell, uint particle_count, uint key) {
+    uint lo = 0, hi = particle_count;
+    while (lo < hi) {
+        uint mid = lo + (hi - lo) / 2;
+        if (particle_cell[mid] < key) lo = mid + 1; else hi = mid;
+    }
+    return lo;
+}
+
 // Fills each empty key with the start of the next one that holds particles,
 // so the particles of key k are [cell_start[k], cell_start[k + 1]). Found
 // by a binary search in the sorted keys: O(log N) per empty key, however
@@ -103,10 +113,14 @@ __kernel void find_index(__global const uint* particle_cell, __global uint* cell
 __kernel void index_post_pass(__global const uint* particle_cell, __global uint* cell_start, uint particle_count) {
     uint key = get_global_id(0);
     if (key > KEY_COUNT || cell_start[key] != EMPTY_CELL) return;
-    uint lo = 0, hi = particle_count;
-    while (lo < hi) {
-        uint mid = lo + (hi - lo) / 2;
-        if (particle_cell[mid] < key) lo = mid + 1; else hi = mid;
-    }
-    cell_start[key] = lo;
+    cell_start[key] = lower_bound(particle_cell, particle_count, key);
+}
+
+// The whole cell table in one pass, each key's start by the binary search
+// (the cell list's: one launch, where the thesis's find_index and
+// index_post_pass build the same table after a fill).
+__kernel void find_cell_starts(__global const uint* particle_cell, __global uint* cell_start, uint particle_count) {
+    uint key = get_global_id(0);
+    if (key > KEY_COUNT) return;
+    cell_start[key] = lower_bound(particle_cell, particle_count, key);
 }

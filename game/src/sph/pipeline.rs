@@ -2,7 +2,8 @@
 //! one in-order queue. With the octant map it is the thesis's pipeline
 //! (find_voxel_neighbours, hash_particles, the sort, sort_post_pass,
 //! find_index, index_post_pass, neighbour_map, compute_density_pressure,
-//! compute_acceleration, integrate); the cell list needs no neighbour map.
+//! compute_acceleration, integrate); the cell list needs no neighbour map
+//! and builds the cell table in one pass.
 //! Nothing is read back during a step: the clock and the watch live in the
 //! step record (kernels/step_control.cl), which the host reads once per
 //! batch of steps.
@@ -77,8 +78,7 @@ pub struct DeviceParticles {
 struct Kernels {
     hash_particles: NamedKernel,
     sort_post_pass: NamedKernel,
-    find_index: NamedKernel,
-    index_post_pass: NamedKernel,
+    cell_table: CellTable,
     /// The octant map only.
     neighbour_map: Option<NamedKernel>,
     /// compute_density_pressure (summation), compute_density_rate
@@ -100,8 +100,8 @@ impl Kernels {
         [
             Some(&self.hash_particles),
             Some(&self.sort_post_pass),
-            Some(&self.find_index),
-            Some(&self.index_post_pass),
+            self.cell_table.kernels()[0],
+            self.cell_table.kernels()[1],
             self.neighbour_map.as_ref(),
             Some(&self.density),
             self.compute_acceleration.as_ref(),
@@ -114,6 +114,56 @@ impl Kernels {
         ]
         .into_iter()
         .flatten()
+    }
+}
+
+/// How the cell table of sorted keys is built.
+enum CellTable {
+    /// The thesis's: a fill, find_index (the starts of the keys present) and
+    /// index_post_pass (the empty keys).
+    Thesis { find_index: NamedKernel, index_post_pass: NamedKernel },
+    /// One pass, a binary search per key (the cell list's).
+    Search(NamedKernel),
+}
+
+impl CellTable {
+    /// With the octant map the thesis's stages, with the cell list the one pass.
+    fn new(
+        search: NeighbourSearch,
+        kernel: &dyn Fn(&'static str) -> Result<NamedKernel, ComputeError>,
+    ) -> Result<Self, ComputeError> {
+        Ok(match search {
+            NeighbourSearch::OctantMap => {
+                CellTable::Thesis { find_index: kernel("find_index")?, index_post_pass: kernel("index_post_pass")? }
+            }
+            NeighbourSearch::CellList => CellTable::Search(kernel("find_cell_starts")?),
+        })
+    }
+
+    fn kernels(&self) -> [Option<&NamedKernel>; 2] {
+        match self {
+            CellTable::Thesis { find_index, index_post_pass } => [Some(find_index), Some(index_post_pass)],
+            CellTable::Search(kernel) => [Some(kernel), None],
+        }
+    }
+
+    /// Enqueues the table `table` (as the kernels are bound) of `particles`
+    /// sorted keys, `entries` long.
+    fn build(
+        &self,
+        launcher: &mut Launcher,
+        table: &Buffer<u32>,
+        particles: usize,
+        entries: usize,
+    ) -> Result<(), ComputeError> {
+        match self {
+            CellTable::Thesis { find_index, index_post_pass } => {
+                launcher.buffer(Stage::FindIndex, table.cmd().fill(u32::MAX, None), "clearing cell starts")?;
+                launcher.launch(Stage::FindIndex, find_index, particles)?;
+                launcher.launch(Stage::IndexPostPass, index_post_pass, entries)
+            }
+            CellTable::Search(kernel) => launcher.launch(Stage::FindIndex, kernel, entries),
+        }
     }
 }
 
@@ -273,22 +323,16 @@ impl Pipeline {
             other => b.binding(other),
         };
         let kernel = |name| NamedKernel::new(program, queue, name, bind);
-        let (hash, find_index, index_post_pass) =
-            (kernel("hash_particles")?, kernel("find_index")?, kernel("index_post_pass")?);
+        let hash = kernel("hash_particles")?;
+        let cell_table = CellTable::new(self.model.search, &kernel)?;
         self.launcher.launch(Stage::HashParticles, &hash, count)?;
         self.sort.sort(&keys, &index, count, self.model.grid.key_bits())?;
         let mut order = vec![0u32; count];
         index.read(&mut order).enq().map_err(ocl_err("reading the boundary order"))?;
         let sorted: Vec<Float4> = order.iter().map(|&i| boundary[i as usize]).collect();
         self.buffers.boundary_position.write(&sorted).enq().map_err(ocl_err("uploading the boundary particles"))?;
-        self.buffers
-            .boundary_cell_start
-            .cmd()
-            .fill(u32::MAX, None)
-            .enq()
-            .map_err(ocl_err("clearing the boundary cells"))?;
-        self.launcher.launch(Stage::FindIndex, &find_index, count)?;
-        self.launcher.launch(Stage::IndexPostPass, &index_post_pass, self.buffers.plan.cell_table)?;
+        let b = &self.buffers;
+        cell_table.build(&mut self.launcher, &b.boundary_cell_start, count, b.plan.cell_table)?;
         if self.model.density == DensityMethod::Summation {
             let volume = NamedKernel::new(program, queue, "compute_boundary_volume", |n| self.buffers.binding(n))?;
             self.launcher.launch(Stage::DensityPressure, &volume, count)?;
@@ -362,10 +406,8 @@ impl Pipeline {
         self.launcher.launch(Stage::SortPostPass, reorder, n)?;
         std::mem::swap(&mut self.buffers.state, &mut self.buffers.sorted);
         self.bind_state()?;
-        let clear = self.buffers.cell_start.cmd().fill(u32::MAX, None);
-        self.launcher.buffer(Stage::FindIndex, clear, "clearing cell starts")?;
-        self.launcher.launch(Stage::FindIndex, &self.kernels.find_index, n)?;
-        self.launcher.launch(Stage::IndexPostPass, &self.kernels.index_post_pass, self.buffers.plan.cell_table)?;
+        let b = &self.buffers;
+        self.kernels.cell_table.build(&mut self.launcher, &b.cell_start, n, b.plan.cell_table)?;
         if let Some(map) = &self.kernels.neighbour_map {
             let clear = self.buffers.overflow.cmd().fill(0, None);
             self.launcher.buffer(Stage::NeighbourMap, clear, "clearing the overflow count")?;
@@ -653,8 +695,7 @@ impl Kernels {
         Ok(Self {
             hash_particles: kernel("hash_particles")?,
             sort_post_pass: kernel("sort_post_pass")?,
-            find_index: kernel("find_index")?,
-            index_post_pass: kernel("index_post_pass")?,
+            cell_table: CellTable::new(model.search, &kernel)?,
             neighbour_map: octant.then(|| kernel("neighbour_map")).transpose()?,
             density: match (model.density, model.fused()) {
                 (DensityMethod::Summation, _) => kernel("compute_density_pressure")?,
