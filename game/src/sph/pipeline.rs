@@ -117,34 +117,32 @@ impl Kernels {
     }
 }
 
-/// How the cell table of sorted keys is built.
-enum CellTable {
-    /// The thesis's: a fill, find_index (the starts of the keys present) and
-    /// index_post_pass (the empty keys).
-    Thesis { find_index: NamedKernel, index_post_pass: NamedKernel },
-    /// One pass, a binary search per key (the cell list's).
-    Search(NamedKernel),
+/// How the cell table of sorted keys is built: with the octant map the
+/// thesis's stages, a fill, find_index (the starts of the keys present) and
+/// index_post_pass (the empty keys); with the cell list one pass,
+/// find_cell_starts (a binary search per key).
+struct CellTable {
+    /// find_index or find_cell_starts.
+    starts: NamedKernel,
+    /// index_post_pass (the thesis's).
+    empty: Option<NamedKernel>,
 }
 
 impl CellTable {
-    /// With the octant map the thesis's stages, with the cell list the one pass.
     fn new(
         search: NeighbourSearch,
         kernel: &dyn Fn(&'static str) -> Result<NamedKernel, ComputeError>,
     ) -> Result<Self, ComputeError> {
         Ok(match search {
             NeighbourSearch::OctantMap => {
-                CellTable::Thesis { find_index: kernel("find_index")?, index_post_pass: kernel("index_post_pass")? }
+                CellTable { starts: kernel("find_index")?, empty: Some(kernel("index_post_pass")?) }
             }
-            NeighbourSearch::CellList => CellTable::Search(kernel("find_cell_starts")?),
+            NeighbourSearch::CellList => CellTable { starts: kernel("find_cell_starts")?, empty: None },
         })
     }
 
     fn kernels(&self) -> [Option<&NamedKernel>; 2] {
-        match self {
-            CellTable::Thesis { find_index, index_post_pass } => [Some(find_index), Some(index_post_pass)],
-            CellTable::Search(kernel) => [Some(kernel), None],
-        }
+        [Some(&self.starts), self.empty.as_ref()]
     }
 
     /// Enqueues the table `table` (as the kernels are bound) of `particles`
@@ -156,13 +154,13 @@ impl CellTable {
         particles: usize,
         entries: usize,
     ) -> Result<(), ComputeError> {
-        match self {
-            CellTable::Thesis { find_index, index_post_pass } => {
+        match &self.empty {
+            Some(empty) => {
                 launcher.buffer(Stage::FindIndex, table.cmd().fill(u32::MAX, None), "clearing cell starts")?;
-                launcher.launch(Stage::FindIndex, find_index, particles)?;
-                launcher.launch(Stage::IndexPostPass, index_post_pass, entries)
+                launcher.launch(Stage::FindIndex, &self.starts, particles)?;
+                launcher.launch(Stage::IndexPostPass, empty, entries)
             }
-            CellTable::Search(kernel) => launcher.launch(Stage::FindIndex, kernel, entries),
+            None => launcher.launch(Stage::FindIndex, &self.starts, entries),
         }
     }
 }
