@@ -1,12 +1,27 @@
 // Pressure from density, the scene's equation of state.
 
+#if EOS_TAIT
+// (rho / rho0)^gamma: for a whole gamma (7, the usual) a product of gamma
+// factors, many times cheaper than powr on CPUs; like powr, NaN for a
+// negative density.
+inline float tait_power(float x) {
+#if TAIT_GAMMA_INTEGER
+    float power = x;
+    for (int k = 1; k < TAIT_GAMMA_INTEGER; ++k) power *= x;
+    return x >= 0.0f ? power : NAN;
+#else
+    return powr(x, TAIT_GAMMA);
+#endif
+}
+#endif
+
 inline float equation_of_state(float rho) {
 #if EOS_LINEAR
     // Desbrun & Gascuel 1996, as in Mueller et al. 2003 and the thesis.
     return STIFFNESS * (rho - REST_DENSITY);
 #elif EOS_TAIT
     // Monaghan 1994; Becker & Teschner 2007.
-    float p = TAIT_B * (powr(rho / REST_DENSITY, TAIT_GAMMA) - 1.0f) + BACKGROUND_PRESSURE;
+    float p = TAIT_B * (tait_power(rho / REST_DENSITY) - 1.0f) + BACKGROUND_PRESSURE;
 #if CLAMP_NEGATIVE_PRESSURE
     p = fmax(p, 0.0f);
 #endif

@@ -240,6 +240,7 @@ impl Model {
                 d.flag("EOS_TAIT")
                     .set_float("TAIT_B", self.tait_b())
                     .set_float("TAIT_GAMMA", gamma)
+                    .set("TAIT_GAMMA_INTEGER", if gamma.fract() == 0.0 && gamma <= 16.0 { gamma as u32 } else { 0 })
                     .set("CLAMP_NEGATIVE_PRESSURE", clamp_negative as u32)
                     .set_float("BACKGROUND_PRESSURE", background_pressure);
             }
