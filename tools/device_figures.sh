@@ -10,7 +10,8 @@
 # PART `studies`: both studies (their wall time is in the logs).
 # PART `validate`: sph validate all.
 # PART `baseline`: the bench commands an older binary (before `--searches`)
-#   understands, to compare within one lease.
+#   understands, to compare within one lease, on that binary's scene files
+#   (the folder in BASE_SCENES, default data/scenes).
 # DEVICE is a substring of the OpenCL device label (default: nvidia).
 # Each command's output goes to OUT/NAME.log; charts and CSVs into OUT/.
 # Chart text needs a TTF font: on a machine without fonts, set SPH_FONT to
@@ -53,10 +54,12 @@ validate)
     step validate validate all --device "$device" --out "$out/validate"
     ;;
 baseline)
-    step base_bench bench --device "$device"
-    step base_bench_spheric bench --device "$device" "${spheric[@]}"
-    step base_bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --neighbours 320
-    step base_run_2d run data/scenes/dam_break_2d.ron --headless --device "$device" --steps 3000 --out /tmp/base_2d
+    scenes=${BASE_SCENES:-data/scenes}
+    base_spheric=(--scene "$scenes/spheric_test2.ron" --sizes 675400,3126000 --steps 20 --warmup 5)
+    step base_bench bench --device "$device" --scene "$scenes/dam_break_3d.ron"
+    step base_bench_spheric bench --device "$device" "${base_spheric[@]}"
+    step base_bench_spheric_h2 bench --device "$device" "${base_spheric[@]}" --smoothing 2.0 --neighbours 320
+    step base_run_2d run "$scenes/dam_break_2d.ron" --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
 *)
     echo "PART must be speed, render, studies, validate or baseline" >&2

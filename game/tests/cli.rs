@@ -35,6 +35,25 @@ fn help_lists_every_planned_subcommand() {
 }
 
 #[test]
+fn a_device_is_chosen_by_a_substring_or_the_short_name_pocl() {
+    // CI's only device is PoCL's CPU, "Portable Computing Language / ..."
+    for wanted in ["pocl", "Portable"] {
+        let (dir, mut command) = run_into(
+            &format!("device-{wanted}"),
+            &["data/scenes/hydrostatic_tank.ron", "--steps", "1", "--spacing", "0.05", "--device", wanted],
+        );
+        let out = command.output().unwrap();
+        assert!(out.status.success(), "--device {wanted}: {}", String::from_utf8_lossy(&out.stderr));
+        let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        assert!(summary.contains("Portable Computing Language"), "{summary}");
+    }
+    let (_, mut command) = run_into("device-none", &["data/scenes/hydrostatic_tank.ron", "--device", "no such device"]);
+    let out = command.output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no OpenCL device matches"));
+}
+
+#[test]
 fn devices_lists_the_opencl_devices() {
     let out = sph().arg("devices").output().unwrap();
     assert!(out.status.success());

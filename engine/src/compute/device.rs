@@ -33,10 +33,21 @@ pub struct DeviceEntry {
     pub extensions: String,
 }
 
+/// Short names people call platforms by, matched besides the label: PoCL
+/// names its platform "Portable Computing Language".
+const PLATFORM_ALIASES: [(&str, &str); 1] = [("Portable Computing Language", "pocl")];
+
 impl DeviceEntry {
     /// `platform / device`, the string `--device` substrings are matched against.
     pub fn label(&self) -> String {
         format!("{} / {}", self.platform_name, self.name)
+    }
+
+    /// Whether `wanted` (lower case) is a substring of the label or of the
+    /// platform's short name (`pocl`).
+    fn matches(&self, wanted: &str) -> bool {
+        let alias = PLATFORM_ALIASES.iter().find(|(name, _)| *name == self.platform_name).map(|(_, alias)| *alias);
+        self.label().to_lowercase().contains(wanted) || alias.is_some_and(|alias| alias.contains(wanted))
     }
 
     pub fn has_extension(&self, extension: &str) -> bool {
@@ -115,8 +126,9 @@ fn describe(platform: Platform, platform_name: String, device: Device) -> Result
     })
 }
 
-/// Chooses a device: the first whose `platform / device` label contains
-/// `wanted` (case-insensitive), or with no wish the first GPU, else the first
+/// Chooses a device: the first whose `platform / device` label (or
+/// platform's short name) contains `wanted` (case-insensitive), or with no
+/// wish the first GPU, else the first
 /// device. The second value is a notice for the user when falling back.
 pub fn choose<'a>(
     devices: &'a [DeviceEntry],
@@ -124,12 +136,10 @@ pub fn choose<'a>(
 ) -> Result<(&'a DeviceEntry, Option<String>), ComputeError> {
     if let Some(wanted) = wanted {
         let needle = wanted.to_lowercase();
-        return devices.iter().find(|d| d.label().to_lowercase().contains(&needle)).map(|d| (d, None)).ok_or_else(
-            || ComputeError::NoDevice {
-                wanted: wanted.to_string(),
-                available: devices.iter().map(|d| format!("  {d}")).collect::<Vec<_>>().join("\n"),
-            },
-        );
+        return devices.iter().find(|d| d.matches(&needle)).map(|d| (d, None)).ok_or_else(|| ComputeError::NoDevice {
+            wanted: wanted.to_string(),
+            available: devices.iter().map(|d| format!("  {d}")).collect::<Vec<_>>().join("\n"),
+        });
     }
     if let Some(gpu) = devices.iter().find(|d| d.kind == DeviceKind::Gpu) {
         return Ok((gpu, None));
