@@ -9,6 +9,7 @@
 pub mod app;
 pub mod cli;
 pub mod components;
+pub mod error;
 pub mod output;
 // peer simulators on our scenes, only with their crates
 #[cfg(feature = "salva")]

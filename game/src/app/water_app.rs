@@ -15,8 +15,8 @@ use glam::{Mat4, Vec3};
 use glium::Surface;
 
 use super::{Capture, FrameStats, SceneInfo, SceneList, ViewerCommand};
-use crate::cli::CliError;
 use crate::components::{GameActorFactory, WaterLogic, WaterModel, WaterRender};
+use crate::error::GameError;
 use crate::render::{BACKGROUND, WaterParticles, framing};
 use crate::scene::{Scene, load_scene};
 use crate::sph::{Simulation, SimulationError};
@@ -74,7 +74,7 @@ pub struct WaterApp {
 
 impl WaterApp {
     /// Loads the camera and water actors and the scene (cheap checks, before any window or device).
-    pub fn new(setup: AppSetup) -> Result<Self, CliError> {
+    pub fn new(setup: AppSetup) -> Result<Self, GameError> {
         let factory = GameActorFactory::new();
         let mut world = World::new();
         let load = |name: &str, world: &mut World| factory.load_file(&setup.actors_dir.join(name), world);
@@ -106,7 +106,7 @@ impl WaterApp {
     }
 
     /// Restarts the simulation on the scene at `path` (or reports why not and keeps the current one).
-    fn switch_to(&mut self, path: &Path) -> Result<(), CliError> {
+    fn switch_to(&mut self, path: &Path) -> Result<(), GameError> {
         let scene = match load_scene(path) {
             Ok(scene) => scene,
             Err(e) => {
@@ -126,7 +126,7 @@ impl WaterApp {
         Ok(())
     }
 
-    fn apply_viewer_keys(&mut self, events: &EventManager) -> Result<(), CliError> {
+    fn apply_viewer_keys(&mut self, events: &EventManager) -> Result<(), GameError> {
         let commands: Vec<ViewerCommand> = self
             .key_input
             .read(events)
@@ -157,7 +157,7 @@ impl WaterApp {
     }
 
     /// Runs the steps due this frame; returns the milliseconds spent.
-    fn simulate(&mut self) -> Result<f64, CliError> {
+    fn simulate(&mut self) -> Result<f64, GameError> {
         let due = self.world.get_mut::<WaterLogic>(self.water).map_or(0, WaterLogic::take_due_steps);
         let Some(live) = &mut self.live else { return Ok(0.0) };
         let started = Instant::now();
@@ -177,7 +177,7 @@ impl WaterApp {
 
     /// Copies the particles device -> host -> GL vertex buffer and draws them into the window
     /// (and the capture target when this frame is saved).
-    fn draw(&mut self, window: &AppWindow) -> Result<(), CliError> {
+    fn draw(&mut self, window: &AppWindow) -> Result<(), GameError> {
         let Some(live) = &mut self.live else { return Ok(()) };
         let display = window.display();
         let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
@@ -281,10 +281,10 @@ fn camera_matrices(world: &World, camera: ActorId, (width, height): (u32, u32)) 
 }
 
 impl AppLogic for WaterApp {
-    type Error = CliError;
+    type Error = GameError;
 
     /// Chooses the device, builds the simulation and the renderer on the window's context.
-    fn start(&mut self, window: &AppWindow, events: &mut EventManager) -> Result<(), CliError> {
+    fn start(&mut self, window: &AppWindow, events: &mut EventManager) -> Result<(), GameError> {
         let cl = OpenCLSystem::new(self.setup.device.as_deref())?;
         if let Some(notice) = cl.notice() {
             eprintln!("note: {notice}");
@@ -312,7 +312,7 @@ impl AppLogic for WaterApp {
         Ok(())
     }
 
-    fn frame(&mut self, window: &AppWindow, events: &mut EventManager, dt: f64) -> Result<Flow, CliError> {
+    fn frame(&mut self, window: &AppWindow, events: &mut EventManager, dt: f64) -> Result<Flow, GameError> {
         self.world.update(dt, events);
         self.apply_viewer_keys(events)?;
         let simulation_ms = self.simulate()?;

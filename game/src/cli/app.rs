@@ -5,8 +5,8 @@ use engine::app::run_app;
 use engine::app_control::ControlKeys;
 use engine::render::WindowSettings;
 
-use super::CliError;
 use crate::app::{AppSetup, Capture, CaptureSettings, WaterApp};
+use crate::error::GameError;
 
 #[derive(Debug, clap::Args)]
 pub struct AppArgs {
@@ -35,7 +35,7 @@ pub struct AppArgs {
 }
 
 /// `sph app [SCENE] ...`.
-pub fn app(args: &AppArgs) -> Result<ExitCode, CliError> {
+pub fn app(args: &AppArgs) -> Result<ExitCode, GameError> {
     let setup = AppSetup {
         actors_dir: "data/actors".into(),
         scene: args.scene.clone(),

@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use engine::compute::OpenCLSystem;
 
-use super::CliError;
 use super::bench_render::{FrameTimes, time_frames};
 use super::run::scene_with_spacing;
+use crate::error::GameError;
 use crate::output::OutputError;
 use crate::plot::{Axes, ChartText, Series, line_chart};
 use crate::scene::{CellOrder, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
@@ -143,7 +143,7 @@ impl Row {
 
 /// `sph bench`: ms per step per kernel, the host's share, particle-steps per
 /// second and device bytes per particle at each size and search, on one device.
-pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
+pub fn bench(args: &BenchArgs) -> Result<ExitCode, GameError> {
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     let base = scene_with_spacing(&args.scene, None)?;
     let dims = base.dimensions as usize;
@@ -176,7 +176,7 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, CliError> {
             configure(&mut scene, search, args);
             scene
                 .validate()
-                .map_err(|issue| CliError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
+                .map_err(|issue| GameError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
             if args.render {
                 let frames = time_frames(&cl, &scene, tuning, args.substeps, args.warmup, args.frames)?;
                 println!("{:<16} {}", search.name(), frames.line());
@@ -238,9 +238,9 @@ fn time(
     spacing: f64,
     tuning: Tuning,
     args: &BenchArgs,
-) -> Result<Row, CliError> {
+) -> Result<Row, GameError> {
     let mut sim = Simulation::with_tuning(cl, scene, tuning)?;
-    let run = |sim: &mut Simulation, steps: u64| -> Result<(), CliError> {
+    let run = |sim: &mut Simulation, steps: u64| -> Result<(), GameError> {
         let end = sim.steps() + steps;
         while sim.steps() < end {
             sim.advance(end - sim.steps(), f64::INFINITY)?;
@@ -315,7 +315,7 @@ fn csv(rows: &[Row]) -> String {
 
 /// Wall ms per step against all particles, log-log, a line per search, and
 /// the slope of a constant cost per particle through the largest run.
-fn chart(path: &std::path::Path, rows: &[Row], scene: &str, device: &str) -> Result<(), CliError> {
+fn chart(path: &std::path::Path, rows: &[Row], scene: &str, device: &str) -> Result<(), GameError> {
     let mut series = Vec::new();
     let mut searches: Vec<SearchChoice> = rows.iter().map(|r| r.search).collect();
     searches.dedup();

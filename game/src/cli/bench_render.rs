@@ -7,8 +7,8 @@ use std::time::Instant;
 use engine::compute::OpenCLSystem;
 use engine::render::{Lighting, OffscreenRenderer};
 
-use super::CliError;
 use crate::components::WaterRenderDef;
+use crate::error::GameError;
 use crate::render::{BACKGROUND, Overview, SNAPSHOT_SIZE, WaterParticles};
 use crate::scene::Scene;
 use crate::sph::{Simulation, Tuning};
@@ -56,7 +56,7 @@ pub fn time_frames(
     substeps: u64,
     warmup: u64,
     frames: u64,
-) -> Result<FrameTimes, CliError> {
+) -> Result<FrameTimes, GameError> {
     let mut sim = Simulation::with_tuning(cl, scene, tuning)?;
     let (width, height) = SNAPSHOT_SIZE;
     let mut renderer = OffscreenRenderer::new(width, height, Lighting::default())?;

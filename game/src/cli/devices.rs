@@ -2,10 +2,10 @@ use std::process::ExitCode;
 
 use engine::compute::list_devices;
 
-use super::CliError;
+use crate::error::GameError;
 
 /// `sph devices`: every OpenCL device, with the label `--device` matches.
-pub fn devices() -> Result<ExitCode, CliError> {
+pub fn devices() -> Result<ExitCode, GameError> {
     let devices = list_devices()?;
     for (i, d) in devices.iter().enumerate() {
         println!("{i}: {d}");

@@ -13,15 +13,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use thiserror::Error;
 
-use engine::app::AppError;
-use engine::compute::ComputeError;
-use engine::data::DataError;
-use engine::render::RenderError;
-
-use crate::output::OutputError;
-use crate::sph::SimulationError;
+use crate::error::GameError;
 
 /// GPU SPH fluid simulator: OpenCL kernels, headless runs, benchmarks.
 #[derive(Debug, Parser)]
@@ -53,32 +46,6 @@ pub enum Command {
     Study(study::StudyCommand),
 }
 
-/// Errors of the command line, printed for a person by `main`.
-#[derive(Debug, Error)]
-pub enum CliError {
-    #[error(transparent)]
-    Data(#[from] DataError),
-    #[error(transparent)]
-    Compute(#[from] ComputeError),
-    #[error(transparent)]
-    Simulation(#[from] SimulationError),
-    #[error(transparent)]
-    Output(#[from] OutputError),
-    #[error(transparent)]
-    Render(#[from] RenderError),
-    #[error(transparent)]
-    Validation(#[from] crate::validation::ValidationError),
-    #[error(transparent)]
-    Plot(#[from] crate::plot::PlotError),
-    #[cfg(feature = "salva")]
-    #[error("the salva3d peer: {0}")]
-    Peer(#[from] crate::peer::PeerError),
-    #[error("{0} (without a display, use `sph run SCENE --headless`)")]
-    App(#[from] AppError),
-    #[error("{0}")]
-    Usage(String),
-}
-
 /// A number for a CSV cell: 5 decimals, or an empty cell for a value an
 /// unstable run could not give (no NaN in any output).
 fn csv_value(x: f64) -> String {
@@ -91,7 +58,7 @@ fn percent(x: f64) -> String {
     if x.is_finite() { format!("{:.1}%", 100.0 * x) } else { "none".to_string() }
 }
 
-pub fn run_cli(cli: Cli) -> Result<ExitCode, CliError> {
+pub fn run_cli(cli: Cli) -> Result<ExitCode, GameError> {
     match cli.command {
         None => run::run_default(),
         Some(Command::App(args)) => app::app(&args),

@@ -9,8 +9,8 @@ use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 use engine::render::RenderError;
 
-use super::CliError;
 use crate::components::WaterRenderDef;
+use crate::error::GameError;
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
 use crate::probe::ProbeRecorder;
 use crate::render::{SNAPSHOT_SIZE, save_snapshot};
@@ -59,7 +59,7 @@ pub struct RunArgs {
 
 /// `sph` with no command: a headless run of the default scene (`sph app`
 /// opens the window; `./run.sh` picks between them).
-pub fn run_default() -> Result<ExitCode, CliError> {
+pub fn run_default() -> Result<ExitCode, GameError> {
     eprintln!("no command given: running {DEFAULT_SCENE} headless for 1 s into out/default (see `sph --help`)");
     run(&RunArgs {
         scene: DEFAULT_SCENE.into(),
@@ -78,7 +78,7 @@ pub fn run_default() -> Result<ExitCode, CliError> {
 
 /// Loads a scene and applies a spacing override (`Scene::at_spacing`: the
 /// smoothing length and a fixed time step scale with it), validating the result.
-pub fn scene_with_spacing(path: &Path, spacing: Option<f64>) -> Result<Scene, CliError> {
+pub fn scene_with_spacing(path: &Path, spacing: Option<f64>) -> Result<Scene, GameError> {
     let scene = load_scene(path)?;
     match spacing {
         None => Ok(scene),
@@ -89,12 +89,12 @@ pub fn scene_with_spacing(path: &Path, spacing: Option<f64>) -> Result<Scene, Cl
 }
 
 /// Applies `--dt` / `--cfl` to the scene's time step and validates the result.
-fn with_time_step(mut scene: Scene, path: &Path, dt: Option<f64>, cfl: Option<f64>) -> Result<Scene, CliError> {
+fn with_time_step(mut scene: Scene, path: &Path, dt: Option<f64>, cfl: Option<f64>) -> Result<Scene, GameError> {
     match (dt, cfl, &mut scene.physics.time_step) {
         (Some(dt), _, step) => *step = TimeStep::Fixed(dt),
         (None, Some(cfl), TimeStep::Adaptive { cfl: c, .. }) => *c = cfl,
         (None, Some(_), TimeStep::Fixed(_)) => {
-            return Err(CliError::Usage(format!(
+            return Err(GameError::Usage(format!(
                 "--cfl needs a scene with an adaptive time step; {} has a fixed one",
                 path.display()
             )));
@@ -108,19 +108,19 @@ fn with_time_step(mut scene: Scene, path: &Path, dt: Option<f64>, cfl: Option<f6
 }
 
 /// `sph run SCENE --headless ...`.
-pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
+pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     let scene = scene_with_spacing(&args.scene, args.spacing)?;
     let scene = with_time_step(scene, &args.scene, args.dt, args.cfl)?;
     let (steps, until) = match (args.steps, args.until) {
         (Some(n), _) => (Some(n), None),
         (None, Some(t)) if t > 0.0 && t.is_finite() => (None, Some(t)),
         (None, Some(t)) => {
-            return Err(CliError::Usage(format!("--until must be a positive number of seconds, found {t}")));
+            return Err(GameError::Usage(format!("--until must be a positive number of seconds, found {t}")));
         }
         (None, None) => (None, Some(1.0)),
     };
     if !args.every.is_finite() || args.every < 0.0 {
-        return Err(CliError::Usage(format!("--every must be zero or positive, found {}", args.every)));
+        return Err(GameError::Usage(format!("--every must be zero or positive, found {}", args.every)));
     }
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     if let Some(notice) = cl.notice() {
@@ -146,7 +146,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     let started = Instant::now();
     let mut frames = FrameWriter { dir: &args.out, format: args.format, every: args.every, written: 0 };
     let mut probes = ProbeRecorder::new(&scene);
-    let mut samplers: Vec<&mut dyn Sampler<CliError>> = vec![&mut frames];
+    let mut samplers: Vec<&mut dyn Sampler<GameError>> = vec![&mut frames];
     if !probes.set.is_empty() {
         samplers.push(&mut probes);
     }
@@ -200,12 +200,12 @@ struct FrameWriter<'a> {
     written: usize,
 }
 
-impl Sampler<CliError> for FrameWriter<'_> {
+impl Sampler<GameError> for FrameWriter<'_> {
     fn interval(&self) -> f64 {
         self.every
     }
 
-    fn sample(&mut self, _: &Simulation, frame: &Frame) -> Result<(), CliError> {
+    fn sample(&mut self, _: &Simulation, frame: &Frame) -> Result<(), GameError> {
         self.format.write(self.dir, self.written, frame)?;
         self.written += 1;
         Ok(())
@@ -215,7 +215,7 @@ impl Sampler<CliError> for FrameWriter<'_> {
 /// `preview.png`: the fluid rendered by OpenGL (headless EGL, as the app's
 /// default WaterRender would draw it), or, where there is no OpenGL, the CPU
 /// preview with a one-line notice.
-fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), CliError> {
+fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), GameError> {
     match save_snapshot(path, &FluidView::from(frame), scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
         Ok(_) => Ok(()),
         Err(e @ (RenderError::NoEglDevice(_) | RenderError::NoContext(_) | RenderError::Incompatible(_))) => {
@@ -237,7 +237,7 @@ pub fn progress_bar(stop: Stop) -> ProgressBar {
     bar
 }
 
-pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, CliError> {
+pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, GameError> {
     let frame = sim.frame()?;
     let rho0 = sim.model().rest_density;
     // non-finite values (an unstable end) are left out: no NaN reaches summary.json

@@ -8,7 +8,8 @@ use std::process::ExitCode;
 use engine::compute::OpenCLSystem;
 
 use super::run::progress_bar;
-use super::{CliError, csv_value, percent};
+use super::{csv_value, percent};
+use crate::error::GameError;
 use crate::output::{Outcome, OutputError};
 use crate::plot::{ChartText, OutcomeCell, OutcomeKind, Series, SeriesStyle, font_notice, outcome_map, pareto_chart};
 use crate::scene::load_scene;
@@ -92,7 +93,7 @@ fn scene_file(case: &str, model: ModelKind) -> &'static str {
     }
 }
 
-fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, CliError> {
+fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, GameError> {
     let cl = OpenCLSystem::new(options.device.as_deref())?;
     if let Some(notice) = cl.notice() {
         eprintln!("note: {notice}");
@@ -105,11 +106,11 @@ fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, CliError> {
     Ok(cl)
 }
 
-fn write(path: &Path, text: &str) -> Result<(), CliError> {
+fn write(path: &Path, text: &str) -> Result<(), GameError> {
     Ok(std::fs::write(path, text).map_err(OutputError::at(path))?)
 }
 
-pub fn study(command: &StudyCommand) -> Result<ExitCode, CliError> {
+pub fn study(command: &StudyCommand) -> Result<ExitCode, GameError> {
     match command {
         StudyCommand::Stability(args) => stability(args),
         StudyCommand::SpeedAccuracy(args) => speed_accuracy(args),
@@ -126,7 +127,7 @@ fn outcome_cell(cell: &StabilityCell, x: usize, y: usize) -> OutcomeCell {
     OutcomeCell { x, y, kind, label }
 }
 
-fn stability(args: &StabilityArgs) -> Result<ExitCode, CliError> {
+fn stability(args: &StabilityArgs) -> Result<ExitCode, GameError> {
     let cl = open(&args.options, &args.out)?;
     let mut csv = String::from(
         "case,model,dt_multiple,sound_multiple,outcome,failure_step,failure_time,steps,simulated_s,wall_s,max_compression,cause\n",
@@ -141,7 +142,7 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, CliError> {
             let base = Variant { spacing: Some(length.unwrap_or_default() / args.resolution), ..Variant::default() }
                 .apply(&file)
                 .map_err(|issue| {
-                    CliError::Usage(format!("{}: {}: {}", path.display(), issue.path.join("."), issue.message))
+                    GameError::Usage(format!("{}: {}: {}", path.display(), issue.path.join("."), issue.message))
                 })?;
             let map = StabilityMap { case: case.to_string(), model, base, until: args.until };
             let mut cells = Vec::new();
@@ -191,7 +192,7 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, CliError> {
+fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, GameError> {
     let cl = open(&args.options, &args.out)?;
     let mut csv = String::from(
         "case,series,resolution,neighbours_to_find,cfl,particles,steps,wall_s,wall_s_per_simulated_s,particle_steps_per_s,error,outcome\n",
@@ -280,7 +281,7 @@ fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, CliError> {
 /// scene; `game::peer` says how its tank matches ours) to T = `until_t`:
 /// its (wall s per simulated s, mean front error) and its CSV row.
 #[cfg(feature = "salva")]
-fn peer_point(resolution: f64, until_t: f64) -> Result<((f64, f64), String), CliError> {
+fn peer_point(resolution: f64, until_t: f64) -> Result<((f64, f64), String), GameError> {
     use crate::peer::{PeerDamBreak, run_salva_dam_break};
     use crate::validation::experiment::{MARTIN_MOYCE_A225, martin_moyce};
     use crate::validation::metrics::mean_relative_error;
@@ -306,6 +307,6 @@ fn peer_point(resolution: f64, until_t: f64) -> Result<((f64, f64), String), Cli
 
 /// Without the `salva` feature there is no peer to run.
 #[cfg(not(feature = "salva"))]
-fn peer_point(_resolution: f64, _until_t: f64) -> Result<((f64, f64), String), CliError> {
-    Err(CliError::Usage("--peer needs the salva3d peer: build with `cargo build --release --features salva`".into()))
+fn peer_point(_resolution: f64, _until_t: f64) -> Result<((f64, f64), String), GameError> {
+    Err(GameError::Usage("--peer needs the salva3d peer: build with `cargo build --release --features salva`".into()))
 }

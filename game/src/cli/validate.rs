@@ -11,7 +11,8 @@ use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 
 use super::run::progress_bar;
-use super::{CliError, csv_value, percent};
+use super::{csv_value, percent};
+use crate::error::GameError;
 use crate::output::{Outcome, OutputError};
 use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};
 use crate::scene::{Scene, load_scene};
@@ -106,7 +107,7 @@ fn spacing_for(case: CaseName, scene: &Scene, resolution: f64) -> f64 {
 }
 
 /// `sph validate CASE`.
-pub fn validate(args: &ValidateArgs) -> Result<ExitCode, CliError> {
+pub fn validate(args: &ValidateArgs) -> Result<ExitCode, GameError> {
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     if let Some(notice) = cl.notice() {
         eprintln!("note: {notice}");
@@ -145,14 +146,14 @@ fn run_columns(model: &str, resolution: f64, run: &CaseRun) -> String {
 const RUN_HEADER: &str = "model,resolution,spacing,particles,boundary_particles,steps,wall_s,wall_s_per_simulated_s,particle_steps_per_s,outcome";
 
 /// Runs one case over its models and resolutions; false if a run was unstable.
-fn validate_case(cl: &OpenCLSystem, case: CaseName, args: &ValidateArgs) -> Result<bool, CliError> {
+fn validate_case(cl: &OpenCLSystem, case: CaseName, args: &ValidateArgs) -> Result<bool, GameError> {
     let plan = plan(case);
     let dir = args.out.join(plan.folder);
     std::fs::create_dir_all(&dir).map_err(OutputError::at(&dir))?;
     let resolutions = args.resolutions.clone().unwrap_or_else(|| plan.resolutions.to_vec());
     let until = args.until.unwrap_or(plan.until);
     if !(until.is_finite() && until > 0.0) {
-        return Err(CliError::Usage(format!("--until must be a positive number, found {until}")));
+        return Err(GameError::Usage(format!("--until must be a positive number, found {until}")));
     }
     let mut report = CaseReport::new(case);
     for &(model, file) in plan.models {
@@ -264,7 +265,7 @@ impl CaseReport {
         scene: &Scene,
         until: f64,
         progress: &ProgressBar,
-    ) -> Result<(), CliError> {
+    ) -> Result<(), GameError> {
         let label = format!("{model} {resolution}");
         let (run, errors) = match self.case {
             CaseName::DamBreak => {
@@ -402,7 +403,7 @@ impl CaseReport {
         Ok(())
     }
 
-    fn write(&mut self, dir: &Path) -> Result<(), CliError> {
+    fn write(&mut self, dir: &Path) -> Result<(), GameError> {
         let write = |name: &str, text: &str| {
             let path = dir.join(name);
             std::fs::write(&path, text).map_err(OutputError::at(&path))

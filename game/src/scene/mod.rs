@@ -1,5 +1,6 @@
 //! Scene files: loading, validation and the initial particle layout.
 
+mod grid;
 mod layout;
 mod resolution;
 mod schema;
@@ -9,6 +10,7 @@ use std::path::Path;
 
 use engine::data::{self, DataError};
 
+pub use grid::Grid;
 pub use layout::{Layout, ParticleKind, count_boundary, count_fluid, fluid_upper_bound, initial_pressure};
 pub use schema::*;
 pub use validate::{SceneIssue, lattice_neighbours};

@@ -221,6 +221,16 @@ pub enum SmoothingLength {
     Spacings(f64),
 }
 
+impl SmoothingLength {
+    /// h in metres at particle spacing `spacing` (the one place it is resolved).
+    pub fn metres(self, spacing: f64) -> f64 {
+        match self {
+            SmoothingLength::Metres(h) => h,
+            SmoothingLength::Spacings(k) => k * spacing,
+        }
+    }
+}
+
 /// The smoothing kernel family.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(deny_unknown_fields)]

@@ -118,7 +118,7 @@ impl Scene {
                 ),
             ));
         }
-        let grid = crate::sph::Grid::new(self);
+        let grid = super::Grid::new(self);
         let cells = grid.cell_count() as u64;
         if cells > MAX_GRID_CELLS {
             return Err(issue(
@@ -209,10 +209,7 @@ impl Scene {
 
     /// Smoothing length h in metres.
     pub fn smoothing_length(&self) -> f64 {
-        match self.physics.smoothing_length {
-            SmoothingLength::Metres(h) => h,
-            SmoothingLength::Spacings(k) => k * self.spacing,
-        }
+        self.physics.smoothing_length.metres(self.spacing)
     }
 
     /// Radius beyond which the kernel vanishes.
@@ -299,10 +296,7 @@ impl Physics {
         }
         positive(&["physics", "rest_density"], self.rest_density)?;
         positive(&["physics", "max_compression"], self.max_compression)?;
-        let h = match self.smoothing_length {
-            SmoothingLength::Metres(h) => h,
-            SmoothingLength::Spacings(k) => k * spacing,
-        };
+        let h = self.smoothing_length.metres(spacing);
         positive(&["physics", "smoothing_length"], h)?;
         if h < spacing {
             return Err(issue(

@@ -1,0 +1,40 @@
+//! The game's error: every boundary's error (scene files, OpenCL, the
+//! simulation, outputs, rendering, validation, plots, the app) in one enum
+//! that `app/` and `cli/` return and `main` prints.
+
+use thiserror::Error;
+
+use engine::app::AppError;
+use engine::compute::ComputeError;
+use engine::data::DataError;
+use engine::render::RenderError;
+
+use crate::output::OutputError;
+use crate::sph::SimulationError;
+
+/// The game's errors, from the app and the command line alike, printed for
+/// a person by `main`.
+#[derive(Debug, Error)]
+pub enum GameError {
+    #[error(transparent)]
+    Data(#[from] DataError),
+    #[error(transparent)]
+    Compute(#[from] ComputeError),
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Validation(#[from] crate::validation::ValidationError),
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    #[cfg(feature = "salva")]
+    #[error("the salva3d peer: {0}")]
+    Peer(#[from] crate::peer::PeerError),
+    #[error("{0} (without a display, use `sph run SCENE --headless`)")]
+    App(#[from] AppError),
+    #[error("{0}")]
+    Usage(String),
+}
