@@ -288,3 +288,96 @@ pub(super) fn buffer<T: OclPrm>(queue: &Queue, len: usize) -> Result<Buffer<T>, 
         .build()
         .map_err(|e| ComputeError::ocl(format!("allocating a device buffer of {len} elements"), e))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::parse_scene;
+    use crate::sph::SOURCES;
+    use crate::test_device::opencl;
+
+    /// Every `__kernel` of the step's sources as (name, [(type, argument)]),
+    /// with NEIGHBOUR_SEARCH_ARGS expanded and the arguments of every `#if`
+    /// branch kept.
+    fn kernel_signatures() -> Vec<(String, Vec<(String, String)>)> {
+        let text: String = SOURCES.iter().map(|s| s.text).collect::<Vec<_>>().join("\n");
+        let macro_start = text.find("#define NEIGHBOUR_SEARCH_ARGS").expect("search.cl defines the arguments");
+        let mut search_args = String::new();
+        for line in text[macro_start..].lines() {
+            search_args.push_str(line.trim_end_matches('\\'));
+            if !line.ends_with('\\') {
+                break;
+            }
+        }
+        let search_args = search_args.trim_start_matches("#define NEIGHBOUR_SEARCH_ARGS").to_string();
+        let mut kernels = Vec::new();
+        for piece in text.split("__kernel").skip(1) {
+            let piece = piece.replace("__attribute__", "");
+            let void = piece.find("void ").expect("a kernel returns void");
+            let open = void + piece[void..].find('(').unwrap();
+            let name = piece[void + 5..open].trim().to_string();
+            let close = open + piece[open..].find(") {").or_else(|| piece[open..].find(")\n{")).unwrap();
+            let params: String = piece[open + 1..close]
+                .lines()
+                .filter(|line| !line.trim_start().starts_with('#'))
+                .collect::<Vec<_>>()
+                .join(" ")
+                .replace("NEIGHBOUR_SEARCH_ARGS", &search_args);
+            let args = params
+                .split(',')
+                .map(|param| {
+                    let words: Vec<&str> =
+                        param.split_whitespace().filter(|w| !["__global", "const"].contains(w)).collect();
+                    let (ty, name) = words.split_at(words.len() - 1);
+                    let pointer = name[0].starts_with('*') || ty.iter().any(|t| t.ends_with('*'));
+                    let ty = ty.join(" ").trim_end_matches('*').to_string() + if pointer { "*" } else { "" };
+                    (ty, name[0].trim_start_matches('*').to_string())
+                })
+                .collect();
+            kernels.push((name, args));
+        }
+        kernels
+    }
+
+    #[test]
+    fn every_kernel_argument_is_bound_by_its_name_to_its_type() {
+        let scene = parse_scene(
+            std::path::Path::new("inline"),
+            r#"Scene(
+                name: "bindings",
+                domain: (min: (0.0, 0.0, 0.0), max: (1.0, 1.0, 1.0)),
+                spacing: 0.1,
+                fluid: [(min: (0.0, 0.0, 0.0), max: (0.5, 0.5, 0.5))],
+                physics: (smoothing_length: Spacings(1.3), kernel: Wendland, equation_of_state: Tait(speed_of_sound: 20.0),
+                          time_step: Fixed(0.001)),
+            )"#,
+        )
+        .unwrap();
+        let model = Model::new(&scene);
+        let counts = Counts { fluid: 10, boundary: 5, obstacles: 0 };
+        let buffers = Buffers::new(opencl().queue(), BufferPlan::new(&model, counts), &[]).unwrap();
+        let kernels = kernel_signatures();
+        assert!(kernels.len() >= 19, "only {} kernels parsed", kernels.len());
+        // pack_view's own two, bound by Pipeline::read_view
+        let local = ["view", "field"];
+        for (kernel, args) in &kernels {
+            for (ty, name) in args {
+                let Some(binding) = buffers.binding(name) else {
+                    assert!(local.contains(&name.as_str()), "{kernel}: no binding for argument `{ty} {name}`");
+                    continue;
+                };
+                let bound = match binding {
+                    Binding::Float4s(_) => "float4*",
+                    Binding::Floats(_) => "float*",
+                    Binding::Uints(_) => "uint*",
+                    Binding::Ints(_) => "int*",
+                    Binding::Uint2s(_) => "uint2*",
+                    Binding::Records(_) => "StepRecord*",
+                    Binding::Uint(_) => "uint",
+                    Binding::Float(_) => "float",
+                };
+                assert_eq!(ty, bound, "{kernel}: argument `{name}`");
+            }
+        }
+    }
+}
