@@ -33,6 +33,11 @@ impl<T> DeliveredQueue<T> {
         self.newer.clear();
     }
 
+    /// The id of the oldest retained event (of the next one, if none is).
+    pub(crate) fn oldest(&self) -> u64 {
+        self.older_start
+    }
+
     /// The id the next pushed event will get.
     pub(crate) fn end(&self) -> u64 {
         self.older_start + (self.older.len() + self.newer.len()) as u64

@@ -15,21 +15,34 @@ use super::{Event, EventManager};
 ///
 /// A reader belongs to one manager; reading another manager's events with it
 /// skips or repeats events.
+///
+/// A reader that falls behind (reads less often than every other update)
+/// loses the events the manager dropped meanwhile; it counts them
+/// ([`EventReader::missed`], as bevy's `missed_messages`) instead of losing
+/// them silently.
 pub struct EventReader<T> {
-    /// Id of the next event to read.
-    cursor: u64,
+    /// Id of the next event to read; `None`: the oldest the manager retains.
+    cursor: Option<u64>,
+    /// Events dropped before this reader read them.
+    missed: u64,
     _event: PhantomData<fn() -> T>,
 }
 
 impl<T> Default for EventReader<T> {
     fn default() -> Self {
-        Self::starting_at(0)
+        Self { cursor: None, missed: 0, _event: PhantomData }
     }
 }
 
 impl<T> EventReader<T> {
     pub(crate) fn starting_at(cursor: u64) -> Self {
-        Self { cursor, _event: PhantomData }
+        Self { cursor: Some(cursor), missed: 0, _event: PhantomData }
+    }
+
+    /// How many events of its type this reader has missed in all: dropped by
+    /// the manager (two updates after delivery) before it read them.
+    pub fn missed(&self) -> u64 {
+        self.missed
     }
 }
 
@@ -38,9 +51,16 @@ impl<T: Event> EventReader<T> {
     /// Marks them all as read at once, whether or not the iterator is used up.
     pub fn read<'a>(&mut self, events: &'a EventManager) -> impl Iterator<Item = &'a T> + use<'a, T> {
         let delivered = events.delivered::<T>();
-        let from = self.cursor;
+        let from = match (self.cursor, delivered) {
+            (Some(cursor), Some(queue)) => {
+                self.missed += queue.oldest().saturating_sub(cursor);
+                cursor.max(queue.oldest())
+            }
+            (Some(cursor), None) => cursor,
+            (None, queue) => queue.map_or(0, |queue| queue.oldest()),
+        };
         if let Some(queue) = delivered {
-            self.cursor = queue.end();
+            self.cursor = Some(queue.end());
         }
         delivered.into_iter().flat_map(move |queue| queue.since(from))
     }
@@ -80,6 +100,26 @@ mod tests {
         events.trigger(Ping(2));
         assert_eq!(values(&mut fresh, &events), [2]);
         assert_eq!(values(&mut from_oldest, &events), [1, 2]);
+    }
+
+    #[test]
+    fn a_reader_that_falls_behind_counts_what_it_missed() {
+        let mut events = EventManager::new();
+        let mut slow = events.reader::<Ping>();
+        let mut keeping_up = events.reader::<Ping>();
+        for round in 0..4 {
+            events.queue(Ping(round));
+            events.update(Duration::MAX);
+            assert_eq!(values(&mut keeping_up, &events), [round]);
+        }
+        // events live two updates: pings 0 and 1 were dropped unread
+        assert_eq!(values(&mut slow, &events), [2, 3]);
+        assert_eq!((slow.missed(), keeping_up.missed()), (2, 0));
+        // a reader from the oldest retained event misses nothing it never saw
+        assert_eq!(EventReader::<Ping>::default().missed(), 0);
+        let mut late = EventReader::<Ping>::default();
+        assert_eq!(values(&mut late, &events), [2, 3]);
+        assert_eq!(late.missed(), 0);
     }
 
     #[test]
