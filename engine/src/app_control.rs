@@ -3,6 +3,7 @@
 
 use serde::Deserialize;
 
+use crate::actor::{Component, KeyBinding};
 use crate::event::{AppPause, AppQuit, AppStep, EventManager, EventReader, KeyInput};
 use crate::input::{ButtonState, Key};
 
@@ -21,6 +22,18 @@ pub struct ControlKeys {
 impl Default for ControlKeys {
     fn default() -> Self {
         Self { quit: Key::Escape, pause: Key::Space, step: Key::N }
+    }
+}
+
+/// The keys as a component of an actor file (`AppControls(quit: Escape, ...)`),
+/// so the factory checks them against every other binding.
+impl Component for ControlKeys {
+    fn key_bindings(&self) -> Vec<KeyBinding> {
+        vec![
+            KeyBinding { field: &["quit"], key: self.quit },
+            KeyBinding { field: &["pause"], key: self.pause },
+            KeyBinding { field: &["step"], key: self.step },
+        ]
     }
 }
 

@@ -85,9 +85,15 @@ pub fn read_text(file: &Path) -> Result<String, DataError> {
 /// a field found after parsing can still point at the line and column.
 /// Falls back to the position of `after`, then to the start of the file.
 pub fn locate_field(text: &str, after: &str, field: &str) -> Location {
+    locate_in(text, after, &[field])
+}
+
+/// Finds a nested field (`outer: ( ... inner: ...)`, the path `[outer,
+/// inner]`) from the first occurrence of `after` (e.g. a component's name);
+/// stops at the deepest one found, falling back as [`locate_field`] does.
+pub fn locate_in(text: &str, after: &str, path: &[&str]) -> Location {
     let from = find_identifier(text, after, 0).unwrap_or(0);
-    let at = find_field(text, field, from).unwrap_or(from);
-    offset_to_location(text, at)
+    offset_to_location(text, follow_path(text, path, from))
 }
 
 /// Finds where the `occurrence`-th (0-based) struct or variant named `name`
@@ -111,14 +117,19 @@ pub fn locate_struct(text: &str, name: &str, occurrence: usize) -> Option<Locati
 /// Finds a nested field written as `outer: ( ... inner: ...)` by following
 /// the path one field after another; stops at the deepest one found.
 pub fn locate_path(text: &str, path: &[&str]) -> Location {
-    let mut at = 0;
+    offset_to_location(text, follow_path(text, path, 0))
+}
+
+/// The offset of the deepest field of `path` found, each after the last, from `from`.
+fn follow_path(text: &str, path: &[&str], from: usize) -> usize {
+    let mut at = from;
     for field in path {
         match find_field(text, field, at) {
             Some(i) => at = i,
             None => break,
         }
     }
-    offset_to_location(text, at)
+    at
 }
 
 fn find_field(text: &str, field: &str, from: usize) -> Option<usize> {

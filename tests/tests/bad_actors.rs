@@ -8,11 +8,13 @@ use std::path::{Path, PathBuf};
 
 use engine::actor::{ActorError, ActorErrorKind, World};
 use engine::data::Location;
+use engine::input::Key;
 use game::components::GameActorFactory;
 
 /// Each fixture has exactly one test below.
-const FIXTURES: [&str; 21] = [
+const FIXTURES: [&str; 22] = [
     "camera_at_target.ron",
+    "camera_binds_the_pause_key.ron",
     "duplicate_binding.ron",
     "duplicate_component.ron",
     "empty_file.ron",
@@ -39,11 +41,14 @@ fn fixture_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/bad_actors")
 }
 
-/// Loads the fixture, which must fail without inserting anything.
+/// Loads the fixture after the shipped controls (as the app loads its actor
+/// files together); it must fail without inserting anything.
 fn load(path: &Path) -> ActorError {
     let mut world = World::new();
+    let controls = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/actors/controls.ron");
+    GameActorFactory::new().load_file(&controls, &mut world).expect("the shipped controls load");
     let error = GameActorFactory::new().load_file(path, &mut world).expect_err("a bad actor must not load");
-    assert!(world.is_empty(), "{}: a failed actor inserts nothing", path.display());
+    assert_eq!(world.len(), 1, "{}: a failed actor inserts nothing", path.display());
     error
 }
 
@@ -163,9 +168,31 @@ fn camera_at_its_target() {
     invalid("camera_at_target.ron", 6, 13, "Camera", "target");
 }
 
+/// The kind of a key bound twice: (component, field, key, the other binding).
+fn bound_twice(error: &ActorError) -> (&'static str, String, Key, String) {
+    match error.kind() {
+        ActorErrorKind::KeyBoundTwice { component, field, key, other, .. } => {
+            (*component, field.clone(), *key, other.clone())
+        }
+        other => panic!("expected a key bound twice, got {other:?}"),
+    }
+}
+
 #[test]
 fn one_key_bound_twice() {
-    invalid("duplicate_binding.ron", 5, 13, "Camera", "bindings");
+    let error = error_at("duplicate_binding.ron", 5, 36);
+    let (component, field, key, other) = bound_twice(&error);
+    assert_eq!((component, field.as_str(), key), ("Camera", "bindings.back", Key::W));
+    assert_eq!(other, "Camera bindings.forward of this actor");
+}
+
+#[test]
+fn a_key_of_another_actor_file_bound_again() {
+    // a camera that takes the pause key of the shipped controls
+    let error = error_at("camera_binds_the_pause_key.ron", 6, 24);
+    let (component, field, key, other) = bound_twice(&error);
+    assert_eq!((component, field.as_str(), key), ("Camera", "bindings.reset", Key::Space));
+    assert!(other.starts_with("AppControls pause of actor `controls`"), "{other}");
 }
 
 #[test]

@@ -6,6 +6,7 @@ use serde::de::DeserializeOwned;
 
 use super::Siblings;
 use crate::event::EventManager;
+use crate::input::Key;
 
 /// A piece of an actor's state and behaviour. Components of one actor are
 /// reached by type ([`World::get`](super::World::get),
@@ -19,6 +20,21 @@ pub trait Component: Any + Send {
 
     /// Called every tick with the tick length (seconds) and the app's events.
     fn update(&mut self, _dt: f64, _events: &mut EventManager) {}
+
+    /// The keys this component answers to, each with the field that binds
+    /// it. The factory refuses an actor that binds a key another component
+    /// of any live actor already binds, so every key has one meaning.
+    fn key_bindings(&self) -> Vec<KeyBinding> {
+        Vec::new()
+    }
+}
+
+/// A key a component answers to, and the field of its definition that
+/// binds it: a path of field names as written (`["bindings", "reset"]`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyBinding {
+    pub field: &'static [&'static str],
+    pub key: Key,
 }
 
 /// A component's data is unusable: which field, and why.

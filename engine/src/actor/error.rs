@@ -4,6 +4,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::data::{self, DataError, Location};
+use crate::input::Key;
 
 /// An actor file failed to load: where, and what kind of failure. Displays
 /// as `FILE:LINE:COL: message`, like [`DataError`] (which it converts into).
@@ -12,7 +13,7 @@ pub struct ActorError {
     /// Boxed to keep `Result<_, ActorError>` small.
     file: Box<Path>,
     location: Option<Location>,
-    kind: ActorErrorKind,
+    kind: Box<ActorErrorKind>,
 }
 
 /// What went wrong in an actor file.
@@ -31,6 +32,9 @@ pub enum ActorErrorKind {
     /// Two components of the same type in one actor.
     #[error("actor `{actor}`: component {component} appears more than once; an actor has at most one of each")]
     DuplicateComponent { actor: String, component: &'static str },
+    /// A key bound by two components (of this actor or of one already live).
+    #[error("actor `{actor}`: component {component}: {field}: {key:?} is already bound by {other}")]
+    KeyBoundTwice { actor: String, component: &'static str, field: String, key: Key, other: String },
     /// `name: ""`.
     #[error("actor name is empty")]
     EmptyName,
@@ -41,7 +45,7 @@ pub enum ActorErrorKind {
 
 impl ActorError {
     pub(crate) fn new(file: impl Into<PathBuf>, location: Option<Location>, kind: ActorErrorKind) -> Self {
-        Self { file: file.into().into_boxed_path(), location, kind }
+        Self { file: file.into().into_boxed_path(), location, kind: Box::new(kind) }
     }
 
     /// The actor file.

@@ -87,8 +87,51 @@ impl<D: ComponentDefinition> ActorFactory<D> {
             }
         }
 
-        Ok(world.spawn(Actor::new(name, file.to_path_buf()), components))
+        check_keys(file, text, &name, &names, &components, world)?;
+        let named = names.into_iter().zip(components).collect();
+        Ok(world.spawn(Actor::new(name, file.to_path_buf()), named))
     }
+}
+
+/// Every key has one meaning: none of the new actor's components binds a key
+/// another of them, or a component of a live actor, already binds.
+fn check_keys(
+    file: &Path,
+    text: &str,
+    actor: &str,
+    names: &[&'static str],
+    components: &[Box<dyn super::Component>],
+    world: &World,
+) -> Result<(), ActorError> {
+    let mut claimed: Vec<(crate::input::Key, String)> = Vec::new();
+    for (component, &name) in components.iter().zip(names) {
+        for binding in component.key_bindings() {
+            let field = binding.field.join(".");
+            let live = world.key_binding(binding.key).map(|bound| {
+                let owner = world.actor(bound.actor).expect("bindings are of live actors");
+                format!(
+                    "{} {} of actor `{}` ({})",
+                    bound.component,
+                    bound.field,
+                    owner.name(),
+                    owner.source().display()
+                )
+            });
+            let here = || claimed.iter().find(|(key, _)| *key == binding.key).map(|(_, other)| other.clone());
+            if let Some(other) = live.or_else(here) {
+                let kind = ActorErrorKind::KeyBoundTwice {
+                    actor: actor.to_string(),
+                    component: name,
+                    field,
+                    key: binding.key,
+                    other,
+                };
+                return Err(ActorError::new(file, Some(data::locate_in(text, name, binding.field)), kind));
+            }
+            claimed.push((binding.key, format!("{name} {field} of this actor")));
+        }
+    }
+    Ok(())
 }
 
 fn from_data(error: DataError, kind: fn(String) -> ActorErrorKind) -> ActorError {
@@ -128,6 +171,36 @@ mod tests {
         let e = error("Actor(\n  name: \"knight\",\n  components: [\n    Health(\n      points: -1)])");
         assert_eq!(e.location(), Some(Location { line: 5, col: 7 }));
         assert_eq!(e.to_string(), "t.ron:5:7: actor `knight`: component Health: points: must be > 0 (got -1)");
+    }
+
+    #[test]
+    fn a_key_bound_twice_fails_the_actor_that_binds_it_second() {
+        // twice in one component
+        let e = error("Actor(name: \"gun\",\n components: [Trigger(fire: Space,\n  reload: Space)])");
+        assert_eq!(e.location(), Some(Location { line: 3, col: 3 }));
+        assert!(
+            e.to_string().ends_with("component Trigger: reload: Space is already bound by Trigger fire of this actor"),
+            "{e}"
+        );
+        // by a live actor: the second file is refused, naming the first
+        let mut world = World::new();
+        let factory = ActorFactory::<TestComponent>::new();
+        let first = factory
+            .load_str(
+                Path::new("a.ron"),
+                "Actor(name: \"a\", components: [Trigger(fire: Space, reload: R)])",
+                &mut world,
+            )
+            .expect("free keys");
+        let text = "Actor(name: \"b\", components: [\n  Trigger(reload: F,\n    fire: R)])";
+        let e = factory.load_str(Path::new("b.ron"), text, &mut world).expect_err("R is bound");
+        assert_eq!(e.location(), Some(Location { line: 3, col: 5 }));
+        assert!(e.to_string().starts_with("b.ron:3:5: actor `b`: component Trigger: fire: R is already bound"), "{e}");
+        assert!(e.to_string().contains("Trigger reload of actor `a` (a.ron)"), "{e}");
+        assert_eq!(world.len(), 1);
+        // once the first actor is gone its keys are free
+        world.remove_actor(first);
+        factory.load_str(Path::new("b.ron"), text, &mut world).expect("R is free again");
     }
 
     #[test]

@@ -17,7 +17,7 @@ mod siblings;
 mod test_support;
 mod world;
 
-pub use component::{Component, ComponentDefinition, ComponentError};
+pub use component::{Component, ComponentDefinition, ComponentError, KeyBinding};
 pub use error::{ActorError, ActorErrorKind};
 pub use factory::ActorFactory;
 pub use id::{Actor, ActorId};

@@ -1,16 +1,31 @@
 //! Component definitions for the actor module's tests: a `Health` that must
-//! be positive and a `Shield` that needs a `Health` sibling at least as
-//! strong (post-init).
+//! be positive, a `Shield` that needs a `Health` sibling at least as
+//! strong (post-init) and a `Trigger` that binds two keys.
 
 use serde::Deserialize;
 
-use super::{Component, ComponentDefinition, ComponentError, Siblings};
+use super::{Component, ComponentDefinition, ComponentError, KeyBinding, Siblings};
 use crate::event::EventManager;
+use crate::input::Key;
 
 #[derive(Deserialize)]
 pub(crate) enum TestComponent {
     Health(HealthDef),
     Shield(ShieldDef),
+    Trigger(Trigger),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Trigger {
+    fire: Key,
+    reload: Key,
+}
+
+impl Component for Trigger {
+    fn key_bindings(&self) -> Vec<KeyBinding> {
+        vec![KeyBinding { field: &["fire"], key: self.fire }, KeyBinding { field: &["reload"], key: self.reload }]
+    }
 }
 
 #[derive(Deserialize)]
@@ -57,6 +72,7 @@ impl ComponentDefinition for TestComponent {
         match self {
             Self::Health(_) => "Health",
             Self::Shield(_) => "Shield",
+            Self::Trigger(_) => "Trigger",
         }
     }
 
@@ -67,6 +83,7 @@ impl ComponentDefinition for TestComponent {
             }
             Self::Health(HealthDef { points }) => Box::new(Health { points, ticks: 0 }),
             Self::Shield(ShieldDef { strength }) => Box::new(Shield { strength, protects: 0 }),
+            Self::Trigger(trigger) => Box::new(trigger),
         })
     }
 }

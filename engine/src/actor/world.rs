@@ -7,6 +7,7 @@ use slotmap::{SecondaryMap, SlotMap};
 
 use super::{Actor, ActorId, Component};
 use crate::event::EventManager;
+use crate::input::Key;
 
 /// The live actors and, per component type, a map from actor to component.
 ///
@@ -17,6 +18,18 @@ pub struct World {
     actors: SlotMap<ActorId, Actor>,
     storages: Vec<Storage>,
     storage_of: HashMap<TypeId, usize>,
+    /// Every key a live component binds.
+    keys: Vec<BoundKey>,
+}
+
+/// A key bound by a component of a live actor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundKey {
+    pub key: Key,
+    pub actor: ActorId,
+    /// The component's name as written, and the field that binds the key.
+    pub component: &'static str,
+    pub field: String,
 }
 
 /// The components of one type, by actor.
@@ -28,10 +41,19 @@ impl World {
     }
 
     /// Inserts an actor with its components, at most one of each type (the
-    /// factory checks that before building).
-    pub(crate) fn spawn(&mut self, actor: Actor, components: Vec<Box<dyn Component>>) -> ActorId {
+    /// factory checks that before building), named as written; their key
+    /// bindings are registered (the factory checks they are free).
+    pub(crate) fn spawn(&mut self, actor: Actor, components: Vec<(&'static str, Box<dyn Component>)>) -> ActorId {
         let id = self.actors.insert(actor);
-        for component in components {
+        for (name, component) in components {
+            for binding in component.key_bindings() {
+                self.keys.push(BoundKey {
+                    key: binding.key,
+                    actor: id,
+                    component: name,
+                    field: binding.field.join("."),
+                });
+            }
             let type_id = (&*component as &dyn Any).type_id();
             let storages = &mut self.storages;
             let index = *self.storage_of.entry(type_id).or_insert_with(|| {
@@ -46,6 +68,7 @@ impl World {
     /// Removes the actor and all its components; `None` if it was not live.
     pub fn remove_actor(&mut self, id: ActorId) -> Option<Actor> {
         let actor = self.actors.remove(id)?;
+        self.keys.retain(|bound| bound.actor != id);
         for storage in &mut self.storages {
             storage.remove(id);
         }
@@ -55,6 +78,11 @@ impl World {
     /// The actor, if it is live.
     pub fn actor(&self, id: ActorId) -> Option<&Actor> {
         self.actors.get(id)
+    }
+
+    /// The live binding of `key`, if a component binds it.
+    pub fn key_binding(&self, key: Key) -> Option<&BoundKey> {
+        self.keys.iter().find(|bound| bound.key == key)
     }
 
     /// How many actors are live.
@@ -112,7 +140,7 @@ mod tests {
 
     fn spawn_health(world: &mut World, name: &str, points: i32) -> ActorId {
         let actor = Actor::new(name.into(), PathBuf::from("t.ron"));
-        world.spawn(actor, vec![Box::new(Health { points, ticks: 0 })])
+        world.spawn(actor, vec![("Health", Box::new(Health { points, ticks: 0 }))])
     }
 
     #[test]

@@ -5,7 +5,7 @@ use serde::Deserialize;
 
 use super::Camera;
 use super::pose::MAX_ELEVATION_DEGREES;
-use crate::actor::ComponentError;
+use crate::actor::{ComponentError, KeyBinding};
 use crate::input::Key;
 
 /// A camera's data: its home pose (where `reset` returns), lens and speeds.
@@ -39,7 +39,8 @@ pub struct CameraDef {
     pub frame_scene: bool,
 }
 
-/// The camera's keys; each must be different.
+/// The camera's keys; each must be different, and free of every other
+/// component's (the actor factory checks them all together).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct KeyBindings {
@@ -78,15 +79,17 @@ impl Default for KeyBindings {
 }
 
 impl KeyBindings {
-    fn all(&self) -> [(&'static str, Key); 7] {
+    /// Each key with the path of the field that binds it in a camera definition.
+    pub fn all(&self) -> [KeyBinding; 7] {
+        let bind = |field, key| KeyBinding { field, key };
         [
-            ("forward", self.forward),
-            ("back", self.back),
-            ("left", self.left),
-            ("right", self.right),
-            ("up", self.up),
-            ("down", self.down),
-            ("reset", self.reset),
+            bind(&["bindings", "forward"], self.forward),
+            bind(&["bindings", "back"], self.back),
+            bind(&["bindings", "left"], self.left),
+            bind(&["bindings", "right"], self.right),
+            bind(&["bindings", "up"], self.up),
+            bind(&["bindings", "down"], self.down),
+            bind(&["bindings", "reset"], self.reset),
         ]
     }
 }
@@ -139,12 +142,6 @@ impl CameraDef {
                 return Err(ComponentError::new(field, format!("must be >= 0 (got {speed})")));
             }
         }
-        let keys = self.bindings.all();
-        for (i, (action, key)) in keys.iter().enumerate() {
-            if let Some((other, _)) = keys[..i].iter().find(|(_, k)| k == key) {
-                return Err(ComponentError::new("bindings", format!("{key:?} is bound to both {other} and {action}")));
-            }
-        }
         Ok(())
     }
 }
@@ -191,7 +188,5 @@ mod tests {
         assert_eq!(invalid_field(CameraDef { position: Vec3::NAN, ..base.clone() }), "position");
         assert_eq!(invalid_field(CameraDef { target: base.position, ..base.clone() }), "target");
         assert_eq!(invalid_field(CameraDef { target: base.position - Vec3::Y, ..base.clone() }), "target");
-        let bindings = KeyBindings { back: Key::W, ..KeyBindings::default() };
-        assert_eq!(invalid_field(CameraDef { bindings, ..base }), "bindings");
     }
 }

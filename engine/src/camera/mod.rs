@@ -22,7 +22,7 @@ pub use def::{CameraDef, KeyBindings};
 
 use glam::{Mat4, Vec2, Vec3};
 
-use crate::actor::Component;
+use crate::actor::{Component, KeyBinding};
 use crate::event::EventManager;
 use crate::input::{InputState, MouseButton};
 use pose::Pose;
@@ -112,6 +112,10 @@ impl Camera {
 }
 
 impl Component for Camera {
+    fn key_bindings(&self) -> Vec<KeyBinding> {
+        self.settings.bindings.all().to_vec()
+    }
+
     /// Reads this frame's input events, then flies, orbits, pans, zooms and
     /// resets, as the [module docs](self) describe.
     fn update(&mut self, dt: f64, events: &mut EventManager) {

@@ -8,11 +8,9 @@
 mod capture;
 mod frame_stats;
 mod scene_list;
-mod viewer_command;
 mod water_app;
 
 pub use capture::{Capture, CaptureSettings};
 pub use frame_stats::{FrameStats, SceneInfo};
 pub use scene_list::SceneList;
-pub use viewer_command::ViewerCommand;
 pub use water_app::{AppSetup, WaterApp};

@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use engine::actor::{ActorId, World};
 use engine::app::{AppLogic, Flow};
+use engine::app_control::ControlKeys;
 use engine::camera::Camera;
 use engine::compute::OpenCLSystem;
 use engine::event::{AppPause, EventManager, EventReader, KeyInput};
@@ -14,8 +15,8 @@ use engine::render::{AppWindow, BillboardRenderer, Lighting, Particles, RenderEr
 use glam::{Mat4, Vec3};
 use glium::Surface;
 
-use super::{Capture, FrameStats, SceneInfo, SceneList, ViewerCommand};
-use crate::components::{GameActorFactory, WaterLogic, WaterModel, WaterRender};
+use super::{Capture, FrameStats, SceneInfo, SceneList};
+use crate::components::{GameActorFactory, ViewerCommand, ViewerKeys, WaterLogic, WaterModel, WaterRender};
 use crate::error::GameError;
 use crate::render::{BACKGROUND, WaterParticles, framing};
 use crate::scene::{Scene, load_scene};
@@ -26,7 +27,7 @@ const TITLE_PERIOD: f64 = 0.25;
 
 /// What the app needs before the window opens.
 pub struct AppSetup {
-    /// `data/actors/`: camera.ron and water.ron.
+    /// `data/actors/`: camera.ron, water.ron and controls.ron.
     pub actors_dir: PathBuf,
     /// The scene to start with; `None`: the water actor's.
     pub scene: Option<PathBuf>,
@@ -58,6 +59,7 @@ pub struct WaterApp {
     world: World,
     camera: ActorId,
     water: ActorId,
+    controls: ActorId,
     scene_path: PathBuf,
     scene: Scene,
     scenes: SceneList,
@@ -80,6 +82,8 @@ impl WaterApp {
         let load = |name: &str, world: &mut World| factory.load_file(&setup.actors_dir.join(name), world);
         let camera = load("camera.ron", &mut world).map_err(engine::data::DataError::from)?;
         let water = load("water.ron", &mut world).map_err(engine::data::DataError::from)?;
+        // after the camera: a key bound in both is refused here, in controls.ron
+        let controls = load("controls.ron", &mut world).map_err(engine::data::DataError::from)?;
         let scene_path = match &setup.scene {
             Some(path) => path.clone(),
             None => world.get::<WaterModel>(water).map(|model| model.scene().to_path_buf()).unwrap_or_default(),
@@ -91,6 +95,7 @@ impl WaterApp {
             world,
             camera,
             water,
+            controls,
             scene_path,
             scene,
             scenes,
@@ -103,6 +108,11 @@ impl WaterApp {
             last_title: None,
             framed: false,
         })
+    }
+
+    /// The app's quit, pause and step keys, from controls.ron.
+    pub fn control_keys(&self) -> ControlKeys {
+        self.world.get::<ControlKeys>(self.controls).copied().unwrap_or_default()
     }
 
     /// Restarts the simulation on the scene at `path` (or reports why not and keeps the current one).
@@ -131,7 +141,7 @@ impl WaterApp {
             .key_input
             .read(events)
             .filter(|input| input.state == ButtonState::Pressed)
-            .filter_map(|input| ViewerCommand::for_key(input.key))
+            .filter_map(|input| self.world.get::<ViewerKeys>(self.controls)?.command(input.key))
             .collect();
         for command in commands {
             match command {

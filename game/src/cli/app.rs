@@ -2,7 +2,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use engine::app::run_app;
-use engine::app_control::ControlKeys;
 use engine::render::WindowSettings;
 
 use crate::app::{AppSetup, Capture, CaptureSettings, WaterApp};
@@ -46,6 +45,7 @@ pub fn app(args: &AppArgs) -> Result<ExitCode, GameError> {
     };
     let app = WaterApp::new(setup)?;
     let window = WindowSettings { title: "sph".into(), width: args.width, height: args.height, vsync: !args.no_vsync };
-    run_app(window, ControlKeys::default(), app)?;
+    let keys = app.control_keys();
+    run_app(window, keys, app)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,6 +1,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use engine::actor::World;
 use engine::data::{self, DataError};
 
 use crate::scene;
@@ -9,8 +10,10 @@ use crate::scene;
 /// and prints every error as `FILE:LINE:COL: message`. Exit 1 on any error.
 pub fn check(files: &[PathBuf]) -> ExitCode {
     let mut failed = false;
+    // the actor files go into one world, as the app loads them together
+    let mut actors = World::new();
     for file in files {
-        match check_file(file) {
+        match check_file(file, &mut actors) {
             Ok(kind) => println!("{}: ok ({kind})", file.display()),
             Err(error) => {
                 failed = true;
@@ -21,12 +24,13 @@ pub fn check(files: &[PathBuf]) -> ExitCode {
     if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS }
 }
 
-/// Checks one file: a scene (`Scene(...)`) or an actor (`Actor(...)`).
-pub fn check_file(file: &Path) -> Result<&'static str, DataError> {
+/// Checks one file: a scene (`Scene(...)`) or an actor (`Actor(...)`),
+/// loaded into `actors` beside those checked before.
+pub fn check_file(file: &Path, actors: &mut World) -> Result<&'static str, DataError> {
     let text = data::read_text(file)?;
     match first_identifier(&text) {
         Some("Scene") => scene::parse_scene(file, &text).map(|_| "scene"),
-        Some("Actor") => crate::components::check_actor(file, &text).map(|_| "actor"),
+        Some("Actor") => crate::components::check_actor(file, &text, actors).map(|_| "actor"),
         _ => Err(DataError::new(
             file,
             Some(data::Location { line: 1, col: 1 }),

@@ -12,10 +12,12 @@
 //! )
 //! ```
 
+mod viewer_keys;
 mod water_logic;
 mod water_model;
 mod water_render;
 
+pub use viewer_keys::{ViewerCommand, ViewerKeys};
 pub use water_logic::{WaterLogic, WaterLogicDef};
 pub use water_model::{WaterModel, WaterModelDef};
 pub use water_render::{ColorField, WaterRender, WaterRenderDef};
@@ -23,6 +25,7 @@ pub use water_render::{ColorField, WaterRender, WaterRenderDef};
 use std::path::Path;
 
 use engine::actor::{ActorFactory, Component, ComponentDefinition, ComponentError, World};
+use engine::app_control::ControlKeys;
 use engine::camera::CameraDef;
 use engine::data::DataError;
 use serde::Deserialize;
@@ -30,6 +33,9 @@ use serde::Deserialize;
 /// Every component an actor file may name.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 pub enum GameComponent {
+    /// The app's quit, pause and step keys.
+    AppControls(ControlKeys),
+    ViewerKeys(ViewerKeys),
     Camera(CameraDef),
     WaterModel(WaterModelDef),
     WaterLogic(WaterLogicDef),
@@ -39,15 +45,18 @@ pub enum GameComponent {
 /// The actor factory for the game's actor files.
 pub type GameActorFactory = ActorFactory<GameComponent>;
 
-/// Builds the actor of an actor file into a scratch world, as the app
-/// would, and reports the first error (`sph check` uses it).
-pub fn check_actor(file: &Path, text: &str) -> Result<(), DataError> {
-    GameActorFactory::new().load_str(file, text, &mut World::new()).map(|_| ()).map_err(DataError::from)
+/// Builds the actor of an actor file into `world`, as the app would, and
+/// reports the first error (`sph check` loads the actor files it is given
+/// into one world, so a key bound in two of them is found too).
+pub fn check_actor(file: &Path, text: &str, world: &mut World) -> Result<(), DataError> {
+    GameActorFactory::new().load_str(file, text, world).map(|_| ()).map_err(DataError::from)
 }
 
 impl ComponentDefinition for GameComponent {
     fn name(&self) -> &'static str {
         match self {
+            Self::AppControls(_) => "AppControls",
+            Self::ViewerKeys(_) => "ViewerKeys",
             Self::Camera(_) => "Camera",
             Self::WaterModel(_) => "WaterModel",
             Self::WaterLogic(_) => "WaterLogic",
@@ -57,6 +66,8 @@ impl ComponentDefinition for GameComponent {
 
     fn build(self) -> Result<Box<dyn Component>, ComponentError> {
         Ok(match self {
+            Self::AppControls(keys) => Box::new(keys),
+            Self::ViewerKeys(keys) => Box::new(keys.build()?),
             Self::Camera(def) => Box::new(def.build()?),
             Self::WaterModel(def) => Box::new(def.build()?),
             Self::WaterLogic(def) => Box::new(def.build()?),
