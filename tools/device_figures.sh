@@ -3,8 +3,8 @@
 #   tools/device_figures.sh BINARY OUT PART [DEVICE]
 # PART `speed`: sph devices; sph bench of the dam break at 16k/130k/1M fluid
 #   particles and of SPHERIC test 2 at 0.01 and 0.006 m (h = 1.3 dp and, as
-#   DualSPHysics, 2 dp), each search; the 2D dam break's per-step overhead;
-#   the scaling chart from 1e4 to 1e7 particles.
+#   DualSPHysics, 2 dp), each search; the 2D dam break's per-step overhead.
+# PART `scaling`: the scaling chart from 1e4 to 1e7 particles, both searches.
 # PART `render`: sph bench --render, whole frames headless at 130k and 1M
 #   fluid particles (the GPU's EGL must be set up, see the device README).
 # PART `studies`: both studies (their wall time is in the logs).
@@ -38,6 +38,8 @@ speed)
         --csv "$out/bench_spheric.csv"
     step bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --searches cell-list,cell-list-fused,octant-map \
         --csv "$out/bench_spheric_h2.csv"
+    ;;
+scaling)
     step scaling bench --device "$device" --sizes 10000,30000,100000,300000,1000000,3000000,10000000 --steps 10 \
         --searches cell-list,octant-map --csv "$out/scaling.csv" --chart "$out/scaling.png"
     ;;
@@ -62,7 +64,7 @@ baseline)
     step base_run_2d run "$scenes/dam_break_2d.ron" --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
 *)
-    echo "PART must be speed, render, studies, validate or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate or baseline" >&2
     exit 1
     ;;
 esac
