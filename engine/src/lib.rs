@@ -5,7 +5,6 @@
 
 pub mod actor;
 pub mod app;
-pub mod app_control;
 pub mod camera;
 pub mod compute;
 pub mod data;

@@ -6,10 +6,11 @@ use std::path::Path;
 use std::time::Duration;
 
 use engine::actor::{ActorId, World};
-use engine::app_control::{AppControl, ControlKeys};
+use engine::app::{AppControl, AppPause, AppQuit, ControlKeys};
 use engine::camera::Camera;
-use engine::event::{AppPause, AppQuit, EventManager, KeyInput, MouseButtonInput, MouseMoved, UpdateReport};
+use engine::event::{EventManager, UpdateReport};
 use engine::input::{ButtonState, Key, MouseButton};
+use engine::input::{KeyInput, MouseButtonInput, MouseMoved};
 use game::components::GameActorFactory;
 use glam::{Vec2, Vec3};
 

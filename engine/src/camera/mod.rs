@@ -137,8 +137,8 @@ fn home_pose(settings: &CameraDef) -> Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::event::{KeyInput, MouseButtonInput, MouseMoved, MouseScrolled};
     use crate::input::{ButtonState, Key};
+    use crate::input::{KeyInput, MouseButtonInput, MouseMoved, MouseScrolled};
     use std::time::Duration;
 
     const EPS: f32 = 1e-5;

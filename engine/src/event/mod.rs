@@ -2,7 +2,9 @@
 //! per-frame time budget (after *Game Coding Complete*, chapter 11).
 //!
 //! An event is any `'static + Send` Rust type ([`Event`]); there are no
-//! integer ids and no downcasting at call sites. Each event type gets its own
+//! integer ids and no downcasting at call sites. This module is the
+//! mechanism only: the events themselves live with their senders (input
+//! events in `input`, the app's in `app`, the game's in the game). Each event type gets its own
 //! double-buffered queue of delivered events (like bevy's `Events<T>`), read
 //! through [`EventReader`]s that each keep their own cursor, and its own list
 //! of listener callbacks (the book's delegates).
@@ -32,7 +34,6 @@
 //!   event, one that skips two updates misses events.
 
 mod channel;
-mod engine_events;
 mod listener;
 mod manager;
 mod pending;
@@ -40,10 +41,6 @@ mod queue;
 mod reader;
 mod sender;
 
-pub use engine_events::{
-    AppPause, AppQuit, AppStep, FrameBegin, FrameEnd, KeyInput, MouseButtonInput, MouseMoved, MouseScrolled,
-    WindowClosed, WindowResized,
-};
 pub use listener::ListenerId;
 pub use manager::{EventManager, UpdateReport};
 pub use reader::EventReader;

@@ -1,11 +1,15 @@
-//! Input vocabulary (keys, mouse buttons) and [`InputState`], which turns
-//! input events into what is held and dragged. Nothing here talks to a
-//! window: the window code queues input events, systems read them.
+//! Input: its vocabulary (keys, mouse buttons), the events of the window
+//! system, the [`InputManager`] that turns winit's window events into them,
+//! and [`InputState`], which turns them into what is held and dragged.
 
 mod button;
+mod events;
 mod key;
+mod manager;
 mod state;
 
 pub use button::{ButtonState, MouseButton};
+pub use events::{KeyInput, MouseButtonInput, MouseMoved, MouseScrolled, WindowClosed, WindowResized};
 pub use key::Key;
+pub use manager::{InputManager, key_from_winit};
 pub use state::InputState;

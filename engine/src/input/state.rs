@@ -6,7 +6,8 @@ use std::collections::{HashMap, HashSet};
 use glam::Vec2;
 
 use super::{ButtonState, Key, MouseButton};
-use crate::event::{EventManager, EventReader, KeyInput, MouseButtonInput, MouseMoved, MouseScrolled};
+use super::{KeyInput, MouseButtonInput, MouseMoved, MouseScrolled};
+use crate::event::{EventManager, EventReader};
 
 /// Follows [`KeyInput`], [`MouseButtonInput`], [`MouseMoved`] and
 /// [`MouseScrolled`] events through its own readers. Call

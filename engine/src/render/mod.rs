@@ -5,7 +5,6 @@
 mod billboard;
 mod color_map;
 mod headless;
-mod input_manager;
 mod offscreen;
 mod target;
 mod window;
@@ -15,7 +14,6 @@ use std::path::PathBuf;
 pub use billboard::{BillboardRenderer, Lighting, Particles};
 pub use color_map::ColorMap;
 pub use headless::HeadlessContext;
-pub use input_manager::{InputManager, key_from_winit};
 pub use offscreen::OffscreenRenderer;
 pub use target::OffscreenTarget;
 pub use window::{AppWindow, WindowSettings};

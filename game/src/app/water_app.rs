@@ -5,12 +5,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use engine::actor::{ActorId, World};
-use engine::app::{AppLogic, Flow};
-use engine::app_control::ControlKeys;
+use engine::app::{AppLogic, AppPause, ControlKeys, Flow};
 use engine::camera::Camera;
 use engine::compute::OpenCLSystem;
-use engine::event::{AppPause, EventManager, EventReader, KeyInput};
-use engine::input::ButtonState;
+use engine::event::{EventManager, EventReader};
+use engine::input::{ButtonState, KeyInput};
 use engine::render::{AppWindow, BillboardRenderer, Lighting, Particles, RenderError};
 use glam::{Mat4, Vec3};
 use glium::Surface;

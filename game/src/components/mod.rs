@@ -25,7 +25,7 @@ pub use water_render::{ColorField, WaterRender, WaterRenderDef};
 use std::path::Path;
 
 use engine::actor::{ActorFactory, Component, ComponentDefinition, ComponentError, World};
-use engine::app_control::ControlKeys;
+use engine::app::ControlKeys;
 use engine::camera::CameraDef;
 use engine::data::DataError;
 use serde::Deserialize;

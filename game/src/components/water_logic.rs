@@ -3,7 +3,8 @@
 //! due and runs them on the simulation.
 
 use engine::actor::{Component, ComponentError};
-use engine::event::{AppPause, AppStep, EventManager, EventReader};
+use engine::app::{AppPause, AppStep};
+use engine::event::{EventManager, EventReader};
 use serde::Deserialize;
 
 /// `WaterLogic(substeps_per_frame: 4, paused: false)`.

@@ -1,10 +1,11 @@
-//! The events the engine itself sends; the game defines its own the same way.
+//! The events of the window system, as the input manager queues them: keys,
+//! mouse, and the window's size and close button.
 //!
 //! Positions and deltas are in window pixels, x to the right, y down.
 
 use glam::Vec2;
 
-use crate::input::{ButtonState, Key, MouseButton};
+use super::{ButtonState, Key, MouseButton};
 
 /// The window's drawable area changed size (pixels).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,30 +45,3 @@ pub struct MouseMoved {
 pub struct MouseScrolled {
     pub delta: f32,
 }
-
-/// A frame starts; `dt` is the time (seconds) since the previous one began.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrameBegin {
-    pub frame: u64,
-    pub dt: f64,
-}
-
-/// A frame ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FrameEnd {
-    pub frame: u64,
-}
-
-/// The app should quit at the end of this frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AppQuit;
-
-/// The simulation is now paused (`true`) or running (`false`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AppPause {
-    pub paused: bool,
-}
-
-/// While paused, advance the simulation by one frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AppStep;

@@ -6,8 +6,10 @@ use glam::Vec2;
 use winit::event::{ElementState, MouseScrollDelta, WindowEvent};
 use winit::keyboard::{KeyCode, PhysicalKey};
 
-use crate::event::{EventManager, KeyInput, MouseButtonInput, MouseMoved, MouseScrolled, WindowClosed, WindowResized};
-use crate::input::{ButtonState, Key, MouseButton};
+use super::{
+    ButtonState, Key, KeyInput, MouseButton, MouseButtonInput, MouseMoved, MouseScrolled, WindowClosed, WindowResized,
+};
+use crate::event::EventManager;
 
 /// Pixels of a touchpad's pixel-precise scroll that count as one wheel line.
 const PIXELS_PER_LINE: f32 = 20.0;

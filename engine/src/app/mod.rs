@@ -14,9 +14,15 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::WindowId;
 
-use crate::app_control::{AppControl, ControlKeys};
-use crate::event::{AppQuit, EventManager, EventReader, FrameBegin, FrameEnd, WindowClosed};
-use crate::render::{AppWindow, InputManager, RenderError, WindowSettings};
+mod control;
+mod events;
+
+pub use control::{AppControl, ControlKeys};
+pub use events::{AppPause, AppQuit, AppStep, FrameBegin, FrameEnd};
+
+use crate::event::{EventManager, EventReader};
+use crate::input::{InputManager, WindowClosed};
+use crate::render::{AppWindow, RenderError, WindowSettings};
 
 /// Time per frame the event manager may spend delivering events.
 pub const EVENT_BUDGET: Duration = Duration::from_millis(2);

@@ -3,9 +3,10 @@
 
 use serde::Deserialize;
 
+use super::{AppPause, AppQuit, AppStep};
 use crate::actor::{Component, KeyBinding};
-use crate::event::{AppPause, AppQuit, AppStep, EventManager, EventReader, KeyInput};
-use crate::input::{ButtonState, Key};
+use crate::event::{EventManager, EventReader};
+use crate::input::{ButtonState, Key, KeyInput};
 
 /// Which keys control the app.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
