@@ -10,6 +10,7 @@ pub mod app;
 pub mod cli;
 pub mod components;
 pub mod error;
+pub mod events;
 pub mod output;
 // peer simulators on our scenes, only with their crates
 #[cfg(feature = "salva")]

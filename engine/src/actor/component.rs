@@ -11,7 +11,7 @@ use crate::input::Key;
 /// A piece of an actor's state and behaviour. Components of one actor are
 /// reached by type ([`World::get`](super::World::get),
 /// [`Siblings::get`]), never by downcasting at call sites.
-pub trait Component: Any + Send {
+pub trait Component: Any {
     /// Called once all components of the actor are built, before it goes
     /// live, with a view of the others; fails the actor on error.
     fn post_init(&mut self, _siblings: &Siblings) -> Result<(), ComponentError> {
@@ -55,10 +55,14 @@ impl ComponentError {
 /// The game's closed enum of component definitions, as written in actor
 /// files (`Camera(fov_degrees: 60.0)`); the factory is generic over it.
 pub trait ComponentDefinition: DeserializeOwned {
+    /// What building a component may use besides its data: the app's
+    /// systems (its OpenCL device, say), given to the factory once.
+    type Context;
+
     /// The variant's name as written in files (`"Camera"`), for errors and
     /// duplicate detection.
     fn name(&self) -> &'static str;
 
     /// Validates the data and builds the component (the book's `VInit`).
-    fn build(self) -> Result<Box<dyn Component>, ComponentError>;
+    fn build(self, context: &Self::Context) -> Result<Box<dyn Component>, ComponentError>;
 }

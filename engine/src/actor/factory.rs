@@ -26,20 +26,39 @@ struct ActorFile<D> {
 }
 
 /// Makes actors from RON files whose components are `D`s, the game's enum
-/// of component definitions.
-pub struct ActorFactory<D> {
+/// of component definitions, built with the systems in `D::Context`.
+pub struct ActorFactory<D: ComponentDefinition> {
+    context: D::Context,
     _definitions: PhantomData<fn() -> D>,
 }
 
-impl<D: ComponentDefinition> Default for ActorFactory<D> {
+impl<D: ComponentDefinition> Default for ActorFactory<D>
+where
+    D::Context: Default,
+{
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<D: ComponentDefinition> ActorFactory<D> {
+impl<D: ComponentDefinition> ActorFactory<D>
+where
+    D::Context: Default,
+{
+    /// A factory with the default context (no systems: what checking files needs).
     pub fn new() -> Self {
-        Self { _definitions: PhantomData }
+        Self::with_context(D::Context::default())
+    }
+}
+
+impl<D: ComponentDefinition> ActorFactory<D> {
+    /// A factory whose components are built with `context`.
+    pub fn with_context(context: D::Context) -> Self {
+        Self { context, _definitions: PhantomData }
+    }
+
+    pub fn context(&self) -> &D::Context {
+        &self.context
     }
 
     /// Reads the actor file and inserts its actor into `world`.
@@ -78,7 +97,7 @@ impl<D: ComponentDefinition> ActorFactory<D> {
         };
         let mut components = Vec::with_capacity(definitions.len());
         for (definition, &component) in definitions.into_iter().zip(&names) {
-            components.push(definition.build().map_err(|e| invalid(component, e))?);
+            components.push(definition.build(&self.context).map_err(|e| invalid(component, e))?);
         }
         for (i, &component) in names.iter().enumerate() {
             let (before, rest) = components.split_at_mut(i);

@@ -56,6 +56,11 @@ impl Component for Health {
     }
 }
 
+/// A shield of `strength` that protects nothing yet (tests that spawn directly).
+pub(crate) fn shield(strength: i32) -> Box<dyn Component> {
+    Box::new(Shield { strength, protects: 0 })
+}
+
 impl Component for Shield {
     fn post_init(&mut self, siblings: &Siblings) -> Result<(), ComponentError> {
         let health = siblings.get::<Health>().ok_or(ComponentError::new("strength", "a Shield needs a Health"))?;
@@ -68,6 +73,8 @@ impl Component for Shield {
 }
 
 impl ComponentDefinition for TestComponent {
+    type Context = ();
+
     fn name(&self) -> &'static str {
         match self {
             Self::Health(_) => "Health",
@@ -76,7 +83,7 @@ impl ComponentDefinition for TestComponent {
         }
     }
 
-    fn build(self) -> Result<Box<dyn Component>, ComponentError> {
+    fn build(self, _context: &()) -> Result<Box<dyn Component>, ComponentError> {
         Ok(match self {
             Self::Health(HealthDef { points }) if points <= 0 => {
                 return Err(ComponentError::new("points", format!("must be > 0 (got {points})")));

@@ -108,6 +108,28 @@ impl World {
         component.downcast_mut()
     }
 
+    /// The actor's components of types `A` and `B` (two different types),
+    /// both mutably: what a system working on two siblings needs.
+    ///
+    /// # Panics
+    /// If `A` and `B` are the same type.
+    pub fn pair_mut<A: Component, B: Component>(&mut self, id: ActorId) -> Option<(&mut A, &mut B)> {
+        let (a, b) = (*self.storage_of.get(&TypeId::of::<A>())?, *self.storage_of.get(&TypeId::of::<B>())?);
+        assert_ne!(a, b, "pair_mut of one component type");
+        let (first, second) = if a < b { (a, b) } else { (b, a) };
+        let (low, high) = self.storages.split_at_mut(second);
+        let (at_first, at_second) = (low[first].get_mut(id)?, high[0].get_mut(id)?);
+        let (component_a, component_b) = if a < b { (at_first, at_second) } else { (at_second, at_first) };
+        let component_a: &mut dyn Any = &mut **component_a;
+        let component_b: &mut dyn Any = &mut **component_b;
+        Some((component_a.downcast_mut()?, component_b.downcast_mut()?))
+    }
+
+    /// The actors that have a component of type `C`.
+    pub fn actors_with<C: Component>(&self) -> Vec<ActorId> {
+        self.storage::<C>().map_or(Vec::new(), |storage| storage.keys().collect())
+    }
+
     /// Every component of type `C`, with its actor.
     pub fn components<C: Component>(&self) -> impl Iterator<Item = (ActorId, &C)> {
         self.storage::<C>().into_iter().flat_map(|storage| {
@@ -151,6 +173,22 @@ mod tests {
         assert!(world.get::<Shield>(id).is_none());
         world.get_mut::<Health>(id).expect("health").points = 7;
         assert_eq!(world.get::<Health>(id).map(|h| h.points), Some(7));
+    }
+
+    #[test]
+    fn two_siblings_are_borrowed_mutably_together() {
+        let mut world = World::new();
+        let actor = Actor::new("knight".into(), PathBuf::from("t.ron"));
+        let shield = crate::actor::test_support::shield(2);
+        let id = world.spawn(actor, vec![("Health", Box::new(Health { points: 5, ticks: 0 })), ("Shield", shield)]);
+        let (health, shield) = world.pair_mut::<Health, Shield>(id).expect("both");
+        health.points += shield.protects + 1;
+        let (shield, health) = world.pair_mut::<Shield, Health>(id).expect("either order");
+        shield.protects = health.points;
+        assert_eq!(world.get::<Shield>(id).map(|s| s.protects), Some(6));
+        assert_eq!(world.actors_with::<Shield>(), [id]);
+        let lone = spawn_health(&mut world, "squire", 1);
+        assert!(world.pair_mut::<Health, Shield>(lone).is_none());
     }
 
     #[test]

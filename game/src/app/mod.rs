@@ -1,9 +1,9 @@
 //! `sph app`: the sample app in a window. The engine's loop turns window
-//! input into events; [`WaterApp`] steps the fluid `substeps_per_frame`
-//! times per frame (Space pauses, N steps one frame while paused) and draws
-//! it through the camera actor. Viewer keys: Backspace resets the scene,
-//! 1-9 switch to the sorted scenes of `data/scenes/`, C cycles the colour
-//! field, F shows or hides the statistics in the title, Escape quits.
+//! input into events; the water actor's `WaterModel` owns the simulation and
+//! its `WaterLogic` steps it `substeps_per_frame` times per frame
+//! (`components::step_fluid`, which sends `FluidStepped` and
+//! `SimulationUnstable`); [`WaterApp`] draws what the model holds through the
+//! camera actor and follows the viewer keys of `data/actors/controls.ron`.
 
 mod capture;
 mod frame_stats;

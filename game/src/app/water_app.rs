@@ -15,11 +15,14 @@ use glam::{Mat4, Vec3};
 use glium::Surface;
 
 use super::{Capture, FrameStats, SceneInfo, SceneList};
-use crate::components::{GameActorFactory, ViewerCommand, ViewerKeys, WaterLogic, WaterModel, WaterRender};
+use crate::components::{
+    GameActorFactory, GameContext, ViewerCommand, ViewerKeys, WaterLogic, WaterModel, WaterRender, step_fluid,
+};
 use crate::error::GameError;
+use crate::events::{SceneLoaded, SimulationUnstable};
 use crate::render::{BACKGROUND, WaterParticles, framing};
-use crate::scene::{Scene, load_scene};
-use crate::sph::{Simulation, SimulationError};
+use crate::scene::Scene;
+use crate::sph::Simulation;
 
 /// Seconds between title updates.
 const TITLE_PERIOD: f64 = 0.25;
@@ -39,31 +42,32 @@ pub struct AppSetup {
     pub capture: Option<Capture>,
 }
 
-/// The live state, made once the window exists.
+/// The GL side, made once the window exists.
 struct Live {
     // GL objects first: they drop before the window's context.
     renderer: BillboardRenderer,
     /// The boundary particles, uploaded once per scene when first shown.
     walls: BillboardRenderer,
     walls_uploaded: bool,
-    sim: Simulation,
-    cl: OpenCLSystem,
     /// The packed view read each frame (its allocation reused).
     points: Vec<[f32; 4]>,
 }
 
-/// The fluid app: implements the engine's [`AppLogic`].
+/// The fluid app: implements the engine's [`AppLogic`]. Its world holds the
+/// camera, the water (whose `WaterModel` owns the simulation, stepped by
+/// [`step_fluid`] as its `WaterLogic` says) and the controls; it draws what
+/// the model holds and follows the logic's events.
 pub struct WaterApp {
     setup: AppSetup,
     world: World,
     camera: ActorId,
     water: ActorId,
     controls: ActorId,
-    scene_path: PathBuf,
-    scene: Scene,
+    device: String,
     scenes: SceneList,
     live: Option<Live>,
     key_input: EventReader<KeyInput>,
+    unstable_reports: EventReader<SimulationUnstable>,
     stats: FrameStats,
     frames_done: u64,
     show_info: bool,
@@ -74,20 +78,24 @@ pub struct WaterApp {
 }
 
 impl WaterApp {
-    /// Loads the camera and water actors and the scene (cheap checks, before any window or device).
+    /// Opens the OpenCL device and loads the camera, water and controls
+    /// actors (the water's model builds its simulation), before any window.
     pub fn new(setup: AppSetup) -> Result<Self, GameError> {
-        let factory = GameActorFactory::new();
+        let cl = OpenCLSystem::new(setup.device.as_deref())?;
+        if let Some(notice) = cl.notice() {
+            eprintln!("note: {notice}");
+        }
+        let device = cl.device().label();
+        let factory = GameActorFactory::with_context(GameContext { cl: Some(cl) });
         let mut world = World::new();
         let load = |name: &str, world: &mut World| factory.load_file(&setup.actors_dir.join(name), world);
         let camera = load("camera.ron", &mut world).map_err(engine::data::DataError::from)?;
         let water = load("water.ron", &mut world).map_err(engine::data::DataError::from)?;
         // after the camera: a key bound in both is refused here, in controls.ron
         let controls = load("controls.ron", &mut world).map_err(engine::data::DataError::from)?;
-        let scene_path = match &setup.scene {
-            Some(path) => path.clone(),
-            None => world.get::<WaterModel>(water).map(|model| model.scene().to_path_buf()).unwrap_or_default(),
-        };
-        let scene = load_scene(&scene_path)?;
+        if let (Some(path), Some(model)) = (&setup.scene, world.get_mut::<WaterModel>(water)) {
+            model.load(path)?;
+        }
         let scenes = SceneList::in_dir(&setup.scenes_dir);
         Ok(Self {
             setup,
@@ -95,11 +103,11 @@ impl WaterApp {
             camera,
             water,
             controls,
-            scene_path,
-            scene,
+            device,
             scenes,
             live: None,
             key_input: EventReader::default(),
+            unstable_reports: EventReader::default(),
             stats: FrameStats::default(),
             frames_done: 0,
             show_info: true,
@@ -114,28 +122,29 @@ impl WaterApp {
         self.world.get::<ControlKeys>(self.controls).copied().unwrap_or_default()
     }
 
-    /// Restarts the simulation on the scene at `path` (or reports why not and keeps the current one).
-    fn switch_to(&mut self, path: &Path) -> Result<(), GameError> {
-        let scene = match load_scene(path) {
-            Ok(scene) => scene,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return Ok(());
-            }
-        };
-        if let Some(live) = &mut self.live {
-            live.sim = Simulation::new(&live.cl, &scene)?;
-            live.walls_uploaded = false;
-            eprintln!("{}: {} fluid particles", scene.name, live.sim.fluid_count());
-        }
-        self.scene = scene;
-        self.scene_path = path.to_path_buf();
-        self.unstable = None;
-        self.framed = false;
-        Ok(())
+    fn model(&self) -> Option<&WaterModel> {
+        self.world.get::<WaterModel>(self.water)
     }
 
-    fn apply_viewer_keys(&mut self, events: &EventManager) -> Result<(), GameError> {
+    /// Restarts the fluid on the scene at `path` (or reports why not and keeps the current one).
+    fn switch_to(&mut self, path: &Path, events: &mut EventManager) {
+        let Some(model) = self.world.get_mut::<WaterModel>(self.water) else { return };
+        if let Err(e) = model.load(path) {
+            eprintln!("error: {e}");
+            return;
+        }
+        let scene = model.scene();
+        let fluid = model.simulation().map_or(0, Simulation::fluid_count);
+        eprintln!("{}: {fluid} fluid particles", scene.name);
+        events.queue(SceneLoaded { actor: self.water, name: scene.name.clone(), path: path.to_path_buf(), fluid });
+        if let Some(live) = &mut self.live {
+            live.walls_uploaded = false;
+        }
+        self.unstable = None;
+        self.framed = false;
+    }
+
+    fn apply_viewer_keys(&mut self, events: &mut EventManager) {
         let commands: Vec<ViewerCommand> = self
             .key_input
             .read(events)
@@ -144,9 +153,13 @@ impl WaterApp {
             .collect();
         for command in commands {
             match command {
-                ViewerCommand::ResetScene => self.switch_to(&self.scene_path.clone())?,
+                ViewerCommand::ResetScene => {
+                    if let Some(path) = self.model().map(|m| m.scene_path().to_path_buf()) {
+                        self.switch_to(&path, events);
+                    }
+                }
                 ViewerCommand::SwitchScene(index) => match self.scenes.get(index).map(Path::to_path_buf) {
-                    Some(path) => self.switch_to(&path)?,
+                    Some(path) => self.switch_to(&path, events),
                     None => eprintln!("no scene {} in {}", index + 1, self.setup.scenes_dir.display()),
                 },
                 ViewerCommand::CycleColorField => {
@@ -162,24 +175,16 @@ impl WaterApp {
                 }
             }
         }
-        Ok(())
     }
 
-    /// Runs the steps due this frame; returns the milliseconds spent.
-    fn simulate(&mut self) -> Result<f64, GameError> {
-        let due = self.world.get_mut::<WaterLogic>(self.water).map_or(0, WaterLogic::take_due_steps);
-        let Some(live) = &mut self.live else { return Ok(0.0) };
+    /// Runs the steps due this frame (the logic's system); returns the milliseconds spent.
+    fn simulate(&mut self, events: &mut EventManager) -> Result<f64, GameError> {
         let started = Instant::now();
-        if self.unstable.is_none() {
-            // the frame's steps as one batch on the device
-            match live.sim.advance(due as u64, f64::INFINITY) {
-                Ok(()) => {}
-                Err(SimulationError::Unstable(instability)) => {
-                    eprintln!("{instability}; Backspace restarts");
-                    self.unstable = Some(format!("unstable: {}", instability.cause));
-                }
-                Err(e) => return Err(e.into()),
-            }
+        step_fluid(&mut self.world, events)?;
+        for report in self.unstable_reports.read(events) {
+            eprintln!("{}; Backspace restarts", report.report);
+            let cause = report.report.split_once(": ").map_or(report.report.as_str(), |(_, cause)| cause);
+            self.unstable = Some(format!("unstable: {cause}"));
         }
         Ok(started.elapsed().as_secs_f64() * 1e3)
     }
@@ -187,28 +192,33 @@ impl WaterApp {
     /// Copies the particles device -> host -> GL vertex buffer and draws them into the window
     /// (and the capture target when this frame is saved).
     fn draw(&mut self, window: &AppWindow) -> Result<(), GameError> {
-        let Some(live) = &mut self.live else { return Ok(()) };
-        let display = window.display();
         let settings = self.world.get::<WaterRender>(self.water).map(|r| r.settings().clone()).unwrap_or_default();
+        let (Some(live), Some(model)) = (&mut self.live, self.world.get_mut::<WaterModel>(self.water)) else {
+            return Ok(());
+        };
+        let scene = model.scene().clone();
+        let Some(sim) = model.simulation_mut() else { return Ok(()) };
+        let display = window.display();
         // one device copy of positions and the coloured field, uploaded as it is
         let mut points = std::mem::take(&mut live.points);
-        live.sim.packed_view(WaterParticles::view_field(settings.color_field), &mut points)?;
-        let fluid = WaterParticles::packed(points, &self.scene, &settings);
+        sim.packed_view(WaterParticles::view_field(settings.color_field), &mut points)?;
+        let fluid = WaterParticles::packed(points, &scene, &settings);
         live.renderer.upload(display, &fluid.particles())?;
         let radius = fluid.radius;
         live.points = fluid.points;
-        let show_walls = settings.show_boundary && !live.sim.boundary_positions().is_empty();
+        let show_walls = settings.show_boundary && !sim.boundary_positions().is_empty();
         if show_walls && !live.walls_uploaded {
-            let points: Vec<[f32; 4]> = live.sim.boundary_positions().iter().map(|p| [p[0], p[1], p[2], 0.5]).collect();
+            let points: Vec<[f32; 4]> = sim.boundary_positions().iter().map(|p| [p[0], p[1], p[2], 0.5]).collect();
             let walls = Particles { points: &points, value_range: [0.0, 1.0], radius };
             live.walls.upload(display, &walls)?;
             live.walls_uploaded = true;
         }
         let size = window.size();
         if !self.framed {
-            frame_scene(&mut self.world, self.camera, &self.scene, size);
+            frame_scene(&mut self.world, self.camera, &scene, size);
             self.framed = true;
         }
+        let Some(live) = &self.live else { return Ok(()) };
         let (view, projection) = camera_matrices(&self.world, self.camera, size);
         let [r, g, b, a] = BACKGROUND;
         let mut target = display.draw();
@@ -230,25 +240,26 @@ impl WaterApp {
 
     fn update_title(&mut self, window: &AppWindow, paused: bool) {
         let due = self.last_title.is_none_or(|last| last.elapsed().as_secs_f64() >= TITLE_PERIOD);
-        let Some(live) = &self.live else { return };
+        let Some(model) = self.model() else { return };
         if !due {
             return;
         }
-        self.last_title = Some(Instant::now());
-        let device = live.cl.device().label();
         let state = match (&self.unstable, paused) {
             (Some(unstable), _) => unstable.as_str(),
             (None, true) => "paused",
             (None, false) => "",
         };
+        let sim = model.simulation();
         let info = SceneInfo {
-            scene: &self.scene.name,
-            particles: live.sim.fluid_count(),
-            simulated_seconds: live.sim.time(),
-            device: &device,
+            scene: &model.scene().name,
+            particles: sim.map_or(0, Simulation::fluid_count),
+            simulated_seconds: sim.map_or(0.0, Simulation::time),
+            device: &self.device,
             state,
         };
-        window.window().set_title(&self.stats.title(&info, self.show_info));
+        let title = self.stats.title(&info, self.show_info);
+        self.last_title = Some(Instant::now());
+        window.window().set_title(&title);
     }
 }
 
@@ -292,39 +303,34 @@ fn camera_matrices(world: &World, camera: ActorId, (width, height): (u32, u32)) 
 impl AppLogic for WaterApp {
     type Error = GameError;
 
-    /// Chooses the device, builds the simulation and the renderer on the window's context.
+    /// Builds the renderers on the window's context.
     fn start(&mut self, window: &AppWindow, events: &mut EventManager) -> Result<(), GameError> {
-        let cl = OpenCLSystem::new(self.setup.device.as_deref())?;
-        if let Some(notice) = cl.notice() {
-            eprintln!("note: {notice}");
-        }
-        let sim = Simulation::new(&cl, &self.scene)?;
         let renderer = BillboardRenderer::new(window.display(), Lighting::default())?;
         let mut walls = BillboardRenderer::new(window.display(), Lighting::default())?;
         walls.set_tint(WALL_TINT);
-        eprintln!(
-            "{}: {} fluid particles on {}; drawn by {}",
-            self.scene.name,
-            sim.fluid_count(),
-            cl.device().label(),
-            window.display().get_opengl_renderer_string()
-        );
-        let sharing = if cl.device().has_extension("cl_khr_gl_sharing") { "available but not used" } else { "absent" };
-        eprintln!("positions: device -> host -> GL vertex buffer once per frame (cl_khr_gl_sharing {sharing})");
+        if let Some(model) = self.model() {
+            let fluid = model.simulation().map_or(0, Simulation::fluid_count);
+            let name = &model.scene().name;
+            let renderer = window.display().get_opengl_renderer_string();
+            eprintln!("{name}: {fluid} fluid particles on {}; drawn by {renderer}", self.device);
+            let path = model.scene_path().to_path_buf();
+            events.queue(SceneLoaded { actor: self.water, name: name.clone(), path, fluid });
+        }
+        eprintln!("positions: device -> host -> GL vertex buffer once per frame (no cl_khr_gl_sharing is used)");
         if let Some(capture) = &self.setup.capture {
             std::fs::create_dir_all(capture.dir()).map_err(crate::output::OutputError::at(capture.dir()))?;
         }
         if self.world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused) {
             events.trigger(AppPause { paused: true });
         }
-        self.live = Some(Live { renderer, walls, walls_uploaded: false, sim, cl, points: Vec::new() });
+        self.live = Some(Live { renderer, walls, walls_uploaded: false, points: Vec::new() });
         Ok(())
     }
 
     fn frame(&mut self, window: &AppWindow, events: &mut EventManager, dt: f64) -> Result<Flow, GameError> {
         self.world.update(dt, events);
-        self.apply_viewer_keys(events)?;
-        let simulation_ms = self.simulate()?;
+        self.apply_viewer_keys(events);
+        let simulation_ms = self.simulate(events)?;
         self.draw(window)?;
         self.stats.record(dt, simulation_ms);
         let paused = self.world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused);

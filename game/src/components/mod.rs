@@ -18,7 +18,7 @@ mod water_model;
 mod water_render;
 
 pub use viewer_keys::{ViewerCommand, ViewerKeys};
-pub use water_logic::{WaterLogic, WaterLogicDef};
+pub use water_logic::{WaterLogic, WaterLogicDef, step_fluid};
 pub use water_model::{WaterModel, WaterModelDef};
 pub use water_render::{ColorField, WaterRender, WaterRenderDef};
 
@@ -27,6 +27,7 @@ use std::path::Path;
 use engine::actor::{ActorFactory, Component, ComponentDefinition, ComponentError, World};
 use engine::app::ControlKeys;
 use engine::camera::CameraDef;
+use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 use serde::Deserialize;
 
@@ -45,6 +46,13 @@ pub enum GameComponent {
 /// The actor factory for the game's actor files.
 pub type GameActorFactory = ActorFactory<GameComponent>;
 
+/// What the game's components are built with: the OpenCL device the
+/// `WaterModel` simulates on (none when files are only checked).
+#[derive(Clone, Default)]
+pub struct GameContext {
+    pub cl: Option<OpenCLSystem>,
+}
+
 /// Builds the actor of an actor file into `world`, as the app would, and
 /// reports the first error (`sph check` loads the actor files it is given
 /// into one world, so a key bound in two of them is found too).
@@ -53,6 +61,8 @@ pub fn check_actor(file: &Path, text: &str, world: &mut World) -> Result<(), Dat
 }
 
 impl ComponentDefinition for GameComponent {
+    type Context = GameContext;
+
     fn name(&self) -> &'static str {
         match self {
             Self::AppControls(_) => "AppControls",
@@ -64,12 +74,12 @@ impl ComponentDefinition for GameComponent {
         }
     }
 
-    fn build(self) -> Result<Box<dyn Component>, ComponentError> {
+    fn build(self, context: &GameContext) -> Result<Box<dyn Component>, ComponentError> {
         Ok(match self {
             Self::AppControls(keys) => Box::new(keys),
             Self::ViewerKeys(keys) => Box::new(keys.build()?),
             Self::Camera(def) => Box::new(def.build()?),
-            Self::WaterModel(def) => Box::new(def.build()?),
+            Self::WaterModel(def) => Box::new(def.build(context)?),
             Self::WaterLogic(def) => Box::new(def.build()?),
             Self::WaterRender(def) => Box::new(def.build()?),
         })
@@ -88,7 +98,7 @@ mod tests {
     }
 
     fn build_error(text: &str) -> ComponentError {
-        parse(text).build().err().expect("invalid component")
+        parse(text).build(&GameContext::default()).err().expect("invalid component")
     }
 
     #[test]
@@ -109,6 +119,9 @@ mod tests {
     #[test]
     fn validation_names_the_field() {
         assert_eq!(build_error("WaterModel(scene: \" \")").field, "scene");
+        let missing = build_error("WaterModel(scene: \"no/such/scene.ron\")");
+        assert_eq!(missing.field, "scene");
+        assert!(missing.message.starts_with("no/such/scene.ron: cannot read"), "{}", missing.message);
         assert_eq!(build_error("WaterLogic(substeps_per_frame: 0)").field, "substeps_per_frame");
         assert_eq!(build_error("WaterRender(particle_scale: 0.0)").field, "particle_scale");
         assert_eq!(build_error("Camera(near: 2.0, far: 1.0)").field, "far");
@@ -117,11 +130,13 @@ mod tests {
     #[test]
     fn an_actor_file_builds_every_component() {
         let mut world = World::new();
-        let text = "Actor(name: \"tank\", components: [Camera(), WaterModel(scene: \"s.ron\"), \
+        let text = "Actor(name: \"tank\", components: [Camera(), WaterModel(scene: \"../data/scenes/hydrostatic_tank.ron\"), \
                     WaterLogic(substeps_per_frame: 3, paused: true), WaterRender(color_field: Density)])";
         let id = GameActorFactory::new().load_str(Path::new("a.ron"), text, &mut world).expect("valid actor");
         assert!(world.get::<Camera>(id).is_some());
-        assert_eq!(world.get::<WaterModel>(id).map(WaterModel::scene), Some(Path::new("s.ron")));
+        let model = world.get::<WaterModel>(id).expect("a model");
+        assert_eq!(model.scene().name, "hydrostatic_tank");
+        assert!(model.simulation().is_none(), "no device in the context: the scene is checked, not simulated");
         assert_eq!(
             world.get::<WaterLogic>(id).map(|l| l.settings().clone()),
             Some(WaterLogicDef { substeps_per_frame: 3, paused: true })

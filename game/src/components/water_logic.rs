@@ -2,10 +2,17 @@
 //! [`AppPause`] and [`AppStep`] events; the app asks it how many steps are
 //! due and runs them on the simulation.
 
-use engine::actor::{Component, ComponentError};
+use std::time::Instant;
+
+use engine::actor::{Component, ComponentError, World};
 use engine::app::{AppPause, AppStep};
 use engine::event::{EventManager, EventReader};
 use serde::Deserialize;
+
+use super::WaterModel;
+use crate::error::GameError;
+use crate::events::{FluidStepped, SimulationUnstable};
+use crate::sph::SimulationError;
 
 /// `WaterLogic(substeps_per_frame: 4, paused: false)`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -76,6 +83,35 @@ impl Component for WaterLogic {
     }
 }
 
+/// The logic's step of every actor with a `WaterLogic` and a `WaterModel`
+/// (the book's logic update, after the components read their events): the
+/// steps due this frame run as one batch on the model's device, then
+/// [`FluidStepped`] says where the fluid is; a failed watch sends
+/// [`SimulationUnstable`] once, and the failed model steps no more until a
+/// scene is loaded again.
+pub fn step_fluid(world: &mut World, events: &mut EventManager) -> Result<(), GameError> {
+    for actor in world.actors_with::<WaterLogic>() {
+        let Some((logic, model)) = world.pair_mut::<WaterLogic, WaterModel>(actor) else { continue };
+        let due = logic.take_due_steps() as u64;
+        let Some(simulation) = model.simulation_mut().filter(|s| s.failure().is_none()) else { continue };
+        if due == 0 {
+            continue;
+        }
+        let (started, before) = (Instant::now(), simulation.steps());
+        match simulation.advance(due, f64::INFINITY) {
+            Ok(()) => {}
+            Err(SimulationError::Unstable(instability)) => {
+                events.queue(SimulationUnstable { actor, report: instability.to_string() });
+            }
+            Err(e) => return Err(e.into()),
+        }
+        let (time, steps) = (simulation.time(), simulation.steps());
+        let milliseconds = started.elapsed().as_secs_f64() * 1e3;
+        events.queue(FluidStepped { actor, time, steps, taken: steps - before, milliseconds });
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,6 +137,91 @@ mod tests {
         events.queue(AppPause { paused: false });
         events.queue(AppStep);
         assert_eq!(frame(&mut logic, &mut events), 3, "steps while running add nothing");
+    }
+
+    /// A world with one water actor on `scene` (a file), stepped on PoCL.
+    fn water(scene: &std::path::Path, substeps: u32) -> (World, engine::actor::ActorId) {
+        let factory = super::super::GameActorFactory::with_context(super::super::GameContext {
+            cl: Some(crate::test_device::opencl().clone()),
+        });
+        let text = format!(
+            "Actor(name: \"water\", components: [WaterModel(scene: {:?}), WaterLogic(substeps_per_frame: {substeps})])",
+            scene.display().to_string()
+        );
+        let mut world = World::new();
+        let id = factory.load_str(std::path::Path::new("water.ron"), &text, &mut world).expect("a water actor");
+        (world, id)
+    }
+
+    /// One frame as the app runs it: deliver, update the components, step the fluid, deliver.
+    fn app_frame(world: &mut World, events: &mut EventManager) {
+        events.update(Duration::MAX);
+        world.update(0.016, events);
+        step_fluid(world, events).expect("the step runs");
+        events.update(Duration::MAX);
+    }
+
+    #[test]
+    fn the_logic_steps_its_model_and_says_so() {
+        let (mut world, id) = water(std::path::Path::new("../data/scenes/hydrostatic_tank.ron"), 3);
+        let mut events = EventManager::new();
+        let mut stepped = events.reader::<FluidStepped>();
+        app_frame(&mut world, &mut events);
+        let report: Vec<FluidStepped> = stepped.read(&events).copied().collect();
+        assert_eq!(report.len(), 1);
+        assert_eq!((report[0].actor, report[0].steps, report[0].taken), (id, 3, 3));
+        let model = world.get::<WaterModel>(id).unwrap();
+        assert_eq!(report[0].time, model.simulation().unwrap().time());
+        // paused: nothing; one step asked: one frame's substeps
+        events.queue(AppPause { paused: true });
+        app_frame(&mut world, &mut events);
+        app_frame(&mut world, &mut events);
+        assert_eq!(stepped.read(&events).count(), 0);
+        events.queue(AppStep);
+        app_frame(&mut world, &mut events);
+        assert_eq!(stepped.read(&events).map(|s| s.steps).collect::<Vec<_>>(), [6]);
+    }
+
+    #[test]
+    fn an_unstable_fluid_is_reported_once_and_steps_no_more() {
+        // two blocks meeting head-on at 5 m/s each with a fixed step too long
+        // for it: the watch fails within a few steps (as in sph::step_tests)
+        let dir = std::env::temp_dir().join(format!("sph-logic-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("collision.ron");
+        std::fs::write(
+            &path,
+            r#"Scene(
+                name: "collision", dimensions: 2,
+                domain: (min: (0.0, 0.0, 0.0), max: (2.0, 1.5, 0.0)), spacing: 0.05,
+                fluid: [(min: (0.2, 0.2, 0.0), max: (0.7, 0.7, 0.0), velocity: Uniform(5.0, 0.0, 0.0)),
+                        (min: (0.8, 0.2, 0.0), max: (1.3, 0.7, 0.0), velocity: Uniform(-5.0, 0.0, 0.0))],
+                physics: (gravity: (0.0, 0.0, 0.0), smoothing_length: Spacings(1.5), kernel: Wendland,
+                          equation_of_state: Tait(speed_of_sound: 44.3, clamp_negative: true),
+                          viscosity: Artificial(alpha: 0.02), walls: Reflect(restitution: 0.5),
+                          time_step: Fixed(0.004), max_compression: 0.2),
+            )"#,
+        )
+        .unwrap();
+        let (mut world, id) = water(&path, 10);
+        let mut events = EventManager::new();
+        let (mut unstable, mut stepped) = (events.reader::<SimulationUnstable>(), events.reader::<FluidStepped>());
+        let mut reports = Vec::new();
+        for _ in 0..10 {
+            app_frame(&mut world, &mut events);
+            reports.extend(unstable.read(&events).cloned());
+            stepped.read(&events).count();
+        }
+        assert_eq!(reports.len(), 1, "reported once: {reports:?}");
+        assert_eq!(reports[0].actor, id);
+        assert!(reports[0].report.starts_with("unstable at step"), "{}", reports[0].report);
+        app_frame(&mut world, &mut events);
+        assert_eq!(stepped.read(&events).count(), 0, "a failed model steps no more");
+        // loading the scene again starts it over
+        world.get_mut::<WaterModel>(id).unwrap().load(&path).unwrap();
+        app_frame(&mut world, &mut events);
+        assert_eq!(stepped.read(&events).count(), 1);
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

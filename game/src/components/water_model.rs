@@ -1,40 +1,87 @@
-//! WaterModel: which scene the fluid comes from. For now it holds the
-//! validated data; loading the scene (particles, domain, physics) is wired
-//! in later.
+//! WaterModel: the fluid's state. It loads its scene when the actor is
+//! created and, given an OpenCL device (the factory's context), holds the
+//! `Simulation` with its device buffers; another scene (or the same again)
+//! can be loaded in its place, keeping the current one when that fails.
 
 use std::path::{Path, PathBuf};
 
 use engine::actor::{Component, ComponentError};
+use engine::compute::OpenCLSystem;
 use serde::Deserialize;
+
+use super::GameContext;
+use crate::error::GameError;
+use crate::scene::{Scene, load_scene};
+use crate::sph::Simulation;
 
 /// `WaterModel(scene: "data/scenes/dam_break.ron")`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WaterModelDef {
-    /// The scene file; checked for being non-empty only, not loaded here.
+    /// The scene file, loaded and validated when the actor is built.
     pub scene: PathBuf,
 }
 
-/// The fluid's model component.
-#[derive(Debug)]
+/// The fluid's model component: its scene and, with a device, its simulation.
 pub struct WaterModel {
     settings: WaterModelDef,
+    /// The scene file the fluid comes from now.
+    path: PathBuf,
+    scene: Scene,
+    cl: Option<OpenCLSystem>,
+    simulation: Option<Simulation>,
 }
 
 impl WaterModelDef {
-    /// Validates the data (a non-empty scene path) and makes the component.
-    pub fn build(self) -> Result<WaterModel, ComponentError> {
+    /// Loads the scene (its errors become the `scene` field's, with the
+    /// scene file's own line and column) and, when the context has a
+    /// device, builds the simulation on it.
+    pub fn build(self, context: &GameContext) -> Result<WaterModel, ComponentError> {
         if self.scene.to_string_lossy().trim().is_empty() {
             return Err(ComponentError::new("scene", "must name a scene file"));
         }
-        Ok(WaterModel { settings: self })
+        let scene = load_scene(&self.scene).map_err(|e| ComponentError::new("scene", e.to_string()))?;
+        let cl = context.cl.clone();
+        let simulation = cl.as_ref().map(|cl| Simulation::new(cl, &scene)).transpose();
+        let simulation =
+            simulation.map_err(|e| ComponentError::new("scene", format!("{}: {e}", self.scene.display())))?;
+        Ok(WaterModel { path: self.scene.clone(), settings: self, scene, cl, simulation })
     }
 }
 
 impl WaterModel {
     /// The scene file named in the actor file.
-    pub fn scene(&self) -> &Path {
+    pub fn actor_scene(&self) -> &Path {
         &self.settings.scene
+    }
+
+    /// The scene file the fluid comes from now.
+    pub fn scene_path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The simulation, when the model was built with a device.
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.simulation.as_ref()
+    }
+
+    pub fn simulation_mut(&mut self) -> Option<&mut Simulation> {
+        self.simulation.as_mut()
+    }
+
+    /// Loads the scene at `path` (the current one again: a restart) and
+    /// starts a simulation of it; on any error the model keeps its state.
+    pub fn load(&mut self, path: &Path) -> Result<(), GameError> {
+        let scene = load_scene(path)?;
+        let simulation = self.cl.as_ref().map(|cl| Simulation::new(cl, &scene)).transpose()?;
+        self.scene = scene;
+        self.simulation = simulation;
+        self.path = path.to_path_buf();
+        Ok(())
     }
 }
 

@@ -343,6 +343,12 @@ impl Simulation {
         &self.health
     }
 
+    /// The instability the simulation stopped at, if it did (its state is
+    /// the failed one; every further step returns it again).
+    pub fn failure(&self) -> Option<&Instability> {
+        self.failure.as_deref()
+    }
+
     /// Retries with a halved time step so far (a step retried twice counts 2).
     pub fn retries(&self) -> u32 {
         self.retries
