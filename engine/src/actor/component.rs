@@ -2,6 +2,8 @@
 
 use std::any::Any;
 
+use std::path::Path;
+
 use serde::de::DeserializeOwned;
 
 use super::Siblings;
@@ -64,5 +66,7 @@ pub trait ComponentDefinition: DeserializeOwned {
     fn name(&self) -> &'static str;
 
     /// Validates the data and builds the component (the book's `VInit`).
-    fn build(self, context: &Self::Context) -> Result<Box<dyn Component>, ComponentError>;
+    /// `origin` is the actor file it was read from: a file the component
+    /// names is found relative to it, wherever the app was started.
+    fn build(self, context: &Self::Context, origin: &Path) -> Result<Box<dyn Component>, ComponentError>;
 }

@@ -97,7 +97,7 @@ impl<D: ComponentDefinition> ActorFactory<D> {
         };
         let mut components = Vec::with_capacity(definitions.len());
         for (definition, &component) in definitions.into_iter().zip(&names) {
-            components.push(definition.build(&self.context).map_err(|e| invalid(component, e))?);
+            components.push(definition.build(&self.context, file).map_err(|e| invalid(component, e))?);
         }
         for (i, &component) in names.iter().enumerate() {
             let (before, rest) = components.split_at_mut(i);

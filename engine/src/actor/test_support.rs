@@ -83,7 +83,7 @@ impl ComponentDefinition for TestComponent {
         }
     }
 
-    fn build(self, _context: &()) -> Result<Box<dyn Component>, ComponentError> {
+    fn build(self, _context: &(), _origin: &std::path::Path) -> Result<Box<dyn Component>, ComponentError> {
         Ok(match self {
             Self::Health(HealthDef { points }) if points <= 0 => {
                 return Err(ComponentError::new("points", format!("must be > 0 (got {points})")));

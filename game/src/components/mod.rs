@@ -74,12 +74,12 @@ impl ComponentDefinition for GameComponent {
         }
     }
 
-    fn build(self, context: &GameContext) -> Result<Box<dyn Component>, ComponentError> {
+    fn build(self, context: &GameContext, origin: &Path) -> Result<Box<dyn Component>, ComponentError> {
         Ok(match self {
             Self::AppControls(keys) => Box::new(keys),
             Self::ViewerKeys(keys) => Box::new(keys.build()?),
             Self::Camera(def) => Box::new(def.build()?),
-            Self::WaterModel(def) => Box::new(def.build(context)?),
+            Self::WaterModel(def) => Box::new(def.build(context, origin)?),
             Self::WaterLogic(def) => Box::new(def.build()?),
             Self::WaterRender(def) => Box::new(def.build()?),
         })
@@ -98,7 +98,7 @@ mod tests {
     }
 
     fn build_error(text: &str) -> ComponentError {
-        parse(text).build(&GameContext::default()).err().expect("invalid component")
+        parse(text).build(&GameContext::default(), Path::new("c.ron")).err().expect("invalid component")
     }
 
     #[test]
@@ -130,9 +130,10 @@ mod tests {
     #[test]
     fn an_actor_file_builds_every_component() {
         let mut world = World::new();
-        let text = "Actor(name: \"tank\", components: [Camera(), WaterModel(scene: \"../data/scenes/hydrostatic_tank.ron\"), \
+        let text = "Actor(name: \"tank\", components: [Camera(), WaterModel(scene: \"data/scenes/hydrostatic_tank.ron\"), \
                     WaterLogic(substeps_per_frame: 3, paused: true), WaterRender(color_field: Density)])";
-        let id = GameActorFactory::new().load_str(Path::new("a.ron"), text, &mut world).expect("valid actor");
+        // the scene is found next to the actor file, wherever the app runs
+        let id = GameActorFactory::new().load_str(Path::new("../a.ron"), text, &mut world).expect("valid actor");
         assert!(world.get::<Camera>(id).is_some());
         let model = world.get::<WaterModel>(id).expect("a model");
         assert_eq!(model.scene().name, "hydrostatic_tank");

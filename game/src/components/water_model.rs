@@ -14,11 +14,12 @@ use crate::error::GameError;
 use crate::scene::{Scene, load_scene};
 use crate::sph::Simulation;
 
-/// `WaterModel(scene: "data/scenes/dam_break.ron")`.
+/// `WaterModel(scene: "../scenes/dam_break.ron")`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WaterModelDef {
-    /// The scene file, loaded and validated when the actor is built.
+    /// The scene file, relative to the actor file (or absolute), loaded and
+    /// validated when the actor is built.
     pub scene: PathBuf,
 }
 
@@ -33,19 +34,19 @@ pub struct WaterModel {
 }
 
 impl WaterModelDef {
-    /// Loads the scene (its errors become the `scene` field's, with the
-    /// scene file's own line and column) and, when the context has a
-    /// device, builds the simulation on it.
-    pub fn build(self, context: &GameContext) -> Result<WaterModel, ComponentError> {
+    /// Loads the scene, found relative to the actor file `origin` (its errors
+    /// become the `scene` field's, with the scene file's own line and
+    /// column) and, when the context has a device, builds the simulation on it.
+    pub fn build(self, context: &GameContext, origin: &Path) -> Result<WaterModel, ComponentError> {
         if self.scene.to_string_lossy().trim().is_empty() {
             return Err(ComponentError::new("scene", "must name a scene file"));
         }
-        let scene = load_scene(&self.scene).map_err(|e| ComponentError::new("scene", e.to_string()))?;
+        let path = origin.parent().unwrap_or(Path::new("")).join(&self.scene);
+        let scene = load_scene(&path).map_err(|e| ComponentError::new("scene", e.to_string()))?;
         let cl = context.cl.clone();
         let simulation = cl.as_ref().map(|cl| Simulation::new(cl, &scene)).transpose();
-        let simulation =
-            simulation.map_err(|e| ComponentError::new("scene", format!("{}: {e}", self.scene.display())))?;
-        Ok(WaterModel { path: self.scene.clone(), settings: self, scene, cl, simulation })
+        let simulation = simulation.map_err(|e| ComponentError::new("scene", format!("{}: {e}", path.display())))?;
+        Ok(WaterModel { path, settings: self, scene, cl, simulation })
     }
 }
 
