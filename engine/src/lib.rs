@@ -11,3 +11,4 @@ pub mod data;
 pub mod event;
 pub mod input;
 pub mod render;
+pub mod text;

@@ -69,7 +69,7 @@ pub struct BillboardRenderer {
 
 impl BillboardRenderer {
     /// Builds the shaders and the colour map texture.
-    pub fn new(facade: &impl Facade, lighting: Lighting) -> Result<Self, RenderError> {
+    pub fn new(facade: &(impl Facade + ?Sized), lighting: Lighting) -> Result<Self, RenderError> {
         let source = ProgramCreationInput::SourceCode {
             vertex_shader: VERTEX_SHADER,
             tessellation_control_shader: None,
@@ -105,7 +105,7 @@ impl BillboardRenderer {
 
     /// Copies the particles to the GPU for the next draws (the buffer is
     /// reused while the count stays the same).
-    pub fn upload(&mut self, facade: &impl Facade, particles: &Particles) -> Result<(), RenderError> {
+    pub fn upload(&mut self, facade: &(impl Facade + ?Sized), particles: &Particles) -> Result<(), RenderError> {
         if !(particles.radius > 0.0 && particles.radius.is_finite()) {
             return Err(RenderError::InvalidInput(format!("particle radius must be > 0 (got {})", particles.radius)));
         }

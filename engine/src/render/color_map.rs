@@ -29,7 +29,7 @@ impl ColorMap {
     }
 
     /// The map as an RGBA8 texture; texel `i` holds `rgb(i / (TEXELS - 1))`.
-    pub fn texture(&self, facade: &impl Facade) -> Result<Texture1d, RenderError> {
+    pub fn texture(&self, facade: &(impl Facade + ?Sized)) -> Result<Texture1d, RenderError> {
         let texels: Vec<(u8, u8, u8, u8)> = (0..Self::TEXELS)
             .map(|i| {
                 let [r, g, b] = self.rgb(i as f32 / (Self::TEXELS - 1) as f32).map(to_byte);

@@ -5,7 +5,10 @@
 mod billboard;
 mod color_map;
 mod headless;
+mod lines;
 mod offscreen;
+mod overlay;
+mod system;
 mod target;
 mod window;
 
@@ -14,7 +17,10 @@ use std::path::PathBuf;
 pub use billboard::{BillboardRenderer, Lighting, Particles};
 pub use color_map::ColorMap;
 pub use headless::HeadlessContext;
+pub use lines::{LineRenderer, Segment, box_edges, floor_grid};
 pub use offscreen::OffscreenRenderer;
+pub use overlay::{Legend, Overlay, OverlayContent, OverlayLine, Tone, compose};
+pub use system::{FrameView, Layer, OpenGLSystem};
 pub use target::OffscreenTarget;
 pub use window::{AppWindow, WindowSettings};
 

@@ -19,7 +19,7 @@ pub struct OffscreenTarget {
 
 impl OffscreenTarget {
     /// Allocates the target; both sides must be at least 1.
-    pub fn new(facade: &impl Facade, width: u32, height: u32) -> Result<Self, RenderError> {
+    pub fn new(facade: &(impl Facade + ?Sized), width: u32, height: u32) -> Result<Self, RenderError> {
         if width == 0 || height == 0 {
             return Err(RenderError::InvalidInput(format!("an offscreen target of {width}x{height} pixels")));
         }
@@ -46,7 +46,7 @@ impl OffscreenTarget {
     }
 
     /// A framebuffer drawing into this target (clear it first).
-    pub fn frame(&self, facade: &impl Facade) -> Result<SimpleFrameBuffer<'_>, RenderError> {
+    pub fn frame(&self, facade: &(impl Facade + ?Sized)) -> Result<SimpleFrameBuffer<'_>, RenderError> {
         Ok(SimpleFrameBuffer::with_depth_buffer(facade, &self.color, &self.depth)?)
     }
 

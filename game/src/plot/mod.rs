@@ -18,7 +18,7 @@ mod series;
 mod test_png;
 
 pub use canvas::{HEIGHT, LEGEND_WIDTH, WIDTH};
-pub use font::{FONT_ENV, FONT_PATHS, font_notice};
+pub use font::font_notice;
 pub use line_chart::{Axes, line_chart};
 pub use outcome_map::{OutcomeCell, OutcomeKind, outcome_map};
 pub use pareto_chart::{pareto_chart, pareto_front};
