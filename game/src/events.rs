@@ -5,6 +5,8 @@ use std::path::PathBuf;
 
 use engine::actor::ActorId;
 
+use crate::components::ColorField;
+
 /// An actor's model loaded a scene (when the actor was made, or a restart or
 /// a switch since), with that many fluid particles.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,4 +35,34 @@ pub struct FluidStepped {
 pub struct SimulationUnstable {
     pub actor: ActorId,
     pub report: String,
+}
+
+/// An actor's fluid is coloured by `field` from now on (the viewer's key, or
+/// an edited actor file); its `WaterRender` follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ColorFieldChanged {
+    pub actor: ActorId,
+    pub field: ColorField,
+}
+
+/// An actor's boundary particles (walls, obstacles) are drawn (`shown`) or not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WallsShown {
+    pub actor: ActorId,
+    pub shown: bool,
+}
+
+/// A file the app reads was refused (a scene to switch to, an edited actor
+/// or scene file): `message` is `FILE:LINE:COL: what was expected`. The app
+/// keeps its last good state; the overlay shows the message until the next
+/// [`SceneLoaded`] or [`DataApplied`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DataRejected {
+    pub message: String,
+}
+
+/// An edited file was valid and is in use now.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DataApplied {
+    pub file: PathBuf,
 }

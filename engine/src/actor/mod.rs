@@ -10,6 +10,7 @@
 
 mod component;
 mod error;
+mod events;
 mod factory;
 mod id;
 mod siblings;
@@ -19,6 +20,7 @@ mod world;
 
 pub use component::{Component, ComponentDefinition, ComponentError, KeyBinding};
 pub use error::{ActorError, ActorErrorKind};
+pub use events::{ActorCreated, ActorDestroyed};
 pub use factory::ActorFactory;
 pub use id::{Actor, ActorId};
 pub use siblings::Siblings;

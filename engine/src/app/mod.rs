@@ -1,11 +1,17 @@
-//! The main loop of a windowed app (after *Game Coding Complete*, chapter 2):
-//! winit events -> [`InputManager`] -> queued engine events ->
-//! [`EventManager::update`] within a time budget -> [`AppControl`] -> the
-//! game's [`AppLogic::frame`] (simulate, draw, swap) -> next frame.
+//! The app and its main loop (after *Game Coding Complete*, chapter 2),
+//! the same with a window or headless. One [`App::frame`]:
+//!
+//! 1. input: the window's events became engine events (the winit runner's
+//!    [`InputManager`]; headless, the caller queues them),
+//! 2. events: [`FrameBegin`], then [`EventManager::update`] within a time
+//!    budget, then [`AppControl`] (quit, pause, step keys),
+//! 3. logic: [`World::update`] (every component at its step), then the
+//!    game's systems ([`Game::update`]),
+//! 4. views: [`Game::draw`] draws the frame through the [`OpenGLSystem`].
 //!
 //! The loop quits after the frame in which [`AppQuit`] or [`WindowClosed`]
-//! is delivered, or when the logic says so. One event loop may exist per
-//! process, on the main thread, so this runs from `main`, not from tests.
+//! is delivered, or when the game says so. It knows no game: what the game
+//! adds is its [`Game`] implementation.
 
 use std::time::{Duration, Instant};
 
@@ -20,24 +26,29 @@ mod events;
 pub use control::{AppControl, ControlKeys};
 pub use events::{AppPause, AppQuit, AppStep, FrameBegin, FrameEnd};
 
+use crate::actor::World;
 use crate::event::{EventManager, EventReader};
 use crate::input::{InputManager, WindowClosed};
-use crate::render::{AppWindow, RenderError, WindowSettings};
+use crate::render::{OpenGLSystem, RenderError, WindowSettings};
 
 /// Time per frame the event manager may spend delivering events.
 pub const EVENT_BUDGET: Duration = Duration::from_millis(2);
 
-/// What the app does once it has a window; the game implements it.
-pub trait AppLogic {
-    /// The game's error; the loop's own failures convert into it.
-    type Error: From<AppError>;
+/// What a game adds to the loop: its systems and its views.
+pub trait Game {
+    /// The game's error; the loop's and the GL system's failures convert into it.
+    type Error: From<AppError> + From<RenderError>;
 
-    /// Called once, when the window and its GL display exist.
-    fn start(&mut self, window: &AppWindow, events: &mut EventManager) -> Result<(), Self::Error>;
+    /// Once, when the OpenGL system exists, before the first frame (the
+    /// views make their GL objects here or on first use).
+    fn start(&mut self, world: &mut World, events: &mut EventManager, gl: &OpenGLSystem) -> Result<(), Self::Error>;
 
-    /// One frame, after this frame's events were delivered: advance the
-    /// logic by `dt` seconds, draw into `window.display()` and swap.
-    fn frame(&mut self, window: &AppWindow, events: &mut EventManager, dt: f64) -> Result<Flow, Self::Error>;
+    /// The logic's systems, after every component's update; `dt` seconds
+    /// since the previous frame.
+    fn update(&mut self, world: &mut World, events: &mut EventManager, dt: f64) -> Result<Flow, Self::Error>;
+
+    /// The views: upload what changed and draw the frame through `gl`.
+    fn draw(&mut self, world: &mut World, events: &mut EventManager, gl: &mut OpenGLSystem) -> Result<(), Self::Error>;
 }
 
 /// Whether the loop goes on after a frame.
@@ -55,102 +66,172 @@ pub enum AppError {
     #[error("the event loop failed: {0}")]
     EventLoop(winit::error::EventLoopError),
     #[error(transparent)]
-    Window(#[from] RenderError),
+    Render(#[from] RenderError),
 }
 
-/// Opens the window and runs `logic` until it, the user (quit key, close
-/// button) or an error ends the loop. Fails with [`AppError::NoDisplay`]
-/// where there is no window system (no `DISPLAY`).
-pub fn run_app<L: AppLogic>(settings: WindowSettings, keys: ControlKeys, logic: L) -> Result<(), L::Error> {
-    let event_loop = EventLoop::new().map_err(AppError::NoDisplay)?;
-    event_loop.set_control_flow(ControlFlow::Poll);
-    let events = EventManager::new();
-    let mut runner = Runner {
-        logic,
-        quit: events.reader(),
-        closed: events.reader(),
-        events,
-        input: InputManager::default(),
-        control: AppControl::new(keys),
-        settings,
-        window: None,
-        last_frame: None,
-        frame: 0,
-        error: None,
-    };
-    let result = event_loop.run_app(&mut runner);
-    match runner.error.take() {
-        Some(error) => Err(error),
-        None => result.map_err(|e| AppError::EventLoop(e).into()),
+/// The world, the event manager, app control and the game: everything a
+/// frame runs, whatever it is drawn on.
+pub struct App<G: Game> {
+    world: World,
+    events: EventManager,
+    control: AppControl,
+    game: G,
+    quit: EventReader<AppQuit>,
+    closed: EventReader<WindowClosed>,
+    budget: Duration,
+    frame: u64,
+    started: bool,
+}
+
+impl<G: Game> App<G> {
+    /// An app over `world` (its actors loaded) and `events` (which may
+    /// already hold events, say the actors' creation), with app control on `keys`.
+    pub fn new(world: World, events: EventManager, keys: ControlKeys, game: G) -> Self {
+        Self {
+            quit: events.reader(),
+            closed: events.reader(),
+            world,
+            events,
+            control: AppControl::new(keys),
+            game,
+            budget: EVENT_BUDGET,
+            frame: 0,
+            started: false,
+        }
+    }
+
+    /// Sets the time each frame may spend delivering events (default [`EVENT_BUDGET`]).
+    pub fn set_event_budget(&mut self, budget: Duration) {
+        self.budget = budget;
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    pub fn events(&self) -> &EventManager {
+        &self.events
+    }
+
+    /// The event manager, to queue input (headless) or read events (tests).
+    pub fn events_mut(&mut self) -> &mut EventManager {
+        &mut self.events
+    }
+
+    pub fn game(&self) -> &G {
+        &self.game
+    }
+
+    /// Frames run so far.
+    pub fn frames(&self) -> u64 {
+        self.frame
+    }
+
+    /// One frame (see the [module docs](self)), `dt` seconds after the
+    /// previous one; the first call also starts the game.
+    pub fn frame(&mut self, gl: &mut OpenGLSystem, dt: f64) -> Result<Flow, G::Error> {
+        if !self.started {
+            self.game.start(&mut self.world, &mut self.events, gl)?;
+            self.started = true;
+        }
+        self.events.queue(FrameBegin { frame: self.frame, dt });
+        self.events.update(self.budget);
+        self.control.run(&mut self.events);
+        if self.quit.read(&self.events).count() + self.closed.read(&self.events).count() > 0 {
+            return Ok(Flow::Quit);
+        }
+        self.world.update(dt, &mut self.events);
+        let flow = self.game.update(&mut self.world, &mut self.events, dt)?;
+        self.game.draw(&mut self.world, &mut self.events, gl)?;
+        self.events.queue(FrameEnd { frame: self.frame });
+        self.frame += 1;
+        Ok(flow)
+    }
+
+    /// Runs frames on a headless `gl`, each `dt` seconds long, until the
+    /// game or a quit event ends the loop or `frames` frames ran; returns
+    /// how many ran.
+    pub fn run_headless(&mut self, gl: &mut OpenGLSystem, frames: u64, dt: f64) -> Result<u64, G::Error> {
+        let start = self.frame;
+        while self.frame - start < frames {
+            if self.frame(gl, dt)? == Flow::Quit {
+                break;
+            }
+        }
+        Ok(self.frame - start)
+    }
+
+    /// Opens a window and runs frames in it until the game, the user (quit
+    /// key, close button) or an error ends the loop. Fails with
+    /// [`AppError::NoDisplay`] where there is no window system (no
+    /// `DISPLAY`). One event loop may exist per process, on the main thread,
+    /// so this runs from `main`, not from tests (they use [`App::run_headless`]).
+    pub fn run_window(self, settings: WindowSettings) -> Result<(), G::Error> {
+        let event_loop = EventLoop::new().map_err(AppError::NoDisplay)?;
+        event_loop.set_control_flow(ControlFlow::Poll);
+        let mut runner =
+            Runner { app: self, gl: None, input: InputManager::default(), settings, last_frame: None, error: None };
+        let result = event_loop.run_app(&mut runner);
+        match runner.error.take() {
+            Some(error) => Err(error),
+            None => result.map_err(|e| AppError::EventLoop(e).into()),
+        }
     }
 }
 
-/// The loop's state between winit callbacks. Fields drop in order: the
-/// logic's GL objects before the window that owns their context.
-struct Runner<L: AppLogic> {
-    logic: L,
-    window: Option<AppWindow>,
-    events: EventManager,
+/// The window loop's state between winit callbacks. Fields drop in order:
+/// the app (the views' GL objects) before the GL system whose context they live in.
+struct Runner<G: Game> {
+    app: App<G>,
+    gl: Option<OpenGLSystem>,
     input: InputManager,
-    control: AppControl,
-    quit: EventReader<AppQuit>,
-    closed: EventReader<WindowClosed>,
     settings: WindowSettings,
     last_frame: Option<Instant>,
-    frame: u64,
-    error: Option<L::Error>,
+    error: Option<G::Error>,
 }
 
-impl<L: AppLogic> Runner<L> {
-    fn fail(&mut self, event_loop: &ActiveEventLoop, error: L::Error) {
+impl<G: Game> Runner<G> {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: G::Error) {
         self.error = Some(error);
         event_loop.exit();
     }
 
     fn run_frame(&mut self, event_loop: &ActiveEventLoop) {
-        let Some(window) = &self.window else { return };
+        let Some(gl) = &mut self.gl else { return };
         let now = Instant::now();
         let dt = self.last_frame.map_or(0.0, |last| (now - last).as_secs_f64());
         self.last_frame = Some(now);
-        self.events.queue(FrameBegin { frame: self.frame, dt });
-        self.events.update(EVENT_BUDGET);
-        self.control.run(&mut self.events);
-        let asked_to_quit = self.quit.read(&self.events).count() + self.closed.read(&self.events).count() > 0;
-        if asked_to_quit {
-            event_loop.exit();
-            return;
-        }
-        match self.logic.frame(window, &mut self.events, dt) {
+        match self.app.frame(gl, dt) {
             Ok(Flow::Continue) => {}
             Ok(Flow::Quit) => event_loop.exit(),
-            Err(error) => return self.fail(event_loop, error),
+            Err(error) => self.fail(event_loop, error),
         }
-        self.events.queue(FrameEnd { frame: self.frame });
-        self.frame += 1;
     }
 }
 
-impl<L: AppLogic> ApplicationHandler for Runner<L> {
+impl<G: Game> ApplicationHandler for Runner<G> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.window.is_some() {
+        if self.gl.is_some() {
             return;
         }
-        let window = match AppWindow::open(event_loop, &self.settings) {
-            Ok(window) => window,
-            Err(error) => return self.fail(event_loop, AppError::from(error).into()),
-        };
-        if let Err(error) = self.logic.start(&window, &mut self.events) {
-            return self.fail(event_loop, error);
+        match OpenGLSystem::window(event_loop, &self.settings) {
+            Ok(gl) => self.gl = Some(gl),
+            Err(error) => self.fail(event_loop, AppError::from(error).into()),
         }
-        self.window = Some(window);
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        self.input.handle(&event, &mut self.events);
+        self.input.handle(&event, self.app.events_mut());
         match event {
             WindowEvent::Resized(size) => {
-                if let Some(window) = &self.window {
-                    window.resize(size.width, size.height);
+                if let Some(gl) = &mut self.gl
+                    && let Err(error) = gl.resize(size.width, size.height)
+                {
+                    self.fail(event_loop, AppError::from(error).into());
                 }
             }
             WindowEvent::RedrawRequested => self.run_frame(event_loop),
@@ -159,8 +240,8 @@ impl<L: AppLogic> ApplicationHandler for Runner<L> {
     }
 
     fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
-        if let Some(window) = &self.window {
-            window.window().request_redraw();
+        if let Some(window) = self.gl.as_ref().and_then(OpenGLSystem::window_handle) {
+            window.request_redraw();
         }
     }
 }

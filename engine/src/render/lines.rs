@@ -89,10 +89,10 @@ impl LineRenderer {
         let vertices: Vec<LineVertex> = segments
             .iter()
             .flat_map(|s| {
-                [LineVertex { position: s.from.to_array(), color: s.color }, LineVertex {
-                    position: s.to.to_array(),
-                    color: s.color,
-                }]
+                [
+                    LineVertex { position: s.from.to_array(), color: s.color },
+                    LineVertex { position: s.to.to_array(), color: s.color },
+                ]
             })
             .collect();
         self.vertices = if vertices.is_empty() { None } else { Some(VertexBuffer::new(facade, &vertices)?) };

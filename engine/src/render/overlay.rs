@@ -11,7 +11,9 @@ use glium::uniforms::{MagnifySamplerFilter, MinifySamplerFilter};
 use glium::{Blend, DrawParameters, Program, Surface, VertexBuffer, implement_vertex, uniform};
 use image::{Rgba, RgbaImage};
 
-use super::{ColorMap, RenderError};
+use glium::framebuffer::SimpleFrameBuffer;
+
+use super::{ColorMap, FrameView, Layer, RenderError};
 use crate::text::TextWriter;
 
 const VERTEX_SHADER: &str = include_str!("../../../shaders/overlay.vert");
@@ -91,8 +93,7 @@ pub fn compose(content: &OverlayContent, writer: Option<&TextWriter>) -> RgbaIma
         width = width.max(BAR_SIZE.0).max(labels).max(text_width(&legend.title));
         height += if content.lines.is_empty() { 0 } else { PADDING } + 2 * line_height + BAR_SIZE.1;
     }
-    let mut image =
-        RgbaImage::from_pixel(width + 2 * PADDING, height + 2 * PADDING, Rgba([0, 0, 0, BACKGROUND_ALPHA]));
+    let mut image = RgbaImage::from_pixel(width + 2 * PADDING, height + 2 * PADDING, Rgba([0, 0, 0, BACKGROUND_ALPHA]));
     let mut y = PADDING;
     for line in &content.lines {
         if let Some(writer) = writer {
@@ -202,7 +203,7 @@ impl Overlay {
     }
 
     /// Blends the panel over `surface` (a target of `target_size` pixels), pixel for pixel.
-    pub fn draw(&self, surface: &mut impl Surface, target_size: (u32, u32)) -> Result<(), RenderError> {
+    pub fn draw_over(&self, surface: &mut impl Surface, target_size: (u32, u32)) -> Result<(), RenderError> {
         let Some(panel) = &self.panel else { return Ok(()) };
         let uniforms = uniform! {
             panel_origin: [PADDING as f32, PADDING as f32],
@@ -213,6 +214,13 @@ impl Overlay {
         let parameters = DrawParameters { blend: Blend::alpha_blending(), ..DrawParameters::default() };
         surface.draw(&self.quad, NoIndices(PrimitiveType::TriangleFan), &self.program, &uniforms, &parameters)?;
         Ok(())
+    }
+}
+
+/// The overlay as the last layer of a frame.
+impl Layer for Overlay {
+    fn draw(&self, frame: &mut SimpleFrameBuffer<'_>, view: &FrameView) -> Result<(), RenderError> {
+        self.draw_over(frame, view.size)
     }
 }
 
@@ -249,10 +257,12 @@ mod tests {
         let image = compose(&content(), Some(&writer));
         let line = writer.line_height().ceil() as u32;
         let reddish = |y0: u32| {
-            (y0..y0 + line).any(|y| (0..image.width()).any(|x| {
-                let [r, g, b, _] = image.get_pixel(x, y).0;
-                r > 200 && g < 150 && b < 150
-            }))
+            (y0..y0 + line).any(|y| {
+                (0..image.width()).any(|x| {
+                    let [r, g, b, _] = image.get_pixel(x, y).0;
+                    r > 200 && g < 150 && b < 150
+                })
+            })
         };
         assert!(!reddish(PADDING), "the first line is not red");
         assert!(reddish(PADDING + line), "the error line is");

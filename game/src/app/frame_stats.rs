@@ -1,5 +1,5 @@
-//! What the window title shows: frame rate, simulation time per frame,
-//! particle count, simulated time and the device.
+//! What the overlay and the window title say about the run: frame rate,
+//! simulation time per frame, particle count, simulated time and the device.
 
 /// Weight of the newest frame in the running averages.
 const SMOOTHING: f64 = 0.1;
@@ -11,15 +11,13 @@ pub struct FrameStats {
     simulation_ms: Option<f64>,
 }
 
-/// The rest of the title: what is being simulated, where, and how far.
+/// What is being simulated, where, and how far.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneInfo<'a> {
     pub scene: &'a str,
     pub particles: usize,
     pub simulated_seconds: f64,
     pub device: &'a str,
-    /// "paused", "unstable: ...", or empty while running.
-    pub state: &'a str,
 }
 
 impl FrameStats {
@@ -37,23 +35,25 @@ impl FrameStats {
         self.frame_seconds.map_or(0.0, |dt| 1.0 / dt)
     }
 
-    /// The window title: just the scene, or with the statistics.
-    pub fn title(&self, info: &SceneInfo, show_stats: bool) -> String {
-        let mut title = format!("sph: {}", info.scene);
-        if show_stats {
-            title += &format!(
-                " | {:.1} fps | sim {:.1} ms/frame | {} particles | t = {:.3} s | {}",
+    /// The overlay's statistics, one string per line.
+    pub fn lines(&self, info: &SceneInfo) -> [String; 2] {
+        [
+            format!("{}  |  {} particles  |  t = {:.3} s", info.scene, info.particles, info.simulated_seconds),
+            format!(
+                "{:.1} fps  |  sim {:.1} ms/frame  |  {}",
                 self.fps(),
                 self.simulation_ms.unwrap_or(0.0),
-                info.particles,
-                info.simulated_seconds,
                 info.device
-            );
+            ),
+        ]
+    }
+
+    /// The window title: the scene, then `state` ("paused", ...) when not empty.
+    pub fn title(info: &SceneInfo, state: &str) -> String {
+        match state {
+            "" => format!("sph: {}", info.scene),
+            state => format!("sph: {} | {state}", info.scene),
         }
-        if !info.state.is_empty() {
-            title += &format!(" | {}", info.state);
-        }
-        title
     }
 }
 
@@ -62,16 +62,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn title_shows_the_averages_and_the_scene() {
+    fn the_lines_show_the_averages_and_the_scene() {
         let mut stats = FrameStats::default();
         stats.record(0.02, 5.0);
         stats.record(0.02, 15.0);
-        let info =
-            SceneInfo { scene: "dam", particles: 1250, simulated_seconds: 0.0125, device: "PoCL / cpu", state: "" };
+        let info = SceneInfo { scene: "dam", particles: 1250, simulated_seconds: 0.0125, device: "PoCL / cpu" };
         assert_eq!(
-            stats.title(&info, true),
-            "sph: dam | 50.0 fps | sim 6.0 ms/frame | 1250 particles | t = 0.013 s | PoCL / cpu"
+            stats.lines(&info),
+            [
+                "dam  |  1250 particles  |  t = 0.013 s".to_string(),
+                "50.0 fps  |  sim 6.0 ms/frame  |  PoCL / cpu".into()
+            ]
         );
-        assert_eq!(stats.title(&SceneInfo { state: "paused", ..info }, false), "sph: dam | paused");
+        assert_eq!(FrameStats::title(&info, "paused"), "sph: dam | paused");
+        assert_eq!(FrameStats::title(&info, ""), "sph: dam");
     }
 }

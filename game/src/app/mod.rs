@@ -1,16 +1,20 @@
-//! `sph app`: the sample app in a window. The engine's loop turns window
-//! input into events; the water actor's `WaterModel` owns the simulation and
-//! its `WaterLogic` steps it `substeps_per_frame` times per frame
+//! `sph app`: the sample app, a [`WaterGame`] in the engine's loop, in a
+//! window (or headless, as the tests run it). The engine turns window input
+//! into events; the water actor's `WaterModel` owns the simulation and its
+//! `WaterLogic` steps it `substeps_per_frame` times per frame
 //! (`components::step_fluid`, which sends `FluidStepped` and
-//! `SimulationUnstable`); [`WaterApp`] draws what the model holds through the
-//! camera actor and follows the viewer keys of `data/actors/controls.ron`.
+//! `SimulationUnstable`); the viewer keys of `data/actors/controls.ron`
+//! become commands and events; [`WaterView`] draws what the model holds
+//! through the camera actor, with the scene's outline and an overlay.
 
 mod capture;
 mod frame_stats;
 mod scene_list;
-mod water_app;
+mod water_game;
+mod water_view;
 
-pub use capture::{Capture, CaptureSettings};
+pub use capture::Capture;
 pub use frame_stats::{FrameStats, SceneInfo};
 pub use scene_list::SceneList;
-pub use water_app::{AppSetup, WaterApp};
+pub use water_game::{AppActors, AppSetup, WaterGame};
+pub use water_view::WaterView;

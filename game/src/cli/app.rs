@@ -1,10 +1,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use engine::app::run_app;
 use engine::render::WindowSettings;
 
-use crate::app::{AppSetup, Capture, CaptureSettings, WaterApp};
+use crate::app::{AppSetup, Capture, WaterGame};
 use crate::error::GameError;
 
 #[derive(Debug, clap::Args)]
@@ -41,11 +40,10 @@ pub fn app(args: &AppArgs) -> Result<ExitCode, GameError> {
         scenes_dir: "data/scenes".into(),
         device: args.device.clone(),
         frames: args.frames,
-        capture: args.capture.clone().map(|dir| Capture::new(CaptureSettings { dir, every: args.capture_every })),
+        capture: args.capture.clone().map(|dir| Capture { dir, every: args.capture_every }),
     };
-    let app = WaterApp::new(setup)?;
+    let app = WaterGame::load(setup)?;
     let window = WindowSettings { title: "sph".into(), width: args.width, height: args.height, vsync: !args.no_vsync };
-    let keys = app.control_keys();
-    run_app(window, keys, app)?;
+    app.run_window(window)?;
     Ok(ExitCode::SUCCESS)
 }

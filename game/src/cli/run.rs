@@ -216,7 +216,7 @@ impl Sampler<GameError> for FrameWriter<'_> {
 /// default WaterRender would draw it), or, where there is no OpenGL, the CPU
 /// preview with a one-line notice.
 fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), GameError> {
-    match save_snapshot(path, &FluidView::from(frame), scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
+    match save_snapshot(path, &FluidView::from(frame), frame.time, scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
         Ok(_) => Ok(()),
         Err(e @ (RenderError::NoEglDevice(_) | RenderError::NoContext(_) | RenderError::Incompatible(_))) => {
             eprintln!("note: preview.png drawn on the CPU: {e}");

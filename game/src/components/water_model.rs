@@ -31,6 +31,9 @@ pub struct WaterModel {
     scene: Scene,
     cl: Option<OpenCLSystem>,
     simulation: Option<Simulation>,
+    /// How many scenes were loaded after the first (views redraw the scene's
+    /// fixed parts when it changes).
+    generation: u64,
 }
 
 impl WaterModelDef {
@@ -46,7 +49,7 @@ impl WaterModelDef {
         let cl = context.cl.clone();
         let simulation = cl.as_ref().map(|cl| Simulation::new(cl, &scene)).transpose();
         let simulation = simulation.map_err(|e| ComponentError::new("scene", format!("{}: {e}", path.display())))?;
-        Ok(WaterModel { path, settings: self, scene, cl, simulation })
+        Ok(WaterModel { path, settings: self, scene, cl, simulation, generation: 0 })
     }
 }
 
@@ -63,6 +66,12 @@ impl WaterModel {
 
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// Counts the scenes loaded since the first: a new value means a new
+    /// (or restarted) scene.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// The simulation, when the model was built with a device.
@@ -82,6 +91,7 @@ impl WaterModel {
         self.scene = scene;
         self.simulation = simulation;
         self.path = path.to_path_buf();
+        self.generation += 1;
         Ok(())
     }
 }

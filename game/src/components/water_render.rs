@@ -1,8 +1,17 @@
-//! WaterRender: how the particles are drawn (which field colours them, how
-//! big the spheres are); the app reads it each frame.
+//! WaterRender: draws its actor's fluid. It owns the GL objects (made on
+//! first use on the app's OpenGL system), copies the particles from the
+//! model's device each frame (device -> host -> GL vertex buffer; no
+//! `cl_khr_gl_sharing` is used) and is a layer of the frame's draw pass.
 
 use engine::actor::{Component, ComponentError};
+use engine::render::{FrameView, Layer, Legend, RenderError};
+use glium::backend::Facade;
+use glium::framebuffer::SimpleFrameBuffer;
 use serde::Deserialize;
+
+use super::WaterModel;
+use crate::error::GameError;
+use crate::render::{FluidLayers, WaterParticles};
 
 /// Which particle quantity colours the particles.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
@@ -44,9 +53,14 @@ impl Default for WaterRenderDef {
 }
 
 /// The fluid's render component.
-#[derive(Debug)]
 pub struct WaterRender {
     settings: WaterRenderDef,
+    layers: Option<FluidLayers>,
+    /// The model generation whose scene the layers hold.
+    scene_generation: Option<u64>,
+    /// The packed particles read each frame (the allocation reused).
+    points: Vec<[f32; 4]>,
+    legend: Option<Legend>,
 }
 
 impl WaterRenderDef {
@@ -56,7 +70,7 @@ impl WaterRenderDef {
         if !(scale > 0.0 && scale.is_finite()) {
             return Err(ComponentError::new("particle_scale", format!("must be > 0 (got {scale})")));
         }
-        Ok(WaterRender { settings: self })
+        Ok(WaterRender { settings: self, layers: None, scene_generation: None, points: Vec::new(), legend: None })
     }
 }
 
@@ -66,18 +80,55 @@ impl WaterRender {
         &self.settings
     }
 
-    /// Colours by the next field (see [`ColorField::next`]).
-    pub fn cycle_color_field(&mut self) {
-        self.settings.color_field = self.settings.color_field.next();
+    /// Colours the particles by `field` from the next frame on.
+    pub fn set_color_field(&mut self, field: ColorField) {
+        self.settings.color_field = field;
     }
 
     /// Shows or hides the boundary particles (walls and obstacles).
-    pub fn toggle_boundary(&mut self) {
-        self.settings.show_boundary = !self.settings.show_boundary;
+    pub fn show_boundary(&mut self, shown: bool) {
+        self.settings.show_boundary = shown;
+    }
+
+    /// The colour legend of the last frame prepared.
+    pub fn legend(&self) -> Option<&Legend> {
+        self.legend.as_ref()
+    }
+
+    /// Makes this frame's GL data from `model`: the scene's outline and
+    /// walls when the scene changed, the fluid coloured by the current field.
+    /// The GL objects are made on `facade` on the first call.
+    pub fn prepare(&mut self, facade: &(impl Facade + ?Sized), model: &mut WaterModel) -> Result<(), GameError> {
+        let layers = match &mut self.layers {
+            Some(layers) => layers,
+            None => self.layers.insert(FluidLayers::new(facade)?),
+        };
+        let generation = model.generation();
+        let scene = model.scene().clone();
+        let Some(simulation) = model.simulation_mut() else { return Ok(()) };
+        let mut points = std::mem::take(&mut self.points);
+        simulation.packed_view(WaterParticles::view_field(self.settings.color_field), &mut points)?;
+        let fluid = WaterParticles::packed(points, &scene, &self.settings);
+        if self.scene_generation != Some(generation) {
+            layers.set_scene(facade, &scene, simulation.boundary_positions(), fluid.radius)?;
+            self.scene_generation = Some(generation);
+        }
+        layers.set_fluid(facade, &fluid)?;
+        layers.show_walls(self.settings.show_boundary);
+        self.legend = Some(fluid.legend(self.settings.color_field));
+        self.points = fluid.points;
+        Ok(())
     }
 }
 
 impl Component for WaterRender {}
+
+/// Draws what [`WaterRender::prepare`] uploaded (nothing before it).
+impl Layer for WaterRender {
+    fn draw(&self, frame: &mut SimpleFrameBuffer<'_>, view: &FrameView) -> Result<(), RenderError> {
+        self.layers.as_ref().map_or(Ok(()), |layers| layers.draw(frame, view))
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -85,12 +136,13 @@ mod tests {
 
     #[test]
     fn cycling_visits_every_field_and_comes_back() {
-        let mut render = WaterRenderDef::default().build().expect("valid render settings");
-        let mut seen = Vec::new();
-        for _ in 0..3 {
-            render.cycle_color_field();
-            seen.push(render.settings().color_field);
-        }
+        let mut field = ColorField::default();
+        let seen: Vec<ColorField> = (0..3)
+            .map(|_| {
+                field = field.next();
+                field
+            })
+            .collect();
         assert_eq!(seen, [ColorField::Density, ColorField::Pressure, ColorField::Speed]);
     }
 }

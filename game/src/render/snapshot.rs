@@ -1,10 +1,12 @@
-//! One rendered picture of a frame, written as a PNG.
+//! One rendered picture of a frame, written as a PNG: the fluid inside the
+//! scene's outline, with the scene, the time and the colour legend in the
+//! corner, as the app draws it.
 
 use std::path::Path;
 
-use engine::render::{Lighting, OffscreenRenderer, RenderError};
+use engine::render::{Layer, OpenGLSystem, Overlay, OverlayContent, OverlayLine, RenderError, Tone};
 
-use super::{Overview, WaterParticles};
+use super::{FluidLayers, Overview, WaterParticles};
 use crate::components::WaterRenderDef;
 use crate::scene::Scene;
 use crate::sph::FluidView;
@@ -15,21 +17,35 @@ pub const SNAPSHOT_SIZE: (u32, u32) = (1280, 720);
 /// The dark blue-grey behind the fluid (linear RGBA), so white particles show.
 pub const BACKGROUND: [f32; 4] = [0.08, 0.09, 0.11, 1.0];
 
-/// Renders `view` offscreen (headless EGL) as `settings` asks, framed by
+/// Renders `view` (the fluid at `time` seconds) offscreen (headless EGL) as `settings` asks, framed by
 /// [`Overview`], and writes it to `path`. Returns the GL renderer's name.
 pub fn save_snapshot(
     path: &Path,
     view: &FluidView,
+    time: f64,
     scene: &Scene,
     settings: &WaterRenderDef,
     (width, height): (u32, u32),
 ) -> Result<String, RenderError> {
-    let mut renderer = OffscreenRenderer::new(width, height, Lighting::default())?;
-    renderer.upload(&WaterParticles::new(view, scene, settings).particles())?;
-    let overview = Overview::new(scene, renderer.target().aspect());
-    renderer.draw(overview.view, overview.projection, BACKGROUND)?;
-    renderer.save_png(path)?;
-    Ok(renderer.renderer().to_string())
+    let mut gl = OpenGLSystem::headless(width, height)?;
+    let particles = WaterParticles::new(view, scene, settings);
+    let mut layers = FluidLayers::new(&gl)?;
+    layers.set_scene(&gl, scene, &[], particles.radius)?;
+    layers.set_fluid(&gl, &particles)?;
+    let mut overlay = Overlay::new(&gl)?;
+    let caption = OverlayContent {
+        lines: vec![OverlayLine::new(
+            format!("{}   t = {time:.3} s   {} particles", scene.name, view.len()),
+            Tone::Normal,
+        )],
+        legend: Some(particles.legend(settings.color_field)),
+    };
+    overlay.set(&gl, &caption)?;
+    let overview = Overview::new(scene, width as f32 / height.max(1) as f32);
+    let drawn: [&dyn Layer; 2] = [&layers, &overlay];
+    gl.draw_pass(BACKGROUND, (overview.view, overview.projection), &drawn)?;
+    gl.save_frame(path)?;
+    Ok(gl.renderer().to_string())
 }
 
 #[cfg(test)]
@@ -58,7 +74,8 @@ mod tests {
         let path = dir.join("snapshot.png");
         let size = (320, 180);
         let view = FluidView::from(&frame);
-        let renderer = save_snapshot(&path, &view, &scene, &settings, size).expect("headless rendering (Mesa EGL)");
+        let renderer =
+            save_snapshot(&path, &view, 0.0, &scene, &settings, size).expect("headless rendering (Mesa EGL)");
         let image: RgbaImage = image::open(&path).expect("the PNG reads back").to_rgba8();
 
         let overview = Overview::new(&scene, size.0 as f32 / size.1 as f32);

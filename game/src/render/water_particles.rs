@@ -1,7 +1,7 @@
 //! The fluid as the billboard renderer takes it: f32 positions, one
 //! scalar per particle with its colour range, and the sphere radius.
 
-use engine::render::Particles;
+use engine::render::{Legend, Particles};
 
 use crate::components::{ColorField, WaterRenderDef};
 use crate::scene::Scene;
@@ -68,10 +68,34 @@ impl WaterParticles {
         }
     }
 
+    /// The overlay's legend for these particles coloured by `field`: what
+    /// the colour shows and the values at the map's ends and middle.
+    pub fn legend(&self, field: ColorField) -> Legend {
+        let [low, high] = self.value_range;
+        let title = match field {
+            ColorField::Speed => "speed |v| (m/s)",
+            ColorField::Density => "density (kg/m^3)",
+            ColorField::Pressure => "pressure (Pa)",
+        };
+        Legend { title: title.into(), low: short(low), middle: short(0.5 * (low + high)), high: short(high) }
+    }
+
     /// Borrowed as the engine's plain particle data.
     pub fn particles(&self) -> Particles<'_> {
         Particles { points: &self.points, value_range: self.value_range, radius: self.radius }
     }
+}
+
+/// `value` with three significant digits, as a legend label.
+fn short(value: f32) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    if !(-2..5).contains(&magnitude) {
+        return format!("{value:.2e}");
+    }
+    format!("{value:.*}", (2 - magnitude).max(0) as usize)
 }
 
 #[cfg(test)]
@@ -94,6 +118,19 @@ mod tests {
             pressure: vec![-5.0, 2000.0],
             mass: vec![1.0; 2],
         })
+    }
+
+    #[test]
+    fn legends_name_the_field_and_its_range() {
+        let (scene, frame) = (scene(), frame());
+        let density = WaterRenderDef { color_field: ColorField::Density, ..Default::default() };
+        let legend = WaterParticles::new(&frame, &scene, &density).legend(ColorField::Density);
+        assert_eq!((legend.low.as_str(), legend.middle.as_str(), legend.high.as_str()), ("980", "1000", "1020"));
+        assert!(legend.title.starts_with("density"));
+        assert_eq!(
+            (short(0.0), short(1.5), short(0.0123), short(-25000.0)),
+            ("0".into(), "1.50".into(), "0.0123".into(), "-2.50e4".into())
+        );
     }
 
     #[test]

@@ -1,0 +1,205 @@
+//! The sample app as a game of the engine's loop: its world holds the
+//! camera, the water (whose `WaterModel` owns the simulation, stepped by
+//! [`step_fluid`] as its `WaterLogic` says) and the controls; its logic
+//! turns the viewer keys into commands and events, its view
+//! ([`WaterView`]) draws.
+
+use std::path::{Path, PathBuf};
+
+use engine::actor::{ActorCreated, ActorId, World};
+use engine::app::{App, AppPause, ControlKeys, Flow, Game};
+use engine::compute::OpenCLSystem;
+use engine::data::DataError;
+use engine::event::{EventManager, EventReader};
+use engine::input::{ButtonState, KeyInput};
+use engine::render::OpenGLSystem;
+
+use super::{Capture, SceneList, WaterView};
+use crate::components::{
+    GameActorFactory, GameContext, ViewerCommand, ViewerKeys, WaterLogic, WaterModel, WaterRender, step_fluid,
+};
+use crate::error::GameError;
+use crate::events::{ColorFieldChanged, DataRejected, SceneLoaded, SimulationUnstable, WallsShown};
+use crate::sph::Simulation;
+
+/// What the app needs before it runs.
+pub struct AppSetup {
+    /// `data/actors/`: camera.ron, water.ron and controls.ron.
+    pub actors_dir: PathBuf,
+    /// The scene to start with; `None`: the water actor's.
+    pub scene: Option<PathBuf>,
+    /// The folder whose sorted scenes keys 1-9 pick.
+    pub scenes_dir: PathBuf,
+    /// OpenCL device substring.
+    pub device: Option<String>,
+    /// Quit after this many frames.
+    pub frames: Option<u64>,
+    pub capture: Option<Capture>,
+}
+
+/// The actors the app is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AppActors {
+    pub camera: ActorId,
+    pub water: ActorId,
+    pub controls: ActorId,
+}
+
+/// The fluid app's logic and view.
+pub struct WaterGame {
+    actors: AppActors,
+    scenes: SceneList,
+    scenes_dir: PathBuf,
+    frames: Option<u64>,
+    frames_done: u64,
+    key_input: EventReader<KeyInput>,
+    view: WaterView,
+}
+
+impl WaterGame {
+    /// Opens the OpenCL device, loads the camera, water and controls actors
+    /// (the water's model builds its simulation) and makes the app, before
+    /// any window: the returned app runs in a window or headless.
+    pub fn load(setup: AppSetup) -> Result<App<WaterGame>, GameError> {
+        let cl = OpenCLSystem::new(setup.device.as_deref())?;
+        if let Some(notice) = cl.notice() {
+            eprintln!("note: {notice}");
+        }
+        let device = cl.device().label();
+        let factory = GameActorFactory::with_context(GameContext { cl: Some(cl) });
+        let mut world = World::new();
+        let mut events = EventManager::new();
+        log_to_console(&mut events);
+        let mut load = |name: &str| {
+            let file = setup.actors_dir.join(name);
+            let actor = factory.load_file(&file, &mut world).map_err(DataError::from)?;
+            let name = world.actor(actor).map(|a| a.name().to_owned()).unwrap_or_default();
+            events.queue(ActorCreated { actor, name, file });
+            Ok::<_, GameError>(actor)
+        };
+        let camera = load("camera.ron")?;
+        let water = load("water.ron")?;
+        // after the camera: a key bound in both is refused here, in controls.ron
+        let controls = load("controls.ron")?;
+        if let (Some(path), Some(model)) = (&setup.scene, world.get_mut::<WaterModel>(water)) {
+            model.load(path)?;
+        }
+        let keys = world.get::<ControlKeys>(controls).copied().unwrap_or_default();
+        let game = WaterGame {
+            actors: AppActors { camera, water, controls },
+            scenes: SceneList::in_dir(&setup.scenes_dir),
+            scenes_dir: setup.scenes_dir,
+            frames: setup.frames,
+            frames_done: 0,
+            key_input: EventReader::default(),
+            view: WaterView::new(camera, water, device, setup.capture),
+        };
+        Ok(App::new(world, events, keys, game))
+    }
+
+    pub fn actors(&self) -> AppActors {
+        self.actors
+    }
+
+    /// The view, to read what the overlay says.
+    pub fn view(&self) -> &WaterView {
+        &self.view
+    }
+
+    /// Turns this frame's viewer key presses into commands (triggered, for
+    /// the view too) and carries out the logic's.
+    fn apply_viewer_keys(&mut self, world: &mut World, events: &mut EventManager) {
+        let commands: Vec<ViewerCommand> = self
+            .key_input
+            .read(events)
+            .filter(|input| input.state == ButtonState::Pressed)
+            .filter_map(|input| world.get::<ViewerKeys>(self.actors.controls)?.command(input.key))
+            .collect();
+        let water = self.actors.water;
+        for command in commands {
+            events.trigger(command);
+            let render = world.get::<WaterRender>(water).map(|render| render.settings().clone());
+            match command {
+                ViewerCommand::ResetScene => {
+                    if let Some(path) = world.get::<WaterModel>(water).map(|m| m.scene_path().to_path_buf()) {
+                        switch_to(world, water, &path, events);
+                    }
+                }
+                ViewerCommand::SwitchScene(index) => match self.scenes.get(index).map(Path::to_path_buf) {
+                    Some(path) => switch_to(world, water, &path, events),
+                    None => events.trigger(DataRejected {
+                        message: format!("no scene {} in {}", index + 1, self.scenes_dir.display()),
+                    }),
+                },
+                ViewerCommand::CycleColorField => {
+                    if let Some(render) = render {
+                        events.trigger(ColorFieldChanged { actor: water, field: render.color_field.next() });
+                    }
+                }
+                ViewerCommand::ToggleBoundary => {
+                    if let Some(render) = render {
+                        events.trigger(WallsShown { actor: water, shown: !render.show_boundary });
+                    }
+                }
+                ViewerCommand::ToggleInfo => {}
+            }
+        }
+    }
+}
+
+/// Restarts the `water` actor's fluid on the scene at `path`, or reports
+/// why not and keeps the current one.
+fn switch_to(world: &mut World, water: ActorId, path: &Path, events: &mut EventManager) {
+    let Some(model) = world.get_mut::<WaterModel>(water) else { return };
+    match model.load(path) {
+        Ok(()) => events.trigger(loaded(water, model)),
+        Err(e) => events.trigger(DataRejected { message: e.to_string() }),
+    }
+}
+
+fn loaded(actor: ActorId, model: &WaterModel) -> SceneLoaded {
+    SceneLoaded {
+        actor,
+        name: model.scene().name.clone(),
+        path: model.scene_path().to_path_buf(),
+        fluid: model.simulation().map_or(0, Simulation::fluid_count),
+    }
+}
+
+/// The console's share of the events: what a person running the app from
+/// a terminal reads (listeners, called as each event is delivered).
+fn log_to_console(events: &mut EventManager) {
+    events.add_listener(|loaded: &SceneLoaded| eprintln!("{}: {} fluid particles", loaded.name, loaded.fluid));
+    events.add_listener(|unstable: &SimulationUnstable| eprintln!("{}; the reset key restarts", unstable.report));
+    events.add_listener(|rejected: &DataRejected| eprintln!("error: {}", rejected.message));
+}
+
+impl Game for WaterGame {
+    type Error = GameError;
+
+    fn start(&mut self, world: &mut World, events: &mut EventManager, gl: &OpenGLSystem) -> Result<(), GameError> {
+        self.view.start(gl)?;
+        if let Some(model) = world.get::<WaterModel>(self.actors.water) {
+            events.queue(loaded(self.actors.water, model));
+        }
+        eprintln!("drawn by {}", gl.renderer());
+        eprintln!("positions: device -> host -> GL vertex buffer once per frame (no cl_khr_gl_sharing is used)");
+        if world.get::<WaterLogic>(self.actors.water).is_some_and(WaterLogic::is_paused) {
+            events.trigger(AppPause { paused: true });
+        }
+        Ok(())
+    }
+
+    fn update(&mut self, world: &mut World, events: &mut EventManager, _dt: f64) -> Result<Flow, GameError> {
+        self.apply_viewer_keys(world, events);
+        step_fluid(world, events)?;
+        self.frames_done += 1;
+        let done = self.frames.is_some_and(|frames| self.frames_done >= frames);
+        Ok(if done { Flow::Quit } else { Flow::Continue })
+    }
+
+    fn draw(&mut self, world: &mut World, events: &mut EventManager, gl: &mut OpenGLSystem) -> Result<(), GameError> {
+        self.view.apply_events(world, events);
+        self.view.draw(world, events, gl)
+    }
+}

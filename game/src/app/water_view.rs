@@ -1,0 +1,225 @@
+//! The app's view of the fluid (the book's human view): it follows the
+//! logic's events, keeps the camera framing the scene, prepares each
+//! `WaterRender` from its model and draws the frame, the fluid and its
+//! outline then the overlay, through the engine's OpenGL system.
+
+use std::time::Instant;
+
+use engine::actor::{ActorId, World};
+use engine::app::FrameBegin;
+use engine::camera::Camera;
+use engine::event::{EventManager, EventReader};
+use engine::render::{Layer, OpenGLSystem, Overlay, OverlayContent, OverlayLine, Tone};
+use glam::Mat4;
+
+use super::{Capture, FrameStats, SceneInfo};
+use crate::components::{ViewerCommand, WaterLogic, WaterModel, WaterRender};
+use crate::error::GameError;
+use crate::events::{
+    ColorFieldChanged, DataApplied, DataRejected, FluidStepped, SceneLoaded, SimulationUnstable, WallsShown,
+};
+use crate::render::{BACKGROUND, framing};
+use crate::scene::Scene;
+use crate::sph::Simulation;
+
+/// Seconds between window title updates.
+const TITLE_PERIOD: f64 = 0.25;
+
+/// The view's state between frames.
+pub struct WaterView {
+    camera: ActorId,
+    water: ActorId,
+    device: String,
+    capture: Option<Capture>,
+    overlay: Option<Overlay>,
+    stats: FrameStats,
+    show_info: bool,
+    /// Whether the camera's home pose frames the current scene yet.
+    framed: bool,
+    unstable: Option<String>,
+    rejected: Option<String>,
+    frames_drawn: u64,
+    last_title: Option<Instant>,
+    frame_begins: EventReader<FrameBegin>,
+    commands: EventReader<ViewerCommand>,
+    color_changes: EventReader<ColorFieldChanged>,
+    walls: EventReader<WallsShown>,
+    loaded: EventReader<SceneLoaded>,
+    unstable_reports: EventReader<SimulationUnstable>,
+    stepped: EventReader<FluidStepped>,
+    rejections: EventReader<DataRejected>,
+    applied: EventReader<DataApplied>,
+}
+
+impl WaterView {
+    /// A view of the `water` actor through the `camera` actor's camera.
+    pub fn new(camera: ActorId, water: ActorId, device: String, capture: Option<Capture>) -> Self {
+        Self {
+            camera,
+            water,
+            device,
+            capture,
+            overlay: None,
+            stats: FrameStats::default(),
+            show_info: true,
+            framed: false,
+            unstable: None,
+            rejected: None,
+            frames_drawn: 0,
+            last_title: None,
+            frame_begins: EventReader::default(),
+            commands: EventReader::default(),
+            color_changes: EventReader::default(),
+            walls: EventReader::default(),
+            loaded: EventReader::default(),
+            unstable_reports: EventReader::default(),
+            stepped: EventReader::default(),
+            rejections: EventReader::default(),
+            applied: EventReader::default(),
+        }
+    }
+
+    /// Makes the capture folder and the overlay (the font is looked for here).
+    pub fn start(&mut self, gl: &OpenGLSystem) -> Result<(), GameError> {
+        if let Some(capture) = &self.capture {
+            std::fs::create_dir_all(capture.dir()).map_err(crate::output::OutputError::at(capture.dir()))?;
+        }
+        self.overlay = Some(Overlay::new(gl)?);
+        Ok(())
+    }
+
+    /// Follows the events since the last frame: render settings go to the
+    /// actor's `WaterRender`, a new scene is framed, failures are shown.
+    pub fn apply_events(&mut self, world: &mut World, events: &EventManager) {
+        for change in self.color_changes.read(events) {
+            if let Some(render) = world.get_mut::<WaterRender>(change.actor) {
+                render.set_color_field(change.field);
+            }
+        }
+        for change in self.walls.read(events) {
+            if let Some(render) = world.get_mut::<WaterRender>(change.actor) {
+                render.show_boundary(change.shown);
+            }
+        }
+        for command in self.commands.read(events) {
+            if *command == ViewerCommand::ToggleInfo {
+                self.show_info = !self.show_info;
+            }
+        }
+        if self.loaded.read(events).any(|loaded| loaded.actor == self.water) {
+            self.framed = false;
+            self.unstable = None;
+            self.rejected = None;
+        }
+        if let Some(report) = self.unstable_reports.read(events).filter(|r| r.actor == self.water).last() {
+            self.unstable = Some(report.report.clone());
+        }
+        if let Some(rejected) = self.rejections.read(events).last() {
+            self.rejected = Some(rejected.message.clone());
+        }
+        if self.applied.read(events).count() > 0 {
+            self.rejected = None;
+        }
+    }
+
+    /// Draws one frame (and saves it when captured).
+    pub fn draw(&mut self, world: &mut World, events: &EventManager, gl: &mut OpenGLSystem) -> Result<(), GameError> {
+        let dt = self.frame_begins.read(events).last().map_or(0.0, |frame| frame.dt);
+        let simulation_ms: f64 =
+            self.stepped.read(events).filter(|s| s.actor == self.water).map(|s| s.milliseconds).sum();
+        self.stats.record(dt, simulation_ms);
+        if let Some((render, model)) = world.pair_mut::<WaterRender, WaterModel>(self.water) {
+            render.prepare(gl, model)?;
+        }
+        let scene = world.get::<WaterModel>(self.water).map(|model| model.scene().clone());
+        if let Some(scene) = &scene
+            && !self.framed
+        {
+            frame_scene(world, self.camera, scene, gl.size());
+            self.framed = true;
+        }
+        let content = self.overlay_content(world);
+        let Some(overlay) = &mut self.overlay else { return Ok(()) };
+        overlay.set(gl, &content)?;
+        let camera = camera_matrices(world, self.camera, gl.size());
+        let mut layers: Vec<&dyn Layer> = world.components::<WaterRender>().map(|(_, r)| r as &dyn Layer).collect();
+        layers.push(overlay);
+        gl.draw_pass(BACKGROUND, camera, &layers)?;
+        if let Some(capture) = &self.capture
+            && capture.wants(self.frames_drawn)
+        {
+            capture.save(gl, self.frames_drawn)?;
+        }
+        self.frames_drawn += 1;
+        self.update_title(world, gl);
+        Ok(())
+    }
+
+    /// What the overlay says now: the statistics (unless hidden), the state,
+    /// the colour legend.
+    pub fn overlay_content(&self, world: &World) -> OverlayContent {
+        let mut lines = Vec::new();
+        let model = world.get::<WaterModel>(self.water);
+        if self.show_info
+            && let Some(model) = model
+        {
+            lines.extend(self.stats.lines(&self.info(model)).map(|text| OverlayLine::new(text, Tone::Normal)));
+        }
+        if let Some(state) = self.state(world) {
+            lines.push(state);
+        }
+        if let Some(rejected) = &self.rejected {
+            lines.push(OverlayLine::new(rejected, Tone::Error));
+        }
+        let legend = self.show_info.then(|| world.get::<WaterRender>(self.water)?.legend().cloned()).flatten();
+        OverlayContent { lines, legend }
+    }
+
+    fn info<'a>(&'a self, model: &'a WaterModel) -> SceneInfo<'a> {
+        let simulation = model.simulation();
+        SceneInfo {
+            scene: &model.scene().name,
+            particles: simulation.map_or(0, Simulation::fluid_count),
+            simulated_seconds: simulation.map_or(0.0, Simulation::time),
+            device: &self.device,
+        }
+    }
+
+    /// "unstable ...; Backspace restarts" or "paused", when so.
+    fn state(&self, world: &World) -> Option<OverlayLine> {
+        if let Some(report) = &self.unstable {
+            return Some(OverlayLine::new(format!("{report}; restart with the reset key"), Tone::Error));
+        }
+        let paused = world.get::<WaterLogic>(self.water).is_some_and(WaterLogic::is_paused);
+        paused.then(|| OverlayLine::new("paused", Tone::Warning))
+    }
+
+    fn update_title(&mut self, world: &World, gl: &OpenGLSystem) {
+        let (Some(window), Some(model)) = (gl.window_handle(), world.get::<WaterModel>(self.water)) else { return };
+        if self.last_title.is_some_and(|last| last.elapsed().as_secs_f64() < TITLE_PERIOD) {
+            return;
+        }
+        let state = self.state(world).map(|line| line.text).unwrap_or_default();
+        window.set_title(&FrameStats::title(&self.info(model), &state));
+        self.last_title = Some(Instant::now());
+    }
+}
+
+/// Gives the camera a home pose that frames `scene`, unless its actor file
+/// keeps its own (`frame_scene: false`).
+fn frame_scene(world: &mut World, camera: ActorId, scene: &Scene, (width, height): (u32, u32)) {
+    if let Some(camera) = world.get_mut::<Camera>(camera)
+        && camera.settings().frame_scene
+    {
+        let (eye, target) = framing(scene, camera.settings().fov_degrees, width as f32 / height.max(1) as f32);
+        camera.set_home(eye, target);
+    }
+}
+
+/// The camera actor's matrices for a viewport of `size`.
+fn camera_matrices(world: &World, camera: ActorId, (width, height): (u32, u32)) -> (Mat4, Mat4) {
+    match world.get::<Camera>(camera) {
+        Some(camera) => (camera.view_matrix(), camera.projection_matrix(width as f32 / height.max(1) as f32)),
+        None => (Mat4::IDENTITY, Mat4::IDENTITY),
+    }
+}

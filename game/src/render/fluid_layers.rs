@@ -1,0 +1,77 @@
+//! The GL objects that draw one fluid: its particles as lit spheres, the
+//! boundary particles (when shown) and the scene's outline. A layer of the
+//! engine's draw pass; `WaterRender` owns one, and a snapshot makes its own.
+
+use engine::render::{BillboardRenderer, FrameView, Layer, Lighting, LineRenderer, Particles, RenderError};
+use glam::Vec3;
+use glium::backend::Facade;
+use glium::framebuffer::SimpleFrameBuffer;
+
+use super::{WaterParticles, scene_outline};
+use crate::scene::Scene;
+
+/// Walls are drawn white-on-the-map under this grey tint.
+const WALL_TINT: Vec3 = Vec3::new(0.45, 0.45, 0.5);
+
+/// Fluid, walls and outline of one scene, on one GL context.
+pub struct FluidLayers {
+    fluid: BillboardRenderer,
+    walls: BillboardRenderer,
+    outline: LineRenderer,
+    has_walls: bool,
+    show_walls: bool,
+}
+
+impl FluidLayers {
+    /// Builds the shaders; nothing is drawn until the scene and the fluid are set.
+    pub fn new(facade: &(impl Facade + ?Sized)) -> Result<Self, RenderError> {
+        let mut walls = BillboardRenderer::new(facade, Lighting::default())?;
+        walls.set_tint(WALL_TINT);
+        Ok(Self {
+            fluid: BillboardRenderer::new(facade, Lighting::default())?,
+            walls,
+            outline: LineRenderer::new(facade)?,
+            has_walls: false,
+            show_walls: false,
+        })
+    }
+
+    /// The scene's fixed parts: its outline and its boundary particles
+    /// (drawn `radius` big), once per scene.
+    pub fn set_scene(
+        &mut self,
+        facade: &(impl Facade + ?Sized),
+        scene: &Scene,
+        boundary: &[[f32; 3]],
+        radius: f32,
+    ) -> Result<(), RenderError> {
+        self.outline.set_segments(facade, &scene_outline(scene))?;
+        self.has_walls = !boundary.is_empty();
+        if self.has_walls {
+            let points: Vec<[f32; 4]> = boundary.iter().map(|p| [p[0], p[1], p[2], 0.5]).collect();
+            self.walls.upload(facade, &Particles { points: &points, value_range: [0.0, 1.0], radius })?;
+        }
+        Ok(())
+    }
+
+    /// This frame's fluid particles.
+    pub fn set_fluid(&mut self, facade: &(impl Facade + ?Sized), fluid: &WaterParticles) -> Result<(), RenderError> {
+        self.fluid.upload(facade, &fluid.particles())
+    }
+
+    /// Whether the boundary particles are drawn.
+    pub fn show_walls(&mut self, shown: bool) {
+        self.show_walls = shown;
+    }
+}
+
+impl Layer for FluidLayers {
+    fn draw(&self, frame: &mut SimpleFrameBuffer<'_>, view: &FrameView) -> Result<(), RenderError> {
+        self.outline.draw(frame, view.view, view.projection)?;
+        self.fluid.draw(frame, view.view, view.projection)?;
+        if self.show_walls && self.has_walls {
+            self.walls.draw(frame, view.view, view.projection)?;
+        }
+        Ok(())
+    }
+}
