@@ -11,7 +11,7 @@
 use std::error::Error;
 use std::time::{Duration, Instant};
 
-use engine::render::{Lighting, OffscreenRenderer, Particles};
+use engine::render::{BillboardRenderer, Lighting, OpenGLSystem, Particles};
 use glam::Vec3;
 use glam::camera::rh::proj::opengl;
 use glam::camera::rh::view::look_at_mat4;
@@ -28,28 +28,29 @@ fn main() -> Result<(), Box<dyn Error>> {
         Some(list) => list.split(',').map(str::parse).collect::<Result<Vec<usize>, _>>()?,
         None => SIZES.to_vec(),
     };
-    let mut renderer = OffscreenRenderer::new(WIDTH, HEIGHT, Lighting::default())?;
-    println!("renderer: {} at {WIDTH}x{HEIGHT}", renderer.renderer());
+    let mut gl = OpenGLSystem::headless(WIDTH, HEIGHT)?;
+    let mut renderer = BillboardRenderer::new(&gl, Lighting::default())?;
+    println!("renderer: {} at {WIDTH}x{HEIGHT}", gl.renderer());
     println!("{:>10} {:>11} {:>12} {:>8}", "particles", "upload ms", "ms/frame", "frames");
     for n in sizes {
         let (points, radius) = lattice_cube(n);
         let particles = Particles { points: &points, value_range: [0.0, 1.0], radius };
         let upload = Instant::now();
-        renderer.upload(&particles)?;
-        renderer.finish();
+        renderer.upload(&gl, &particles)?;
+        gl.finish();
         let upload = upload.elapsed();
 
         let view = look_at_mat4(Vec3::new(0.4, 0.9, 2.4), Vec3::splat(0.5), Vec3::Y);
         let projection = opengl::perspective(45f32.to_radians(), WIDTH as f32 / HEIGHT as f32, 0.1, 10.0);
         let background = [0.08, 0.09, 0.11, 1.0];
-        renderer.draw(view, projection, background)?;
-        renderer.finish();
+        gl.draw_pass(background, (view, projection), &[&renderer])?;
+        gl.finish();
         let mut times = Vec::new();
         let started = Instant::now();
         while times.len() < MIN_REPEATS || started.elapsed() < MIN_TIME {
             let start = Instant::now();
-            renderer.draw(view, projection, background)?;
-            renderer.finish();
+            gl.draw_pass(background, (view, projection), &[&renderer])?;
+            gl.finish();
             times.push(start.elapsed());
         }
         times.sort();

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use engine::render::{ColorMap, Lighting, OffscreenRenderer, Particles};
+use engine::render::{BillboardRenderer, ColorMap, Lighting, OpenGLSystem, Particles};
 use glam::camera::rh::proj::opengl;
 use glam::camera::rh::view::look_at_mat4;
 use glam::{Mat4, Vec3};
@@ -20,10 +20,11 @@ fn orthographic_view(half: f32) -> (Mat4, Mat4) {
 
 /// Draws the particles into a `size` x `size` target and reads it back.
 fn render(size: u32, particles: &Particles, (view, projection): (Mat4, Mat4)) -> (RgbaImage, Lighting) {
-    let mut renderer = OffscreenRenderer::new(size, size, Lighting::default()).expect("a headless EGL context (Mesa)");
-    renderer.upload(particles).expect("upload");
-    renderer.draw(view, projection, BACKGROUND.map(|c| c as f32 / 255.0)).expect("draw");
-    (renderer.read_rgba(), renderer.lighting())
+    let mut gl = OpenGLSystem::headless(size, size).expect("a headless EGL context (Mesa)");
+    let mut renderer = BillboardRenderer::new(&gl, Lighting::default()).expect("the shaders build");
+    renderer.upload(&gl, particles).expect("upload");
+    gl.draw_pass(BACKGROUND.map(|c| c as f32 / 255.0), (view, projection), &[&renderer]).expect("draw");
+    (gl.read_frame(), renderer.lighting())
 }
 
 /// Panics with `problems` after saving the image where a person can look
@@ -94,12 +95,13 @@ fn orthographic_sphere_has_its_colour_at_the_centre_and_the_expected_radius() {
 #[test]
 fn a_tint_multiplies_the_mapped_colour() {
     let particles = Particles { points: &[[0.0, 0.0, 0.0, 0.5]], value_range: [0.0, 1.0], radius: 0.5 };
-    let mut renderer = OffscreenRenderer::new(65, 65, Lighting::default()).expect("a headless EGL context (Mesa)");
-    renderer.upload(&particles).expect("upload");
+    let mut gl = OpenGLSystem::headless(65, 65).expect("a headless EGL context (Mesa)");
+    let mut renderer = BillboardRenderer::new(&gl, Lighting::default()).expect("the shaders build");
+    renderer.upload(&gl, &particles).expect("upload");
     renderer.set_tint(Vec3::new(0.45, 0.45, 0.5));
     let (view, projection) = orthographic_view(2.0);
-    renderer.draw(view, projection, BACKGROUND.map(|c| c as f32 / 255.0)).expect("draw");
-    let image = renderer.read_rgba();
+    gl.draw_pass(BACKGROUND.map(|c| c as f32 / 255.0), (view, projection), &[&renderer]).expect("draw");
+    let image = gl.read_frame();
     let white = facing_colour(0.5, renderer.lighting());
     let expected = [white[0] * 0.45, white[1] * 0.45, white[2] * 0.5];
     let mut problems = Vec::new();
@@ -177,8 +179,9 @@ fn threads_render_side_by_side_each_with_its_own_context() {
 
 #[test]
 fn bad_input_is_an_error_not_a_crash() {
-    let mut renderer = OffscreenRenderer::new(8, 8, Lighting::default()).expect("a headless EGL context (Mesa)");
+    let gl = OpenGLSystem::headless(8, 8).expect("a headless EGL context (Mesa)");
+    let mut renderer = BillboardRenderer::new(&gl, Lighting::default()).expect("the shaders build");
     let flat = Particles { points: &[[0.0; 4]], value_range: [0.0, 1.0], radius: 0.0 };
-    assert!(renderer.upload(&flat).expect_err("zero radius").to_string().contains("radius"));
-    assert!(OffscreenRenderer::new(0, 8, Lighting::default()).is_err(), "a 0x8 target");
+    assert!(renderer.upload(&gl, &flat).expect_err("zero radius").to_string().contains("radius"));
+    assert!(OpenGLSystem::headless(0, 8).is_err(), "a 0x8 frame");
 }

@@ -14,7 +14,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use engine::compute::OpenCLSystem;
-use engine::render::{Lighting, OffscreenRenderer};
+use engine::render::{BillboardRenderer, Lighting, OpenGLSystem};
 use game::components::WaterRenderDef;
 use game::render::WaterParticles;
 use game::scene::load_scene;
@@ -47,8 +47,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut sim = Simulation::new(&cl, &scene)?;
     sim.step()?;
     cl.finish()?;
-    let mut renderer = OffscreenRenderer::new(1280, 720, Lighting::default())?;
-    println!("OpenCL: {}; GL: {}", cl.device().label(), renderer.renderer());
+    let gl = OpenGLSystem::headless(1280, 720)?;
+    let mut renderer = BillboardRenderer::new(&gl, Lighting::default())?;
+    println!("OpenCL: {}; GL: {}", cl.device().label(), gl.renderer());
     println!("{} fluid particles (median of {REPEATS})", sim.fluid_count());
 
     let positions = median_ms(|| {
@@ -76,8 +77,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let data = sim.fluid_view()?;
     let settings = WaterRenderDef::default();
     let upload = median_ms(|| {
-        renderer.upload(&WaterParticles::new(&data, &scene, &settings).particles())?;
-        renderer.finish();
+        renderer.upload(&gl, &WaterParticles::new(&data, &scene, &settings).particles())?;
+        gl.finish();
         Ok(())
     })?;
     println!("{:<44} {:>8.1} ms", "device -> host, positions only", positions);

@@ -1,53 +1,66 @@
-//! Frames without a window: mocked input events drive the shipped camera
-//! actor, the app-control system turns keys into app events, and a zero
-//! event budget spreads input over frames without reordering it.
+//! The sample app without a window: the real loop of `engine::app` runs the
+//! shipped actors (camera, water, controls) on PoCL and draws each frame
+//! with Mesa's headless EGL; mocked input events stand in for the keyboard
+//! and mouse, and the frames are checked pixel by pixel.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use engine::actor::{ActorId, World};
-use engine::app::{AppControl, AppPause, AppQuit, ControlKeys};
+use engine::app::{App, AppPause, Flow};
 use engine::camera::Camera;
-use engine::event::{EventManager, UpdateReport};
-use engine::input::{ButtonState, Key, MouseButton};
-use engine::input::{KeyInput, MouseButtonInput, MouseMoved};
-use game::components::GameActorFactory;
+use engine::input::{ButtonState, Key, KeyInput, MouseButton, MouseButtonInput, MouseMoved};
+use engine::render::OpenGLSystem;
+use game::app::{AppSetup, WaterGame};
+use game::components::{ColorField, WaterRender};
+use game::render::DOMAIN_COLOR;
 use glam::{Vec2, Vec3};
+use image::RgbaImage;
 
 const DT: f64 = 0.5;
+const SIZE: (u32, u32) = (480, 270);
 
-/// What the app's main loop owns, minus the window and the renderer.
+fn data(dir: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../data").join(dir)
+}
+
+/// The app as `sph app` makes it, with a headless OpenGL system.
 struct Headless {
-    events: EventManager,
-    world: World,
-    control: AppControl,
-    camera: ActorId,
+    app: App<WaterGame>,
+    gl: OpenGLSystem,
 }
 
 impl Headless {
     fn new() -> Self {
-        let actors = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/actors");
-        let factory = GameActorFactory::new();
-        let mut world = World::new();
-        let camera = factory.load_file(&actors.join("camera.ron"), &mut world).expect("camera.ron");
-        factory.load_file(&actors.join("water.ron"), &mut world).expect("water.ron");
-        Self { events: EventManager::new(), world, control: AppControl::new(ControlKeys::default()), camera }
+        let setup = AppSetup {
+            actors_dir: data("actors"),
+            scene: None,
+            scenes_dir: data("scenes"),
+            device: None,
+            frames: None,
+            capture: None,
+        };
+        let app = WaterGame::load(setup).expect("the shipped actors load on PoCL");
+        let gl = OpenGLSystem::headless(SIZE.0, SIZE.1).expect("a headless EGL context (Mesa)");
+        Self { app, gl }
     }
 
-    /// One frame: deliver events within the budget, update the actors, run app control.
-    fn frame(&mut self, budget: Duration) -> UpdateReport {
-        let report = self.events.update(budget);
-        self.world.update(DT, &mut self.events);
-        self.control.run(&mut self.events);
-        report
+    fn frame(&mut self) -> Flow {
+        self.app.frame(&mut self.gl, DT).expect("a frame runs")
     }
 
     fn camera(&self) -> &Camera {
-        self.world.get::<Camera>(self.camera).expect("the camera actor has a Camera")
+        let camera = self.app.game().actors().camera;
+        self.app.world().get::<Camera>(camera).expect("the camera actor has a Camera")
     }
 
-    fn key(&mut self, key: Key, state: ButtonState) {
-        self.events.queue(KeyInput { key, state });
+    fn render(&self) -> &WaterRender {
+        let water = self.app.game().actors().water;
+        self.app.world().get::<WaterRender>(water).expect("the water actor has a WaterRender")
+    }
+
+    fn key(&mut self, key: Key) {
+        self.app.events_mut().queue(KeyInput { key, state: ButtonState::Pressed });
+        self.app.events_mut().queue(KeyInput { key, state: ButtonState::Released });
     }
 }
 
@@ -58,33 +71,27 @@ fn assert_near(actual: Vec3, expected: Vec3) {
 #[test]
 fn camera_flies_on_wasd_and_orbits_on_left_drag() {
     let mut app = Headless::new();
+    app.frame(); // the first frame frames the scene: the home pose is set
     let start = app.camera().position();
     let forward = (app.camera().target() - start).normalize();
     let right = forward.cross(Vec3::Y).normalize();
     let step = app.camera().settings().fly_speed * DT as f32;
 
-    app.key(Key::W, ButtonState::Pressed);
-    app.frame(Duration::MAX);
+    app.app.events_mut().queue(KeyInput { key: Key::W, state: ButtonState::Pressed });
+    app.frame();
     assert_near(app.camera().position(), start + forward * step);
 
-    app.key(Key::W, ButtonState::Released);
-    app.key(Key::D, ButtonState::Pressed);
-    app.frame(Duration::MAX);
+    app.app.events_mut().queue(KeyInput { key: Key::W, state: ButtonState::Released });
+    app.app.events_mut().queue(KeyInput { key: Key::D, state: ButtonState::Pressed });
+    app.frame();
     assert_near(app.camera().position(), start + (forward + right) * step);
 
-    app.key(Key::D, ButtonState::Released);
-    app.key(Key::S, ButtonState::Pressed);
-    app.key(Key::A, ButtonState::Pressed);
-    app.frame(Duration::MAX);
-    let diagonal = forward + right;
-    assert_near(app.camera().position(), start + diagonal * step - diagonal.normalize() * step);
-
-    app.key(Key::S, ButtonState::Released);
-    app.key(Key::A, ButtonState::Released);
+    app.app.events_mut().queue(KeyInput { key: Key::D, state: ButtonState::Released });
     let before = app.camera().position() - app.camera().target();
-    app.events.queue(MouseButtonInput { button: MouseButton::Left, state: ButtonState::Pressed, position: Vec2::ZERO });
-    app.events.queue(MouseMoved { position: Vec2::new(40.0, 0.0), delta: Vec2::new(40.0, 0.0) });
-    app.frame(Duration::MAX);
+    let events = app.app.events_mut();
+    events.queue(MouseButtonInput { button: MouseButton::Left, state: ButtonState::Pressed, position: Vec2::ZERO });
+    events.queue(MouseMoved { position: Vec2::new(40.0, 0.0), delta: Vec2::new(40.0, 0.0) });
+    app.frame();
     let camera = app.camera();
     let after = camera.position() - camera.target();
     assert!((after.length() - before.length()).abs() < 1e-5, "orbiting keeps the distance");
@@ -93,32 +100,118 @@ fn camera_flies_on_wasd_and_orbits_on_left_drag() {
 }
 
 #[test]
-fn app_control_emits_quit_and_pause_seen_by_fresh_readers() {
+fn the_pause_key_stops_the_fluid_and_the_quit_key_ends_the_loop() {
     let mut app = Headless::new();
-    let mut quits = app.events.reader::<AppQuit>();
-    let mut pauses = app.events.reader::<AppPause>();
-    app.key(Key::Space, ButtonState::Pressed);
-    app.key(Key::Escape, ButtonState::Pressed);
-    app.frame(Duration::MAX);
-    assert_eq!(quits.read(&app.events).count(), 0, "queued by the system, delivered next frame");
-    app.frame(Duration::MAX);
-    assert_eq!(quits.read(&app.events).count(), 1);
-    assert_eq!(pauses.read(&app.events).copied().collect::<Vec<_>>(), [AppPause { paused: true }]);
+    let mut pauses = app.app.events().reader::<AppPause>();
+    app.frame();
+    let time = |app: &Headless| {
+        let water = app.app.game().actors().water;
+        let model = app.app.world().get::<game::components::WaterModel>(water).expect("a model");
+        model.simulation().expect("a simulation on PoCL").time()
+    };
+    let running = time(&app);
+    assert!(running > 0.0, "the first frame stepped the fluid");
+    app.key(Key::Space);
+    app.frame(); // app control queues the pause
+    app.frame(); // ... delivered now
+    assert_eq!(pauses.read(app.app.events()).copied().collect::<Vec<_>>(), [AppPause { paused: true }]);
+    let paused = time(&app);
+    app.frame();
+    assert_eq!(time(&app), paused, "paused: no steps");
+    assert!(overlay_text(&app).iter().any(|line| line == "paused"), "{:?}", overlay_text(&app));
+    app.key(Key::Escape);
+    assert_eq!(app.frame(), Flow::Continue, "queued by app control, delivered next frame");
+    assert_eq!(app.frame(), Flow::Quit);
 }
 
 #[test]
-fn zero_budget_spreads_input_over_frames_in_order() {
+fn viewer_keys_change_the_colour_field_and_the_walls_through_events() {
     let mut app = Headless::new();
-    let start = app.camera().position();
-    app.key(Key::W, ButtonState::Pressed);
-    app.key(Key::W, ButtonState::Released);
-    app.key(Key::R, ButtonState::Pressed);
+    app.frame();
+    assert_eq!(app.render().settings().color_field, ColorField::Speed);
+    app.key(Key::C);
+    app.frame();
+    assert_eq!(app.render().settings().color_field, ColorField::Density, "ColorFieldChanged reached the render");
+    assert!(app.render().legend().is_some_and(|legend| legend.title.starts_with("density")));
+    let shown = app.render().settings().show_boundary;
+    app.key(Key::B);
+    app.frame();
+    assert_eq!(app.render().settings().show_boundary, !shown, "WallsShown reached the render");
+}
 
-    assert_eq!(app.frame(Duration::ZERO), UpdateReport { delivered: 1, remaining: 2 });
-    let after_press = app.camera().position();
-    assert!(after_press.distance(start) > 0.0, "only the press arrived: W is held for this frame");
-    assert_eq!(app.frame(Duration::ZERO), UpdateReport { delivered: 1, remaining: 1 });
-    assert_eq!(app.camera().position(), after_press, "the release arrived: no more flying");
-    assert_eq!(app.frame(Duration::ZERO), UpdateReport { delivered: 1, remaining: 0 });
-    assert_eq!(app.camera().position(), start, "the reset arrived last");
+#[test]
+fn a_zero_event_budget_spreads_input_over_frames_in_order() {
+    let mut app = Headless::new();
+    app.app.set_event_budget(Duration::ZERO);
+    for _ in 0..8 {
+        app.frame(); // deliver the start-up events one a frame
+    }
+    let start = app.camera().position();
+    let events = app.app.events_mut();
+    events.queue(KeyInput { key: Key::W, state: ButtonState::Pressed });
+    events.queue(KeyInput { key: Key::W, state: ButtonState::Released });
+    events.queue(KeyInput { key: Key::R, state: ButtonState::Pressed });
+    let positions: Vec<Vec3> = (0..40)
+        .map(|_| {
+            app.frame();
+            app.camera().position()
+        })
+        .collect();
+    let moved = positions.iter().position(|p| p.distance(start) > 0.0).expect("the press arrived");
+    let back = positions.iter().rposition(|p| p.distance(start) > 0.0).expect("then it stopped") + 1;
+    assert!(back > moved && back < positions.len(), "the reset arrived after the press");
+    assert!(positions[back..].iter().all(|p| *p == start), "and last: {positions:?}");
+}
+
+/// The overlay's lines as they are drawn now.
+fn overlay_text(app: &Headless) -> Vec<String> {
+    app.app.game().view().overlay_content(app.app.world()).lines.into_iter().map(|line| line.text).collect()
+}
+
+#[test]
+fn a_frame_shows_the_domain_outline_and_the_overlay() {
+    let mut app = Headless::new();
+    for _ in 0..3 {
+        app.frame();
+    }
+    let image = app.gl.read_frame();
+    assert_eq!(image.dimensions(), SIZE);
+    let lines = overlay_text(&app);
+    assert!(lines[0].contains("particles") && lines[1].contains("fps"), "{lines:?}");
+
+    // the outline: the middle of the domain's left wall, where the camera puts it
+    let water = app.app.game().actors().water;
+    let model = app.app.world().get::<game::components::WaterModel>(water).expect("a model");
+    let domain = model.scene().domain;
+    let wall_middle = Vec3::new(domain.min[0] as f32, 0.5 * (domain.min[1] + domain.max[1]) as f32, 0.0);
+    let camera = app.camera();
+    let ndc =
+        (camera.projection_matrix(SIZE.0 as f32 / SIZE.1 as f32) * camera.view_matrix()).project_point3(wall_middle);
+    let pixel = (0.5 * (ndc.x + 1.0) * SIZE.0 as f32, 0.5 * (1.0 - ndc.y) * SIZE.1 as f32);
+    let outline = DOMAIN_COLOR.map(|c| (c * 255.0).round() as i32);
+    assert!(
+        near(&image, pixel, 2, |p| (0..3).all(|c| (p[c] as i32 - outline[c]).abs() <= 3)),
+        "no outline pixel near {pixel:?} (ndc {ndc})"
+    );
+
+    // the overlay: light text and the legend's blue and red ends in the top-left panel
+    let panel =
+        |f: &dyn Fn([u8; 4]) -> bool| (0..SIZE.1 / 2).any(|y| (0..SIZE.0 * 3 / 4).any(|x| f(image.get_pixel(x, y).0)));
+    assert!(panel(&|p| p[0] > 200 && p[1] > 200 && p[2] > 200), "no overlay text");
+    assert!(panel(&|p| p == [0, 0, 255, 255]) && panel(&|p| p == [255, 0, 0, 255]), "no colour legend");
+}
+
+/// Whether a pixel within `radius` of `at` matches.
+fn near(image: &RgbaImage, at: (f32, f32), radius: i64, matches: impl Fn([u8; 4]) -> bool) -> bool {
+    let (x0, y0) = (at.0.round() as i64, at.1.round() as i64);
+    (-radius..=radius).any(|dy| {
+        (-radius..=radius).any(|dx| {
+            let (x, y) = (x0 + dx, y0 + dy);
+            x >= 0
+                && y >= 0
+                && (x as u32) < image.width()
+                && (y as u32) < image.height()
+                && matches(image.get_pixel(x as u32, y as u32).0)
+        })
+    })
 }

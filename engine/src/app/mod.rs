@@ -245,3 +245,81 @@ impl<G: Game> ApplicationHandler for Runner<G> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::{ButtonState, Key, KeyInput};
+    use std::sync::{Arc, Mutex};
+
+    /// What the loop called, in order.
+    type Log = Arc<Mutex<Vec<String>>>;
+
+    /// A component that logs its updates and the frames it saw begin.
+    struct Ticker {
+        log: Log,
+        frames: EventReader<FrameBegin>,
+    }
+
+    impl crate::actor::Component for Ticker {
+        fn update(&mut self, _dt: f64, events: &mut EventManager) {
+            let frames: Vec<u64> = self.frames.read(events).map(|f| f.frame).collect();
+            self.log.lock().unwrap().push(format!("component {frames:?}"));
+        }
+    }
+
+    /// A game that logs its systems and views and quits after `frames`.
+    struct Recorder {
+        log: Log,
+        frames: u64,
+    }
+
+    impl Game for Recorder {
+        type Error = AppError;
+
+        fn start(&mut self, _: &mut World, _: &mut EventManager, gl: &OpenGLSystem) -> Result<(), AppError> {
+            self.log.lock().unwrap().push(format!("start {:?}", gl.size()));
+            Ok(())
+        }
+
+        fn update(&mut self, _: &mut World, _: &mut EventManager, dt: f64) -> Result<Flow, AppError> {
+            self.log.lock().unwrap().push(format!("update {dt}"));
+            self.frames -= 1;
+            Ok(if self.frames == 0 { Flow::Quit } else { Flow::Continue })
+        }
+
+        fn draw(&mut self, _: &mut World, _: &mut EventManager, gl: &mut OpenGLSystem) -> Result<(), AppError> {
+            self.log.lock().unwrap().push("draw".into());
+            gl.draw_pass([0.0; 4], (glam::Mat4::IDENTITY, glam::Mat4::IDENTITY), &[])?;
+            Ok(())
+        }
+    }
+
+    fn app(frames: u64) -> (App<Recorder>, Log) {
+        let log = Log::default();
+        let mut world = World::new();
+        let ticker = Ticker { log: log.clone(), frames: EventReader::default() };
+        world.spawn(crate::actor::Actor::new("ticker".into(), "t.ron".into()), vec![("Ticker", Box::new(ticker))]);
+        (App::new(world, EventManager::new(), ControlKeys::default(), Recorder { log: log.clone(), frames }), log)
+    }
+
+    #[test]
+    fn a_frame_runs_events_then_components_then_systems_then_views() {
+        let (mut app, log) = app(2);
+        let mut gl = OpenGLSystem::headless(4, 4).expect("a headless EGL context (Mesa)");
+        assert_eq!(app.run_headless(&mut gl, 10, 0.25).expect("frames run"), 2, "the game quit after two");
+        assert_eq!(
+            *log.lock().unwrap(),
+            ["start (4, 4)", "component [0]", "update 0.25", "draw", "component [1]", "update 0.25", "draw"]
+        );
+    }
+
+    #[test]
+    fn the_quit_key_ends_the_loop_before_the_next_frames_logic() {
+        let (mut app, log) = app(100);
+        let mut gl = OpenGLSystem::headless(4, 4).expect("a headless EGL context (Mesa)");
+        app.events_mut().queue(KeyInput { key: Key::Escape, state: ButtonState::Pressed });
+        assert_eq!(app.run_headless(&mut gl, 10, 0.1).expect("frames run"), 1, "quit is delivered in frame 2");
+        assert_eq!(log.lock().unwrap().iter().filter(|line| *line == "draw").count(), 1);
+    }
+}

@@ -10,7 +10,9 @@ use glium::texture::Texture1d;
 use glium::uniforms::{MagnifySamplerFilter, MinifySamplerFilter, SamplerWrapFunction};
 use glium::{Depth, DepthTest, DrawParameters, Program, Surface, VertexBuffer, implement_vertex, uniform};
 
-use super::{ColorMap, RenderError};
+use glium::framebuffer::SimpleFrameBuffer;
+
+use super::{ColorMap, FrameView, Layer, RenderError};
 
 const VERTEX_SHADER: &str = include_str!("../../../shaders/billboard.vert");
 const GEOMETRY_SHADER: &str = include_str!("../../../shaders/billboard.geom");
@@ -148,5 +150,12 @@ impl BillboardRenderer {
         };
         surface.draw(vertices, NoIndices(PrimitiveType::Points), &self.program, &uniforms, &parameters)?;
         Ok(())
+    }
+}
+
+/// The uploaded particles as a layer of a frame.
+impl Layer for BillboardRenderer {
+    fn draw(&self, frame: &mut SimpleFrameBuffer<'_>, view: &FrameView) -> Result<(), RenderError> {
+        BillboardRenderer::draw(self, frame, view.view, view.projection)
     }
 }

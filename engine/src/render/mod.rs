@@ -1,12 +1,11 @@
-//! Rendering: a headless OpenGL context, an offscreen target to draw into
-//! and read back, the sphere-impostor particle renderer, and the app's
-//! window with the input manager that turns its events into engine events.
+//! Rendering: the [`OpenGLSystem`] (a window or a headless EGL context, and
+//! the frame every view draws into, as [`Layer`]s), the sphere-impostor
+//! particle renderer, coloured lines, and the text overlay.
 
 mod billboard;
 mod color_map;
 mod headless;
 mod lines;
-mod offscreen;
 mod overlay;
 mod system;
 mod target;
@@ -18,7 +17,6 @@ pub use billboard::{BillboardRenderer, Lighting, Particles};
 pub use color_map::ColorMap;
 pub use headless::HeadlessContext;
 pub use lines::{LineRenderer, Segment, box_edges, floor_grid};
-pub use offscreen::OffscreenRenderer;
 pub use overlay::{Legend, Overlay, OverlayContent, OverlayLine, Tone, compose};
 pub use system::{FrameView, Layer, OpenGLSystem};
 pub use target::OffscreenTarget;

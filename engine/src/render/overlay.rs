@@ -88,9 +88,11 @@ pub fn compose(content: &OverlayContent, writer: Option<&TextWriter>) -> RgbaIma
     let text_width = |text: &str| writer.map_or(0, |w| w.width(text).ceil() as u32);
     let mut width = content.lines.iter().map(|line| text_width(&line.text)).max().unwrap_or(0);
     let mut height = line_height * content.lines.len() as u32;
+    let mut bar_width = BAR_SIZE.0;
     if let Some(legend) = &content.legend {
         let labels = text_width(&legend.low) + text_width(&legend.middle) + text_width(&legend.high) + 2 * PADDING;
-        width = width.max(BAR_SIZE.0).max(labels).max(text_width(&legend.title));
+        bar_width = bar_width.max(labels).max(text_width(&legend.title));
+        width = width.max(bar_width);
         height += if content.lines.is_empty() { 0 } else { PADDING } + 2 * line_height + BAR_SIZE.1;
     }
     let mut image = RgbaImage::from_pixel(width + 2 * PADDING, height + 2 * PADDING, Rgba([0, 0, 0, BACKGROUND_ALPHA]));
@@ -110,7 +112,6 @@ pub fn compose(content: &OverlayContent, writer: Option<&TextWriter>) -> RgbaIma
             writer.draw(&mut image, PADDING as f32, y as f32, &legend.title, text);
         }
         y += line_height;
-        let bar_width = width.max(BAR_SIZE.0);
         for dx in 0..bar_width {
             let [r, g, b] = ColorMap.rgb(dx as f32 / (bar_width - 1).max(1) as f32).map(|c| (c * 255.0).round() as u8);
             for dy in 0..BAR_SIZE.1 {

@@ -36,15 +36,11 @@ impl FrameStats {
     }
 
     /// The overlay's statistics, one string per line.
-    pub fn lines(&self, info: &SceneInfo) -> [String; 2] {
+    pub fn lines(&self, info: &SceneInfo) -> [String; 3] {
         [
             format!("{}  |  {} particles  |  t = {:.3} s", info.scene, info.particles, info.simulated_seconds),
-            format!(
-                "{:.1} fps  |  sim {:.1} ms/frame  |  {}",
-                self.fps(),
-                self.simulation_ms.unwrap_or(0.0),
-                info.device
-            ),
+            format!("{:.1} fps  |  sim {:.1} ms/frame", self.fps(), self.simulation_ms.unwrap_or(0.0)),
+            info.device.to_string(),
         ]
     }
 
@@ -71,7 +67,8 @@ mod tests {
             stats.lines(&info),
             [
                 "dam  |  1250 particles  |  t = 0.013 s".to_string(),
-                "50.0 fps  |  sim 6.0 ms/frame  |  PoCL / cpu".into()
+                "50.0 fps  |  sim 6.0 ms/frame".into(),
+                "PoCL / cpu".into()
             ]
         );
         assert_eq!(FrameStats::title(&info, "paused"), "sph: dam | paused");

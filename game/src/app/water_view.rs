@@ -223,3 +223,73 @@ fn camera_matrices(world: &World, camera: ActorId, (width, height): (u32, u32)) 
         None => (Mat4::IDENTITY, Mat4::IDENTITY),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::components::{ColorField, GameActorFactory};
+    use engine::render::Tone;
+    use std::path::Path;
+    use std::time::Duration;
+
+    /// The shipped camera and water actors (no device: the scene is loaded, not simulated) and a view of them.
+    fn view() -> (World, WaterView, ActorId) {
+        let actors = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/actors");
+        let factory = GameActorFactory::new();
+        let mut world = World::new();
+        let camera = factory.load_file(&actors.join("camera.ron"), &mut world).expect("camera.ron");
+        let water = factory.load_file(&actors.join("water.ron"), &mut world).expect("water.ron");
+        (world, WaterView::new(camera, water, "test device".into(), None), water)
+    }
+
+    fn deliver(events: &mut EventManager, view: &mut WaterView, world: &mut World) {
+        events.update(Duration::MAX);
+        view.apply_events(world, events);
+    }
+
+    fn lines(view: &WaterView, world: &World) -> Vec<(String, Tone)> {
+        view.overlay_content(world).lines.into_iter().map(|line| (line.text, line.tone)).collect()
+    }
+
+    #[test]
+    fn render_settings_follow_their_events_for_their_actor_only() {
+        let (mut world, mut view, water) = view();
+        let mut events = EventManager::new();
+        events.queue(ColorFieldChanged { actor: water, field: ColorField::Pressure });
+        events.queue(WallsShown { actor: water, shown: true });
+        events.queue(ColorFieldChanged { actor: ActorId::default(), field: ColorField::Density });
+        deliver(&mut events, &mut view, &mut world);
+        let render = world.get::<WaterRender>(water).expect("a render");
+        assert_eq!((render.settings().color_field, render.settings().show_boundary), (ColorField::Pressure, true));
+    }
+
+    #[test]
+    fn an_unstable_run_and_a_refused_file_are_shown_until_a_scene_loads() {
+        let (mut world, mut view, water) = view();
+        let mut events = EventManager::new();
+        let report = "unstable at step 12 (t = 0.048 s): density 1900 > 1.2 rest density".to_string();
+        events.queue(SimulationUnstable { actor: water, report: report.clone() });
+        events.queue(DataRejected { message: "data/scenes/x.ron:3:7: expected `,`".into() });
+        deliver(&mut events, &mut view, &mut world);
+        let shown = lines(&view, &world);
+        assert!(shown.iter().any(|(text, tone)| text.starts_with(&report) && *tone == Tone::Error), "{shown:?}");
+        assert!(shown.iter().any(|(text, tone)| text.contains("x.ron:3:7") && *tone == Tone::Error), "{shown:?}");
+        assert_eq!(shown[0].1, Tone::Normal, "the statistics come first");
+
+        events.queue(SceneLoaded { actor: water, name: "again".into(), path: "s.ron".into(), fluid: 1 });
+        deliver(&mut events, &mut view, &mut world);
+        assert!(lines(&view, &world).iter().all(|(_, tone)| *tone == Tone::Normal));
+    }
+
+    #[test]
+    fn the_info_key_hides_the_statistics_but_not_the_state() {
+        let (mut world, mut view, water) = view();
+        let mut events = EventManager::new();
+        events.queue(ViewerCommand::ToggleInfo);
+        events.queue(SimulationUnstable { actor: water, report: "unstable at step 1".into() });
+        deliver(&mut events, &mut view, &mut world);
+        let content = view.overlay_content(&world);
+        assert_eq!(content.lines.len(), 1, "{:?}", content.lines);
+        assert!(content.legend.is_none());
+    }
+}

@@ -1,15 +1,16 @@
 //! `sph bench --render`: whole frames as the app makes them, headless: the
 //! frame's SPH steps, the copy of the packed view from the device into the
-//! GL vertex buffer, and the draw of the spheres into a 1280 x 720 target.
+//! GL vertex buffer, and the draw pass of the app's layers (the fluid with
+//! the scene's outline) into a 1280 x 720 frame.
 
 use std::time::Instant;
 
 use engine::compute::OpenCLSystem;
-use engine::render::{Lighting, OffscreenRenderer};
+use engine::render::OpenGLSystem;
 
 use crate::components::WaterRenderDef;
 use crate::error::GameError;
-use crate::render::{BACKGROUND, Overview, SNAPSHOT_SIZE, WaterParticles};
+use crate::render::{BACKGROUND, FluidLayers, Overview, SNAPSHOT_SIZE, WaterParticles};
 use crate::scene::Scene;
 use crate::sph::{Simulation, Tuning};
 
@@ -59,11 +60,14 @@ pub fn time_frames(
 ) -> Result<FrameTimes, GameError> {
     let mut sim = Simulation::with_tuning(cl, scene, tuning)?;
     let (width, height) = SNAPSHOT_SIZE;
-    let mut renderer = OffscreenRenderer::new(width, height, Lighting::default())?;
+    let mut gl = OpenGLSystem::headless(width, height)?;
+    let mut layers = FluidLayers::new(&gl)?;
     let overview = Overview::new(scene, width as f32 / height as f32);
     let settings = WaterRenderDef::default();
     let field = WaterParticles::view_field(settings.color_field);
     let mut points = Vec::new();
+    let radius = WaterParticles::packed(Vec::new(), scene, &settings).radius;
+    layers.set_scene(&gl, scene, sim.boundary_positions(), radius)?;
     let (mut step, mut copy, mut draw, mut whole) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for frame in 0..warmup + frames {
         let started = Instant::now();
@@ -75,11 +79,11 @@ pub fn time_frames(
         let stepped = Instant::now();
         sim.packed_view(field, &mut points)?;
         let particles = WaterParticles::packed(std::mem::take(&mut points), scene, &settings);
-        renderer.upload(&particles.particles())?;
+        layers.set_fluid(&gl, &particles)?;
         points = particles.points;
         let copied = Instant::now();
-        renderer.draw(overview.view, overview.projection, BACKGROUND)?;
-        renderer.finish();
+        gl.draw_pass(BACKGROUND, (overview.view, overview.projection), &[&layers])?;
+        gl.finish();
         let drawn = Instant::now();
         if frame >= warmup {
             step.push((stepped - started).as_secs_f64() * 1e3);
@@ -95,7 +99,7 @@ pub fn time_frames(
         copy_ms: median(copy),
         draw_ms: median(draw),
         frame_ms: median(whole),
-        renderer: renderer.renderer().to_string(),
+        renderer: gl.renderer().to_string(),
     })
 }
 

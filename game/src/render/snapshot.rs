@@ -72,7 +72,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("sph-snapshot-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("temp folder");
         let path = dir.join("snapshot.png");
-        let size = (320, 180);
+        let size = (960, 540); // big enough that the caption covers no particle
         let view = FluidView::from(&frame);
         let renderer =
             save_snapshot(&path, &view, 0.0, &scene, &settings, size).expect("headless rendering (Mesa EGL)");

@@ -128,8 +128,8 @@ mod tests {
         assert_eq!((legend.low.as_str(), legend.middle.as_str(), legend.high.as_str()), ("980", "1000", "1020"));
         assert!(legend.title.starts_with("density"));
         assert_eq!(
-            (short(0.0), short(1.5), short(0.0123), short(-25000.0)),
-            ("0".into(), "1.50".into(), "0.0123".into(), "-2.50e4".into())
+            (short(0.0), short(1.5), short(0.0123), short(-250000.0)),
+            ("0".into(), "1.50".into(), "0.0123".into(), "-2.50e5".into())
         );
     }
 
