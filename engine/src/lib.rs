@@ -12,3 +12,4 @@ pub mod event;
 pub mod input;
 pub mod render;
 pub mod text;
+pub mod watch;

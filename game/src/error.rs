@@ -33,6 +33,8 @@ pub enum GameError {
     #[cfg(feature = "salva")]
     #[error("the salva3d peer: {0}")]
     Peer(#[from] crate::peer::PeerError),
+    #[error(transparent)]
+    Watch(#[from] engine::watch::WatchError),
     #[error("{0} (without a display, use `sph run SCENE --headless`)")]
     App(#[from] AppError),
     #[error("{0}")]

@@ -38,6 +38,7 @@ impl Headless {
             device: None,
             frames: None,
             capture: None,
+            watch: None,
         };
         let app = WaterGame::load(setup).expect("the shipped actors load on PoCL");
         let gl = OpenGLSystem::headless(SIZE.0, SIZE.1).expect("a headless EGL context (Mesa)");

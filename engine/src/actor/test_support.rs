@@ -18,8 +18,8 @@ pub(crate) enum TestComponent {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct Trigger {
-    fire: Key,
-    reload: Key,
+    pub(crate) fire: Key,
+    pub(crate) reload: Key,
 }
 
 impl Component for Trigger {

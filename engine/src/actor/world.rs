@@ -17,6 +17,8 @@ use crate::input::Key;
 pub struct World {
     actors: SlotMap<ActorId, Actor>,
     storages: Vec<Storage>,
+    /// The name each storage's components are written as.
+    names: Vec<&'static str>,
     storage_of: HashMap<TypeId, usize>,
     /// Every key a live component binds.
     keys: Vec<BoundKey>,
@@ -30,6 +32,14 @@ pub struct BoundKey {
     /// The component's name as written, and the field that binds the key.
     pub component: &'static str,
     pub field: String,
+}
+
+/// The keys `component` (written as `name`) of `actor` binds.
+fn bound_keys(actor: ActorId, name: &'static str, component: &dyn Component) -> Vec<BoundKey> {
+    let bindings = component.key_bindings().into_iter();
+    bindings
+        .map(|binding| BoundKey { key: binding.key, actor, component: name, field: binding.field.join(".") })
+        .collect()
 }
 
 /// The components of one type, by actor.
@@ -46,23 +56,30 @@ impl World {
     pub(crate) fn spawn(&mut self, actor: Actor, components: Vec<(&'static str, Box<dyn Component>)>) -> ActorId {
         let id = self.actors.insert(actor);
         for (name, component) in components {
-            for binding in component.key_bindings() {
-                self.keys.push(BoundKey {
-                    key: binding.key,
-                    actor: id,
-                    component: name,
-                    field: binding.field.join("."),
-                });
-            }
+            self.keys.extend(bound_keys(id, name, &*component));
             let type_id = (&*component as &dyn Any).type_id();
-            let storages = &mut self.storages;
+            let (storages, names) = (&mut self.storages, &mut self.names);
             let index = *self.storage_of.entry(type_id).or_insert_with(|| {
                 storages.push(Storage::new());
+                names.push(name);
                 storages.len() - 1
             });
             self.storages[index].insert(id, component);
         }
         id
+    }
+
+    /// Changes the actor's component of type `C` in place (live editing
+    /// applies an edited file so) and registers its key bindings again; the
+    /// caller checked them against the others. `None` if there is no such component.
+    pub fn edit<C: Component, R>(&mut self, id: ActorId, change: impl FnOnce(&mut C) -> R) -> Option<R> {
+        let index = *self.storage_of.get(&TypeId::of::<C>())?;
+        let component: &mut dyn Any = &mut **self.storages[index].get_mut(id)?;
+        let result = change(component.downcast_mut()?);
+        let name = self.names[index];
+        self.keys.retain(|bound| !(bound.actor == id && bound.component == name));
+        self.keys.extend(bound_keys(id, name, &*self.storages[index][id]));
+        Some(result)
     }
 
     /// Removes the actor and all its components; `None` if it was not live.
@@ -189,6 +206,22 @@ mod tests {
         assert_eq!(world.actors_with::<Shield>(), [id]);
         let lone = spawn_health(&mut world, "squire", 1);
         assert!(world.pair_mut::<Health, Shield>(lone).is_none());
+    }
+
+    #[test]
+    fn an_edited_component_binds_its_new_keys() {
+        use crate::actor::test_support::Trigger;
+        use crate::input::Key;
+        let mut world = World::new();
+        let trigger = Trigger { fire: Key::Space, reload: Key::R };
+        let id = world.spawn(Actor::new("gun".into(), PathBuf::from("t.ron")), vec![("Trigger", Box::new(trigger))]);
+        assert_eq!(world.key_binding(Key::Space).map(|b| b.field.as_str()), Some("fire"));
+        assert_eq!(world.edit::<Trigger, _>(id, |t| t.fire = Key::F), Some(()));
+        assert!(world.key_binding(Key::Space).is_none(), "the old key is free");
+        let bound = world.key_binding(Key::F).expect("the new key is bound");
+        assert_eq!((bound.actor, bound.component, bound.field.as_str()), (id, "Trigger", "fire"));
+        assert!(world.key_binding(Key::R).is_some(), "the unchanged key stays");
+        assert!(world.edit::<Health, _>(id, |_| ()).is_none(), "no such component");
     }
 
     #[test]

@@ -40,19 +40,27 @@ impl Component for ControlKeys {
 
 /// Watches key presses and queues app events; they are delivered at the
 /// event manager's next update. It follows [`AppPause`] events from any
-/// sender, so its toggle always starts from the current state.
+/// sender, so its toggle always starts from the current state, and a
+/// [`ControlKeys`] event (an edited actor file) rebinds its keys.
 pub struct AppControl {
     keys: ControlKeys,
     paused: bool,
     key_input: EventReader<KeyInput>,
     pause_changes: EventReader<AppPause>,
+    key_changes: EventReader<ControlKeys>,
 }
 
 impl AppControl {
     /// Running (not paused); the first run reads every key press the
     /// manager still retains.
     pub fn new(keys: ControlKeys) -> Self {
-        Self { keys, paused: false, key_input: EventReader::default(), pause_changes: EventReader::default() }
+        Self {
+            keys,
+            paused: false,
+            key_input: EventReader::default(),
+            pause_changes: EventReader::default(),
+            key_changes: EventReader::default(),
+        }
     }
 
     /// Whether the app is paused, as of the last run.
@@ -62,6 +70,9 @@ impl AppControl {
 
     /// Handles the events delivered since the last run, once per frame.
     pub fn run(&mut self, events: &mut EventManager) {
+        if let Some(keys) = self.key_changes.read(events).last() {
+            self.keys = *keys;
+        }
         if let Some(change) = self.pause_changes.read(events).last() {
             self.paused = change.paused;
         }
@@ -156,5 +167,11 @@ mod tests {
         press(&mut events, Key::Q);
         frame(&mut control, &mut events);
         assert_eq!(quits.read(&events).count(), 1);
+        // rebound by an event, as live editing does
+        events.queue(ControlKeys { quit: Key::X, ..keys });
+        press(&mut events, Key::Q);
+        press(&mut events, Key::X);
+        frame(&mut control, &mut events);
+        assert_eq!(quits.read(&events).count(), 1, "only X quits now");
     }
 }

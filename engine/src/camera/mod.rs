@@ -63,6 +63,17 @@ impl Camera {
         }
     }
 
+    /// Takes edited settings (live editing): lens, speeds and keys apply at
+    /// once, the camera stays where it is, and `reset` goes to the new home
+    /// pose (a scene-framed home stays the framed one).
+    pub fn apply_settings(&mut self, mut settings: CameraDef) {
+        if settings.frame_scene && self.settings.frame_scene {
+            settings.position = self.settings.position;
+            settings.target = self.settings.target;
+        }
+        self.settings = settings;
+    }
+
     /// World to view space (right-handed, looking down -Z, +Y up).
     pub fn view_matrix(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.pose.position, self.pose.target, Vec3::Y)

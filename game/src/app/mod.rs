@@ -5,16 +5,19 @@
 //! (`components::step_fluid`, which sends `FluidStepped` and
 //! `SimulationUnstable`); the viewer keys of `data/actors/controls.ron`
 //! become commands and events; [`WaterView`] draws what the model holds
-//! through the camera actor, with the scene's outline and an overlay.
+//! through the camera actor, with the scene's outline and an overlay;
+//! with `--watch`, [`LiveEdit`] applies edited actor and scene files.
 
 mod capture;
 mod frame_stats;
+mod live_edit;
 mod scene_list;
 mod water_game;
 mod water_view;
 
 pub use capture::Capture;
 pub use frame_stats::{FrameStats, SceneInfo};
+pub use live_edit::{ACTOR_FILES, LiveEdit, QUIET};
 pub use scene_list::SceneList;
 pub use water_game::{AppActors, AppSetup, WaterGame};
 pub use water_view::WaterView;

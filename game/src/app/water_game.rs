@@ -5,6 +5,7 @@
 //! ([`WaterView`]) draws.
 
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use engine::actor::{ActorCreated, ActorId, World};
 use engine::app::{App, AppPause, ControlKeys, Flow, Game};
@@ -14,6 +15,7 @@ use engine::event::{EventManager, EventReader};
 use engine::input::{ButtonState, KeyInput};
 use engine::render::OpenGLSystem;
 
+use super::live_edit::{ACTOR_FILES, LiveEdit};
 use super::{Capture, SceneList, WaterView};
 use crate::components::{
     GameActorFactory, GameContext, ViewerCommand, ViewerKeys, WaterLogic, WaterModel, WaterRender, step_fluid,
@@ -35,6 +37,9 @@ pub struct AppSetup {
     /// Quit after this many frames.
     pub frames: Option<u64>,
     pub capture: Option<Capture>,
+    /// Live editing: apply edited actor and scene files once they were
+    /// quiet this long (`sph app --watch`: [`QUIET`]); `None`: off.
+    pub watch: Option<Duration>,
 }
 
 /// The actors the app is made of.
@@ -53,6 +58,7 @@ pub struct WaterGame {
     frames: Option<u64>,
     frames_done: u64,
     key_input: EventReader<KeyInput>,
+    live_edit: Option<LiveEdit>,
     view: WaterView,
 }
 
@@ -77,14 +83,25 @@ impl WaterGame {
             events.queue(ActorCreated { actor, name, file });
             Ok::<_, GameError>(actor)
         };
-        let camera = load("camera.ron")?;
-        let water = load("water.ron")?;
-        // after the camera: a key bound in both is refused here, in controls.ron
-        let controls = load("controls.ron")?;
+        // in order: a key bound in two files is refused in the later one
+        let [camera, water, controls] = [load(ACTOR_FILES[0])?, load(ACTOR_FILES[1])?, load(ACTOR_FILES[2])?];
         if let (Some(path), Some(model)) = (&setup.scene, world.get_mut::<WaterModel>(water)) {
             model.load(path)?;
         }
         let keys = world.get::<ControlKeys>(controls).copied().unwrap_or_default();
+        let live_edit = match setup.watch {
+            Some(quiet) => {
+                let scene = world.get::<WaterModel>(water).map(|m| m.scene_path().to_path_buf()).unwrap_or_default();
+                let scene_dir = scene.parent().unwrap_or(Path::new("."));
+                let watcher = LiveEdit::watcher(&events, &setup.actors_dir, &[&setup.scenes_dir, scene_dir])?;
+                eprintln!(
+                    "watching {} for edits",
+                    watcher.folders().iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
+                );
+                Some(LiveEdit::new(&setup.actors_dir, Some(watcher), quiet))
+            }
+            None => None,
+        };
         let game = WaterGame {
             actors: AppActors { camera, water, controls },
             scenes: SceneList::in_dir(&setup.scenes_dir),
@@ -92,6 +109,7 @@ impl WaterGame {
             frames: setup.frames,
             frames_done: 0,
             key_input: EventReader::default(),
+            live_edit,
             view: WaterView::new(camera, water, device, setup.capture),
         };
         Ok(App::new(world, events, keys, game))
@@ -157,7 +175,7 @@ fn switch_to(world: &mut World, water: ActorId, path: &Path, events: &mut EventM
     }
 }
 
-fn loaded(actor: ActorId, model: &WaterModel) -> SceneLoaded {
+pub(super) fn loaded(actor: ActorId, model: &WaterModel) -> SceneLoaded {
     SceneLoaded {
         actor,
         name: model.scene().name.clone(),
@@ -191,6 +209,9 @@ impl Game for WaterGame {
     }
 
     fn update(&mut self, world: &mut World, events: &mut EventManager, _dt: f64) -> Result<Flow, GameError> {
+        if let Some(live_edit) = &mut self.live_edit {
+            live_edit.update(world, self.actors, events);
+        }
         self.apply_viewer_keys(world, events);
         step_fluid(world, events)?;
         self.frames_done += 1;

@@ -3,7 +3,7 @@ use std::process::ExitCode;
 
 use engine::render::WindowSettings;
 
-use crate::app::{AppSetup, Capture, WaterGame};
+use crate::app::{AppSetup, Capture, QUIET, WaterGame};
 use crate::error::GameError;
 
 #[derive(Debug, clap::Args)]
@@ -30,6 +30,10 @@ pub struct AppArgs {
     /// Do not wait for the vertical blank (run as fast as possible).
     #[arg(long)]
     pub no_vsync: bool,
+    /// Live editing: apply edits of data/actors/{camera,water,controls}.ron
+    /// and of the scene shown while the app runs.
+    #[arg(long)]
+    pub watch: bool,
 }
 
 /// `sph app [SCENE] ...`.
@@ -41,6 +45,7 @@ pub fn app(args: &AppArgs) -> Result<ExitCode, GameError> {
         device: args.device.clone(),
         frames: args.frames,
         capture: args.capture.clone().map(|dir| Capture { dir, every: args.capture_every }),
+        watch: args.watch.then_some(QUIET),
     };
     let app = WaterGame::load(setup)?;
     let window = WindowSettings { title: "sph".into(), width: args.width, height: args.height, vsync: !args.no_vsync };

@@ -57,6 +57,12 @@ impl WaterLogic {
         &self.settings
     }
 
+    /// Takes edited settings (live editing): the substeps apply from the
+    /// next frame; `paused` is where a run starts, so the app's pause state stays.
+    pub fn apply_settings(&mut self, settings: WaterLogicDef) {
+        self.settings = settings;
+    }
+
     /// Whether the simulation is paused, as of the last update.
     pub fn is_paused(&self) -> bool {
         self.paused

@@ -54,9 +54,9 @@ impl WaterModelDef {
 }
 
 impl WaterModel {
-    /// The scene file named in the actor file.
-    pub fn actor_scene(&self) -> &Path {
-        &self.settings.scene
+    /// The definition from the actor file.
+    pub fn settings(&self) -> &WaterModelDef {
+        &self.settings
     }
 
     /// The scene file the fluid comes from now.
@@ -81,6 +81,18 @@ impl WaterModel {
 
     pub fn simulation_mut(&mut self) -> Option<&mut Simulation> {
         self.simulation.as_mut()
+    }
+
+    /// Takes an edited definition (live editing), with its scene file found
+    /// as the factory found it (`resolved`): a different scene is loaded,
+    /// the same one is left running. Returns whether a scene was loaded.
+    pub fn apply_settings(&mut self, settings: WaterModelDef, resolved: &Path) -> Result<bool, GameError> {
+        if settings == self.settings {
+            return Ok(false);
+        }
+        self.load(resolved)?;
+        self.settings = settings;
+        Ok(true)
     }
 
     /// Loads the scene at `path` (the current one again: a restart) and

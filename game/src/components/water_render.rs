@@ -80,6 +80,11 @@ impl WaterRender {
         &self.settings
     }
 
+    /// Takes edited settings (live editing); the GL objects stay.
+    pub fn apply_settings(&mut self, settings: WaterRenderDef) {
+        self.settings = settings;
+    }
+
     /// Colours the particles by `field` from the next frame on.
     pub fn set_color_field(&mut self, field: ColorField) {
         self.settings.color_field = field;
