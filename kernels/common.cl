@@ -13,8 +13,12 @@
 //     boundary_position: xyz in metres, w = rho0 V_b (V_b the particle's
 //               lattice cell), or with summation density Akinci et al.'s
 //               (2012) Psi_b
+// Both positions' w is the particle's mass as its neighbours see it, read
+// and written through mass_of (the host's twin: sph::pipeline::mass_of).
 // Each set has its cell table (`cell_start`, `boundary_cell_start`): the
 // particles of the cell with sort key k are [start[k], start[k + 1]).
+
+#define mass_of(p) ((p).w)
 
 #define CELL_COUNT (GRID_CELLS_X * GRID_CELLS_Y * GRID_CELLS_Z)
 

@@ -3,25 +3,25 @@
 
 #if DENSITY_SUMMATION
 // Summation: rho_i = m_i W(0) + sum_j m_j W(|x_i - x_j|) + sum_b Psi_b W(|x_i - x_b|),
-// Akinci et al.'s (2012) weights Psi_b in boundary_position.w.
+// Akinci et al.'s (2012) weights Psi_b in mass_of(boundary_position).
 __kernel void compute_density_pressure(__global const float4* position, __global float* density,
                                        __global float* pressure, NEIGHBOUR_SEARCH_ARGS, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
     float4 p_i = position[i];
-    float rho = p_i.w * kernel_w(0.0f);
+    float rho = mass_of(p_i) * kernel_w(0.0f);
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
-        rho += p_j.w * kernel_w(r);
+        rho += mass_of(p_j) * kernel_w(r);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
-        rho += p_b.w * kernel_w(r);
+        rho += mass_of(p_b) * kernel_w(r);
     END_FOR_EACH_NEIGHBOUR
     density[i] = rho;
     pressure[i] = equation_of_state(rho);
 }
 
 // Akinci et al.'s (2012, eq. 4-5) boundary weight Psi_b = rho0 / sum_{k in
-// boundary} W_bk (itself included), written into boundary_position.w; run
+// boundary} W_bk (itself included), written into mass_of(boundary_position); run
 // once (the boundary is static), with summation density only. On a wall of
 // several layers it over-weights the layers at the wall's faces (x1.33 in
 // 2D with three layers), so a summation finds the first row of fluid 8%
@@ -39,7 +39,7 @@ __kernel void compute_boundary_volume(__global float4* boundary_position, __glob
         sum += kernel_w(r);
     END_FOR_EACH_IN_CELLS
     // only w is written, and the sum reads only positions
-    boundary_position[b].w = REST_DENSITY / sum;
+    mass_of(boundary_position[b]) = REST_DENSITY / sum;
 }
 #endif
 
@@ -98,10 +98,10 @@ __kernel void compute_density_rate(__global const float4* position, __global con
     float rate = 0.0f;
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
         float3 grad = kernel_grad(d, r);
-        rate += rate_term(p_j.w, v_i - velocity[j].xyz, grad) + diffusion_term(p_j.w, rho_i, density[j], d, grad);
+        rate += rate_term(mass_of(p_j), v_i - velocity[j].xyz, grad) + diffusion_term(mass_of(p_j), rho_i, density[j], d, grad);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
-        rate += rate_term(p_b.w, v_i, kernel_grad(d, r));
+        rate += rate_term(mass_of(p_b), v_i, kernel_grad(d, r));
     END_FOR_EACH_NEIGHBOUR
     float rho = advanced_density(rho_i, rate, record, advance);
     new_density[i] = rho;
@@ -136,14 +136,14 @@ __kernel void compute_interaction(__global const float4* position, __global cons
         float3 grad = kernel_grad(d, r);
         float rho_j = density[j];
         float3 v_ij = v_i - velocity[j].xyz;
-        rate += rate_term(p_j.w, v_ij, grad) + diffusion_term(p_j.w, rho_i, rho_j, d, grad);
-        a += pressure_term(p_j.w, pressure_i, rho_i, predicted_pressure[j], rho_j) * grad;
-        a += viscosity_term(d, r, grad, v_ij, p_j.w, rho_i, rho_j);
+        rate += rate_term(mass_of(p_j), v_ij, grad) + diffusion_term(mass_of(p_j), rho_i, rho_j, d, grad);
+        a += pressure_term(mass_of(p_j), pressure_i, rho_i, predicted_pressure[j], rho_j) * grad;
+        a += viscosity_term(d, r, grad, v_ij, mass_of(p_j), rho_i, rho_j);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
         float3 grad = kernel_grad(d, r);
-        rate += rate_term(p_b.w, v_i, grad);
-        a += wall_pressure_term(p_b.w, pressure_i, rho_i, v_i, d, r) * grad;
+        rate += rate_term(mass_of(p_b), v_i, grad);
+        a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_i, d, r) * grad;
     END_FOR_EACH_NEIGHBOUR
     float rho = advanced_density(rho_i, rate, record, advance);
     new_density[i] = rho;

@@ -14,11 +14,11 @@ __kernel void compute_acceleration(__global const float4* position, __global con
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
         float3 grad = kernel_grad(d, r);
         float rho_j = density[j];
-        a += pressure_term(p_j.w, pressure_i, rho_i, pressure[j], rho_j) * grad;
-        a += viscosity_term(d, r, grad, v_i - velocity[j].xyz, p_j.w, rho_i, rho_j);
+        a += pressure_term(mass_of(p_j), pressure_i, rho_i, pressure[j], rho_j) * grad;
+        a += viscosity_term(d, r, grad, v_i - velocity[j].xyz, mass_of(p_j), rho_i, rho_j);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
-        a += wall_pressure_term(p_b.w, pressure_i, rho_i, v_i, d, r) * kernel_grad(d, r);
+        a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_i, d, r) * kernel_grad(d, r);
     END_FOR_EACH_NEIGHBOUR
     acceleration[i] = (float4)(a, 0.0f);
 }

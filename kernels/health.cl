@@ -5,7 +5,7 @@
 // value; partial[2 g + 1] the number of particles more than half a spacing
 // outside the domain on a wall axis (ESCAPE_MIN/MAX), the kinetic energy
 // sum m |v|^2 / 2 and the potential energy sum -m g.(x - GRID_MIN) of the
-// group's finite particles (m = the mass in position.w).
+// group's finite particles (m = mass_of(position)).
 #define HEALTH_GROUP 64
 
 // Two partial maxima combined (counts add up in w).
@@ -63,8 +63,8 @@ void reduce_health(__global const float4* position, __global const float4* veloc
                    : (float4)(0.0f, 0.0f, 0.0f, 1.0f);
         float3 height = p.xyz - (float3)(GRID_MIN_X, GRID_MIN_Y, GRID_MIN_Z);
         float3 g = (float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z);
-        float kinetic = 0.5f * p.w * dot(v.xyz, v.xyz);
-        float potential = -p.w * dot(g, height);
+        float kinetic = 0.5f * mass_of(p) * dot(v.xyz, v.xyz);
+        float potential = -mass_of(p) * dot(g, height);
         s = (float4)(escaped(p) ? 1.0f : 0.0f, finite ? kinetic : 0.0f, finite ? potential : 0.0f, 0.0f);
     }
     reduce_group(maxima, sums, m, s, HEALTH_GROUP);

@@ -24,7 +24,7 @@ __kernel void compute_shift(__global const float4* position, __global const floa
     float4 p_i = position[i];
     float3 grad_c = (float3)(0.0f);
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
-        grad_c += (p_j.w / density[j]) * kernel_grad(d, r);
+        grad_c += (mass_of(p_j) / density[j]) * kernel_grad(d, r);
     END_FOR_EACH_NEIGHBOUR
     shift[i] = (float4)(grad_c, 0.0f);
 }

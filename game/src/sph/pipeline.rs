@@ -66,6 +66,17 @@ impl ViewField {
     ];
 }
 
+/// A position as the kernels store it: xyz in metres and, in w, the
+/// particle's mass as its neighbours see it (`mass_of` in kernels/common.cl).
+pub fn packed_position(p: [f64; 3], mass: f64) -> Float4 {
+    Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, mass as f32)
+}
+
+/// The mass a stored position carries (`mass_of` in kernels/common.cl).
+pub fn mass_of(position: [f32; 4]) -> f32 {
+    position[3]
+}
+
 /// The particle state read back, fluid only, in sorted order.
 #[derive(Clone, Debug, Default)]
 pub struct DeviceParticles {

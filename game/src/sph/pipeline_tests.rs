@@ -216,7 +216,7 @@ fn random_particles(rng: &mut StdRng, scene: &Scene, model: &Model, n: usize) ->
         p.velocity.push([rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), vz]);
         let boundary = i % 11 == 3;
         p.boundary.push(boundary);
-        p.weight.push(if boundary { model.particle_mass * rng.random_range(0.5..1.5) } else { model.particle_mass });
+        p.mass.push(if boundary { model.particle_mass * rng.random_range(0.5..1.5) } else { model.particle_mass });
         p.density.push(model.rest_density * rng.random_range(0.98..1.03));
     }
     // leave the upper part of the box empty so the grid has runs of empty cells
@@ -244,7 +244,7 @@ fn place(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning) -> 
     let n = p.position.len();
     let fluid: Vec<usize> = (0..n).filter(|&i| !p.boundary[i]).collect();
     let boundary: Vec<usize> = (0..n).filter(|&i| p.boundary[i]).collect();
-    let walls: Vec<Float4> = boundary.iter().map(|&i| f4(p.position[i], p.weight[i])).collect();
+    let walls: Vec<Float4> = boundary.iter().map(|&i| f4(p.position[i], p.mass[i])).collect();
     let pipeline = Pipeline::new(opencl(), model, fluid.len(), &walls, obstacles, tuning).unwrap();
     let mut placed = Placed { pipeline, fluid, boundary };
     placed.upload(p);
@@ -254,7 +254,7 @@ fn place(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning) -> 
 impl Placed {
     /// Writes the fluid state of `p` (the boundary set stays as placed).
     fn upload(&mut self, p: &Particles) {
-        let position: Vec<Float4> = self.fluid.iter().map(|&i| f4(p.position[i], p.weight[i])).collect();
+        let position: Vec<Float4> = self.fluid.iter().map(|&i| f4(p.position[i], p.mass[i])).collect();
         let velocity: Vec<Float4> = self.fluid.iter().map(|&i| f4(p.velocity[i], 0.0)).collect();
         let ids: Vec<u32> = (0..self.fluid.len() as u32).collect();
         let density: Vec<f32> = self.fluid.iter().map(|&i| p.density[i] as f32).collect();
@@ -277,7 +277,7 @@ impl Placed {
         let mut sorted = reorder(&rounded(p), &self.device_order());
         let weights = self.pipeline.read(|b| &b.boundary_position).unwrap();
         for (b, w) in weights.iter().take(self.boundary.len()).enumerate() {
-            sorted.weight[self.fluid.len() + b] = w[3] as f64;
+            sorted.mass[self.fluid.len() + b] = super::mass_of((*w).into()) as f64;
         }
         sorted
     }
@@ -293,7 +293,7 @@ fn rounded(p: &Particles) -> Particles {
     Particles {
         position: p.position.iter().map(r).collect(),
         velocity: p.velocity.iter().map(r).collect(),
-        weight: p.weight.iter().map(|&w| w as f32 as f64).collect(),
+        mass: p.mass.iter().map(|&w| w as f32 as f64).collect(),
         boundary: p.boundary.clone(),
         density: p.density.iter().map(|&d| d as f32 as f64).collect(),
     }
@@ -427,7 +427,7 @@ fn jittered_lattice(rng: &mut StdRng, scene: &Scene, model: &Model) -> Particles
                 p.velocity.push(vel);
                 let boundary = y == 0;
                 p.boundary.push(boundary);
-                p.weight.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });
+                p.mass.push(if boundary { 0.8 * model.particle_mass } else { model.particle_mass });
                 p.density.push(model.rest_density * rng.random_range(0.98..1.03));
             }
         }
@@ -594,7 +594,7 @@ fn device_particles(state: &super::DeviceParticles) -> Particles {
     Particles {
         position: state.position.iter().map(xyz).collect(),
         velocity: state.velocity.iter().map(xyz).collect(),
-        weight: state.position.iter().map(|p| p[3] as f64).collect(),
+        mass: state.position.iter().map(|&p| super::mass_of(p) as f64).collect(),
         boundary: vec![false; state.position.len()],
         density: vec![],
     }
@@ -606,7 +606,7 @@ fn reorder(p: &Particles, indices: &[usize]) -> Particles {
     Particles {
         position: indices.iter().map(|&k| p.position[k]).collect(),
         velocity: indices.iter().map(|&k| p.velocity[k]).collect(),
-        weight: indices.iter().map(|&k| p.weight[k]).collect(),
+        mass: indices.iter().map(|&k| p.mass[k]).collect(),
         boundary: indices.iter().map(|&k| p.boundary[k]).collect(),
         density: indices.iter().map(|&k| density(k)).collect(),
     }
@@ -616,7 +616,7 @@ fn reorder(p: &Particles, indices: &[usize]) -> Particles {
 fn append(p: &mut Particles, more: &Particles) {
     p.position.extend_from_slice(&more.position);
     p.velocity.extend_from_slice(&more.velocity);
-    p.weight.extend_from_slice(&more.weight);
+    p.mass.extend_from_slice(&more.mass);
     p.boundary.extend_from_slice(&more.boundary);
     p.density.extend_from_slice(&more.density);
 }
@@ -640,7 +640,7 @@ fn periodic_jittered_lattice(rng: &mut StdRng, scene: &Scene, model: &Model, cel
                 let mut speed = || rng.random_range(-0.5..0.5);
                 p.velocity.push([speed(), speed(), if planar { 0.0 } else { speed() }]);
                 p.boundary.push(false);
-                p.weight.push(model.particle_mass);
+                p.mass.push(model.particle_mass);
                 p.density.push(model.rest_density);
             }
         }
@@ -742,7 +742,7 @@ fn boundary_weights_match_the_reference() {
             let x = layout.positions[layout.fluid_count + b as usize];
             p.position.push(x.map(|c| c as f32 as f64));
             p.velocity.push([0.0; 3]);
-            p.weight.push(0.0);
+            p.mass.push(0.0);
             p.boundary.push(true);
         }
         let neighbours = reference::neighbours(&model.grid, &p.position, model.kernel.support_radius);
@@ -899,7 +899,7 @@ fn integrate_pushes_particles_out_of_box_obstacles_like_the_reference() {
             ];
             p.position.push(x);
             p.velocity.push([0.0; 3].map(|_| rng.random_range(-3.0..3.0)));
-            p.weight.push(model.particle_mass);
+            p.mass.push(model.particle_mass);
             p.boundary.push(false);
             p.density.push(model.rest_density);
         }

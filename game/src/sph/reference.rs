@@ -6,12 +6,13 @@ use super::{Grid, Model};
 use crate::scene::{DensityMethod, EquationOfState, KernelChoice, Viscosity, Walls};
 
 /// Particles as the reference sees them (the same layout as the device:
-/// `weight` is the mass, for a boundary particle rho0 V_b).
+/// `mass` is what the kernels' `mass_of` reads, for a boundary particle
+/// rho0 V_b or Akinci's Psi_b).
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
     pub position: Vec<[f64; 3]>,
     pub velocity: Vec<[f64; 3]>,
-    pub weight: Vec<f64>,
+    pub mass: Vec<f64>,
     pub boundary: Vec<bool>,
     /// The carried density (continuity equation); ignored by summation.
     pub density: Vec<f64>,
@@ -94,9 +95,9 @@ pub fn density_pressure(model: &Model, p: &Particles, neighbours: &[Vec<usize>],
             }
             let others: f64 = neighbours[i]
                 .iter()
-                .map(|&j| p.weight[j] * k.w(length(model.grid.displacement(p.position[i], p.position[j]))))
+                .map(|&j| p.mass[j] * k.w(length(model.grid.displacement(p.position[i], p.position[j]))))
                 .sum();
-            p.weight[i] * k.w(0.0) + others
+            p.mass[i] * k.w(0.0) + others
         })
         .collect();
     let pressure =
@@ -111,7 +112,7 @@ pub fn boundary_weights(model: &Model, p: &Particles, neighbours: &[Vec<usize>])
     (0..p.position.len())
         .map(|i| {
             if !p.boundary[i] {
-                return p.weight[i];
+                return p.mass[i];
             }
             let sum: f64 = k.w(0.0)
                 + neighbours[i]
@@ -145,7 +146,7 @@ pub fn acceleration(
                 let d = model.grid.displacement(p.position[i], p.position[j]);
                 let r = length(d);
                 let grad = k.gradient(d);
-                let m_j = p.weight[j];
+                let m_j = p.mass[j];
                 let scale = if p.boundary[j] {
                     if model.density == DensityMethod::Summation {
                         // Akinci's term, m_j = Psi_b
@@ -240,14 +241,14 @@ pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> 
                     let d = model.grid.displacement(p.position[i], p.position[j]);
                     let grad = k.gradient(d);
                     let v_j = if p.boundary[j] { [0.0; 3] } else { p.velocity[j] };
-                    let mut rate = p.weight[j] * dot(sub(p.velocity[i], v_j), grad);
+                    let mut rate = p.mass[j] * dot(sub(p.velocity[i], v_j), grad);
                     if !p.boundary[j] {
                         let r2 = dot(d, d);
                         let c0 = model.speed_of_sound();
                         let hydrostatic = -model.rest_density * dot(model.gravity, d) / (c0 * c0);
                         rate += diffusion * h * c0 * 2.0 * (density[j] - density[i] - hydrostatic) * -dot(d, grad)
                             / (r2 + 0.01 * h * h)
-                            * p.weight[j]
+                            * p.mass[j]
                             / density[j];
                     }
                     rate
@@ -329,7 +330,7 @@ pub fn concentration_gradient(
             for &j in &neighbours[i] {
                 let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
                 for axis in 0..3 {
-                    grad_c[axis] += p.weight[j] / density[j] * grad[axis];
+                    grad_c[axis] += p.mass[j] / density[j] * grad[axis];
                 }
             }
             grad_c
@@ -357,14 +358,14 @@ fn wrap(g: &Grid, a: usize, x: f64) -> f64 {
 }
 
 /// The energy sums of `reduce_health` over the fluid: (kinetic sum m |v|^2 / 2,
-/// potential sum -m g.(x - grid min)), m the particle's weight.
+/// potential sum -m g.(x - grid min)), m the particle's mass.
 pub fn energies(model: &Model, p: &Particles) -> (f64, f64) {
     let fluid = (0..p.position.len()).filter(|&i| !p.boundary[i]);
     fluid.fold((0.0, 0.0), |(kinetic, potential), i| {
         let height = sub(p.position[i], model.grid.min);
         (
-            kinetic + 0.5 * p.weight[i] * dot(p.velocity[i], p.velocity[i]),
-            potential - p.weight[i] * dot(model.gravity, height),
+            kinetic + 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]),
+            potential - p.mass[i] * dot(model.gravity, height),
         )
     })
 }

@@ -18,7 +18,7 @@ use engine::compute::{ComputeError, OpenCLSystem};
 
 use super::{
     Backoff, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, StepRecord, StepStatus,
-    Tuning, ViewField, Watch, elastic_energy,
+    Tuning, ViewField, Watch, elastic_energy, mass_of, packed_position,
 };
 use crate::scene::{DensityMethod, Layout, Scene, count_boundary, fluid_upper_bound, initial_pressure};
 
@@ -132,11 +132,7 @@ impl Simulation {
             .collect();
         let fluid = layout.fluid_count;
         let boundary: Vec<Float4> = (fluid..layout.len())
-            .map(|i| {
-                let p = layout.positions[i];
-                let weight = model.rest_density * layout.volumes[i];
-                Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, weight as f32)
-            })
+            .map(|i| packed_position(layout.positions[i], model.rest_density * layout.volumes[i]))
             .collect();
         let mut pipeline = Pipeline::new(cl, &model, fluid, &boundary, &obstacles, tuning)?;
         let density = initial_density(scene, &model, &layout);
@@ -427,7 +423,7 @@ impl Simulation {
             frame.velocity[id] = [v[0] as f64, v[1] as f64, v[2] as f64];
             frame.density[id] = density[i] as f64;
             frame.pressure[id] = pressure[i] as f64;
-            frame.mass[id] = p[3] as f64;
+            frame.mass[id] = mass_of(p) as f64;
         }
         Ok(frame)
     }
@@ -512,13 +508,8 @@ fn initial_density(scene: &Scene, model: &Model, layout: &Layout) -> Vec<f64> {
 /// by Akinci's Psi_b, kernels/density.cl).
 fn initial_state(layout: &Layout, density: &[f64]) -> (Vec<Float4>, Vec<Float4>) {
     let fluid = 0..layout.fluid_count;
-    let position = fluid
-        .clone()
-        .map(|i| {
-            let (p, weight) = (layout.positions[i], density[i] * layout.volumes[i]);
-            Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, weight as f32)
-        })
-        .collect();
+    let position =
+        fluid.clone().map(|i| packed_position(layout.positions[i], density[i] * layout.volumes[i])).collect();
     let velocity =
         fluid.map(|i| layout.velocities[i]).map(|v| Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, 0.0)).collect();
     (position, velocity)

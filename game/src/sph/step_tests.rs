@@ -104,14 +104,16 @@ fn no_particle_leaves_the_box_and_mass_is_constant() {
         scene.physics.walls = walls;
         scene.fluid[0].velocity = InitialVelocity::Uniform([2.0, -1.0, 1.5]);
         let mut sim = Simulation::new(opencl(), &scene).unwrap();
-        let mass_before: f64 = sim.pipeline().read_state().unwrap().position.iter().map(|p| p[3] as f64).sum();
+        let mass_before: f64 =
+            sim.pipeline().read_state().unwrap().position.iter().map(|&p| super::mass_of(p) as f64).sum();
         for _ in 0..150 {
             sim.step().unwrap();
         }
         let frame = sim.frame().unwrap();
         let inside = |p: &[f64; 3]| (0..3).all(|a| p[a] >= sim.model().wall_min[a] && p[a] <= sim.model().wall_max[a]);
         assert!(frame.position.iter().all(inside), "{walls:?}: a particle left the box");
-        let mass_after: f64 = sim.pipeline().read_state().unwrap().position.iter().map(|p| p[3] as f64).sum();
+        let mass_after: f64 =
+            sim.pipeline().read_state().unwrap().position.iter().map(|&p| super::mass_of(p) as f64).sum();
         assert_eq!(mass_before, mass_after, "{walls:?}");
         assert_eq!(frame.position.len(), sim.fluid_count());
     }
