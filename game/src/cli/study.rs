@@ -17,7 +17,7 @@ use crate::sph::Stop;
 use crate::study::speed_accuracy::{AccuracyCase, AccuracyPoint, accuracy_point, configurations};
 use crate::study::stability::{DT_MULTIPLES, SOUND_MULTIPLES, StabilityCell, StabilityMap, stability_cell};
 use crate::study::{ModelKind, Variant};
-use crate::validation::{column_width, water_depth};
+use crate::validation::Case;
 
 #[derive(Debug, clap::Subcommand)]
 pub enum StudyCommand {
@@ -83,16 +83,6 @@ pub struct SpeedAccuracyArgs {
     pub peer: Vec<f64>,
 }
 
-/// The scenes of each model for each case.
-fn scene_file(case: &str, model: ModelKind) -> &'static str {
-    match (case, model) {
-        ("dam_break", ModelKind::Improved) => "dam_break_2d.ron",
-        ("dam_break", ModelKind::Thesis) => "dam_break_2d_thesis.ron",
-        (_, ModelKind::Improved) => "hydrostatic_tank.ron",
-        (_, ModelKind::Thesis) => "hydrostatic_tank_thesis.ron",
-    }
-}
-
 fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, GameError> {
     let cl = OpenCLSystem::new(options.device.as_deref())?;
     if let Some(notice) = cl.notice() {
@@ -134,17 +124,16 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, GameError> {
     );
     let x_labels: Vec<String> = args.dt_multiples.iter().map(|m| format!("{m}x")).collect();
     let y_labels: Vec<String> = args.sound_multiples.iter().map(|m| format!("{m}x")).collect();
-    for case in ["dam_break", "hydrostatic"] {
+    for case in [Case::DamBreak, Case::Hydrostatic] {
         for model in [ModelKind::Improved, ModelKind::Thesis] {
-            let path = args.options.scenes.join(scene_file(case, model));
+            let path = args.options.scenes.join(case.scene_file(model).expect("both models have a scene"));
             let file = load_scene(&path)?;
-            let length = if case == "dam_break" { column_width(&file) } else { water_depth(&file) };
-            let base = Variant { spacing: Some(length.unwrap_or_default() / args.resolution), ..Variant::default() }
+            let base = Variant { spacing: Some(case.spacing(&file, args.resolution)), ..Variant::default() }
                 .apply(&file)
                 .map_err(|issue| {
                     GameError::Usage(format!("{}: {}: {}", path.display(), issue.path.join("."), issue.message))
                 })?;
-            let map = StabilityMap { case: case.to_string(), model, base, until: args.until };
+            let map = StabilityMap { case: case.name().to_string(), model, base, until: args.until };
             let mut cells = Vec::new();
             for (y, &sound) in args.sound_multiples.iter().enumerate() {
                 for (x, &dt) in args.dt_multiples.iter().enumerate() {
@@ -202,7 +191,8 @@ fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, GameError> {
         let until = if case == AccuracyCase::DamBreak { args.until_t } else { args.tank_seconds };
         let mut points: Vec<AccuracyPoint> = Vec::new();
         for configuration in &list {
-            let base = load_scene(&args.options.scenes.join(scene_file(case.name(), configuration.model)))?;
+            let file = case.case().scene_file(configuration.model).expect("both models have a scene");
+            let base = load_scene(&args.options.scenes.join(file))?;
             let progress = progress_bar(Stop::Time(1.0));
             progress.set_message(format!("{} {} {}", case.name(), configuration.label, configuration.resolution));
             let point = accuracy_point(&cl, case, &base, configuration, until, &progress)?;

@@ -17,7 +17,7 @@ use crate::output::{Outcome, OutputError};
 use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};
 use crate::scene::{Scene, load_scene};
 use crate::sph::Stop;
-use crate::validation::{self, CaseRun, experiment};
+use crate::validation::{self, Case, CaseRun, experiment};
 
 /// The validation cases.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -57,52 +57,16 @@ pub struct ValidateArgs {
     pub scenes: PathBuf,
 }
 
-/// A case's scenes (model name, file), default resolutions and duration.
-struct CasePlan {
-    folder: &'static str,
-    models: &'static [(&'static str, &'static str)],
-    resolutions: &'static [f64],
-    until: f64,
-}
-
-fn plan(case: CaseName) -> CasePlan {
-    match case {
-        CaseName::DamBreak => CasePlan {
-            folder: "dam_break",
-            models: &[("improved", "dam_break_2d.ron"), ("thesis", "dam_break_2d_thesis.ron")],
-            resolutions: &[25.0, 50.0, 100.0],
-            until: 6.0,
-        },
-        CaseName::Hydrostatic => CasePlan {
-            folder: "hydrostatic",
-            models: &[("improved", "hydrostatic_tank.ron")],
-            resolutions: &[20.0, 40.0, 80.0],
-            until: 2.0,
-        },
-        CaseName::TaylorGreen => CasePlan {
-            folder: "taylor_green",
-            models: &[("improved", "taylor_green.ron")],
-            resolutions: &[25.0, 50.0, 100.0],
-            until: 1.0,
-        },
-        CaseName::Spheric2 => CasePlan {
-            folder: "spheric2",
-            models: &[("improved", "spheric_test2.ron")],
-            resolutions: &[0.02, 0.01],
-            until: 6.0,
-        },
-        CaseName::All => unreachable!("`all` is expanded into the cases"),
-    }
-}
-
-/// The length a resolution divides into the spacing: the column width, the
-/// water depth, the vortex period; SPHERIC resolutions are spacings.
-fn spacing_for(case: CaseName, scene: &Scene, resolution: f64) -> f64 {
-    match case {
-        CaseName::DamBreak => validation::column_width(scene).unwrap_or_default() / resolution,
-        CaseName::Hydrostatic => validation::water_depth(scene).unwrap_or_default() / resolution,
-        CaseName::TaylorGreen => scene.domain.size()[0] / resolution,
-        CaseName::Spheric2 | CaseName::All => resolution,
+impl CaseName {
+    /// The cases it names.
+    fn cases(self) -> Vec<Case> {
+        match self {
+            CaseName::DamBreak => vec![Case::DamBreak],
+            CaseName::Hydrostatic => vec![Case::Hydrostatic],
+            CaseName::TaylorGreen => vec![Case::TaylorGreen],
+            CaseName::Spheric2 => vec![Case::Spheric2],
+            CaseName::All => Case::ALL.to_vec(),
+        }
     }
 }
 
@@ -113,12 +77,8 @@ pub fn validate(args: &ValidateArgs) -> Result<ExitCode, GameError> {
         eprintln!("note: {notice}");
     }
     eprintln!("device: {}", cl.device().label());
-    let cases = match args.case {
-        CaseName::All => vec![CaseName::DamBreak, CaseName::Hydrostatic, CaseName::TaylorGreen, CaseName::Spheric2],
-        case => vec![case],
-    };
     let mut all_stable = true;
-    for case in cases {
+    for case in args.case.cases() {
         all_stable &= validate_case(&cl, case, args)?;
     }
     Ok(if all_stable { ExitCode::SUCCESS } else { ExitCode::from(2) })
@@ -146,9 +106,9 @@ fn run_columns(model: &str, resolution: f64, run: &CaseRun) -> String {
 const RUN_HEADER: &str = "model,resolution,spacing,particles,boundary_particles,steps,wall_s,wall_s_per_simulated_s,particle_steps_per_s,outcome";
 
 /// Runs one case over its models and resolutions; false if a run was unstable.
-fn validate_case(cl: &OpenCLSystem, case: CaseName, args: &ValidateArgs) -> Result<bool, GameError> {
-    let plan = plan(case);
-    let dir = args.out.join(plan.folder);
+fn validate_case(cl: &OpenCLSystem, case: Case, args: &ValidateArgs) -> Result<bool, GameError> {
+    let plan = case.plan();
+    let dir = args.out.join(case.name());
     std::fs::create_dir_all(&dir).map_err(OutputError::at(&dir))?;
     let resolutions = args.resolutions.clone().unwrap_or_else(|| plan.resolutions.to_vec());
     let until = args.until.unwrap_or(plan.until);
@@ -156,11 +116,13 @@ fn validate_case(cl: &OpenCLSystem, case: CaseName, args: &ValidateArgs) -> Resu
         return Err(GameError::Usage(format!("--until must be a positive number, found {until}")));
     }
     let mut report = CaseReport::new(case);
-    for &(model, file) in plan.models {
+    for &model in plan.models {
+        let file = case.scene_file(model).expect("a planned model has its scene");
         let path = args.scenes.join(file);
         let base = load_scene(&path)?;
+        let model = model.name();
         for &resolution in &resolutions {
-            let spacing = spacing_for(case, &base, resolution);
+            let spacing = case.spacing(&base, resolution);
             let scene = base.at_spacing(spacing).map_err(|issue| {
                 DataError::new(
                     &path,
@@ -169,7 +131,7 @@ fn validate_case(cl: &OpenCLSystem, case: CaseName, args: &ValidateArgs) -> Resu
                 )
             })?;
             let progress = progress_bar(Stop::Time(until));
-            progress.set_message(format!("{} {model} at {resolution}", plan.folder));
+            progress.set_message(format!("{} {model} at {resolution}", case.name()));
             report.run(cl, model, resolution, &scene, until, &progress)?;
             progress.finish_and_clear();
         }
@@ -183,7 +145,7 @@ fn validate_case(cl: &OpenCLSystem, case: CaseName, args: &ValidateArgs) -> Resu
 /// What a case accumulates over its runs: CSV text, plot series and the
 /// printed table.
 struct CaseReport {
-    case: CaseName,
+    case: Case,
     /// The per-run table (errors.csv).
     rows: String,
     /// The series of all runs (one CSV, long format).
@@ -195,19 +157,19 @@ struct CaseReport {
 }
 
 impl CaseReport {
-    fn new(case: CaseName) -> Self {
+    fn new(case: Case) -> Self {
         let (errors_header, series_header) = match case {
-            CaseName::DamBreak => {
+            Case::DamBreak => {
                 ("mean_front_error,points,fitted_delay_T,error_with_fitted_delay", "model,resolution,T,Z")
             }
-            CaseName::Hydrostatic => (
+            Case::Hydrostatic => (
                 "surface_m,p_mid_error,p_bottom_error,max_density_error,interior_density_error,max_speed_over_sqrt_gH,escaped",
                 "model,resolution,time,p_mid_pa,p_bottom_pa,surface_m",
             ),
-            CaseName::TaylorGreen => {
+            Case::TaylorGreen => {
                 ("reynolds,analytic_rate,fitted_rate,rate_error", "model,resolution,time,energy_ratio")
             }
-            CaseName::Spheric2 | CaseName::All => ("peaks", "model,resolution,time,probe,value"),
+            Case::Spheric2 => ("peaks", "model,resolution,time,probe,value"),
         };
         let mut report = Self {
             case,
@@ -225,7 +187,7 @@ impl CaseReport {
         let text =
             |title: &str, x: &str, y: &str| ChartText { title: title.into(), x_label: x.into(), y_label: y.into() };
         self.charts = match self.case {
-            CaseName::DamBreak => {
+            Case::DamBreak => {
                 let experiment = Series {
                     name: "Martin & Moyce 1952 (a = 2.25 in)".into(),
                     points: experiment::martin_moyce(experiment::MARTIN_MOYCE_A225),
@@ -238,19 +200,19 @@ impl CaseReport {
                     false,
                 )]
             }
-            CaseName::Hydrostatic => vec![(
+            Case::Hydrostatic => vec![(
                 "pressure.png",
                 text("Hydrostatic tank: probe pressure over rho0 g d", "t (s)", "p / (rho0 g d)"),
                 vec![Series { name: "hydrostatic".into(), points: vec![(0.0, 1.0)], style: SeriesStyle::Line }],
                 false,
             )],
-            CaseName::TaylorGreen => vec![(
+            Case::TaylorGreen => vec![(
                 "energy.png",
                 text("Taylor-Green vortex, Re = 100: kinetic energy", "t (s)", "E / E0"),
                 vec![],
                 true,
             )],
-            CaseName::Spheric2 | CaseName::All => vec![
+            Case::Spheric2 => vec![
                 ("pressure.png", text("SPHERIC test 2: pressure on the box", "t (s)", "p (Pa)"), vec![], false),
                 ("heights.png", text("SPHERIC test 2: water heights", "t (s)", "h (m)"), vec![], false),
             ],
@@ -268,7 +230,7 @@ impl CaseReport {
     ) -> Result<(), GameError> {
         let label = format!("{model} {resolution}");
         let (run, errors) = match self.case {
-            CaseName::DamBreak => {
+            Case::DamBreak => {
                 let r = validation::dam_break(cl, scene, until, progress)?;
                 for (t, z) in &r.front {
                     let _ = writeln!(self.series_csv, "{model},{resolution},{t:.4},{z:.5}");
@@ -294,7 +256,7 @@ impl CaseReport {
                 let delay = format!("{},{}", csv_value(r.fitted_delay), csv_value(r.delayed_error));
                 (r.run, format!("{},{},{delay}", csv_value(r.mean_error), r.points))
             }
-            CaseName::Hydrostatic => {
+            Case::Hydrostatic => {
                 let r = validation::hydrostatic(cl, scene, until, progress)?;
                 let columns: Vec<Vec<(f64, f64)>> = ["p_mid", "p_bottom", "surface"]
                     .iter()
@@ -337,7 +299,7 @@ impl CaseReport {
                 );
                 (r.run, errors)
             }
-            CaseName::TaylorGreen => {
+            Case::TaylorGreen => {
                 let r = validation::taylor_green(cl, scene, until, progress)?;
                 for (t, e) in &r.energy {
                     let _ = writeln!(self.series_csv, "{model},{resolution},{t:.4},{e:.6e}");
@@ -366,7 +328,7 @@ impl CaseReport {
                 );
                 (r.run, format!("{:.2},{:.6},{:.6},{:.5}", r.reynolds, r.analytic_rate, r.fitted_rate, r.rate_error))
             }
-            CaseName::Spheric2 | CaseName::All => {
+            Case::Spheric2 => {
                 let r = validation::spheric(cl, scene, until, progress)?;
                 let series = &r.run.series;
                 for (t, row) in series.times.iter().zip(&series.rows) {
@@ -410,7 +372,7 @@ impl CaseReport {
         };
         write("errors.csv", &self.rows)?;
         write("series.csv", &self.series_csv)?;
-        if self.case == CaseName::Hydrostatic {
+        if self.case == Case::Hydrostatic {
             // the analytic line spans the runs
             let end = self.charts[0].2.iter().flat_map(|s| s.points.last()).map(|p| p.0).fold(0.0, f64::max);
             self.charts[0].2[0].points = vec![(0.0, 1.0), (end, 1.0)];

@@ -5,4 +5,5 @@ pub mod speed_accuracy;
 pub mod stability;
 mod variant;
 
-pub use variant::{ModelKind, Variant};
+pub use crate::validation::ModelKind;
+pub use variant::Variant;

@@ -10,7 +10,7 @@ use engine::compute::OpenCLSystem;
 use super::{ModelKind, Variant};
 use crate::output::Outcome;
 use crate::scene::{KernelChoice, Scene};
-use crate::validation::{self, CaseRun, ValidationError};
+use crate::validation::{self, Case, CaseRun, ValidationError};
 
 /// The two cases of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -22,11 +22,16 @@ pub enum AccuracyCase {
 }
 
 impl AccuracyCase {
-    pub fn name(self) -> &'static str {
+    /// The validation case it measures (its scenes and resolutions).
+    pub fn case(self) -> Case {
         match self {
-            AccuracyCase::DamBreak => "dam_break",
-            AccuracyCase::Hydrostatic => "hydrostatic",
+            AccuracyCase::DamBreak => Case::DamBreak,
+            AccuracyCase::Hydrostatic => Case::Hydrostatic,
         }
+    }
+
+    pub fn name(self) -> &'static str {
+        self.case().name()
     }
 }
 
@@ -91,15 +96,6 @@ pub struct AccuracyPoint {
     pub error: f64,
 }
 
-/// The spacing of a resolution: the column width a or the depth H over it.
-fn spacing(case: AccuracyCase, base: &Scene, resolution: f64) -> f64 {
-    let length = match case {
-        AccuracyCase::DamBreak => validation::column_width(base),
-        AccuracyCase::Hydrostatic => validation::water_depth(base),
-    };
-    length.unwrap_or_default() / resolution
-}
-
 /// Runs one configuration of `case` on `base` (the scene of its model):
 /// the dam break to T = `until` (dimensionless), the tank to `until` s.
 pub fn accuracy_point(
@@ -110,7 +106,8 @@ pub fn accuracy_point(
     until: f64,
     progress: &ProgressBar,
 ) -> Result<AccuracyPoint, ValidationError> {
-    let variant = Variant { spacing: Some(spacing(case, base, configuration.resolution)), ..configuration.variant };
+    let variant =
+        Variant { spacing: Some(case.case().spacing(base, configuration.resolution)), ..configuration.variant };
     let scene = variant.apply(base).map_err(|issue| ValidationError::Scene { scene: base.name.clone(), issue })?;
     let (run, error) = match case {
         AccuracyCase::DamBreak => {

@@ -3,24 +3,6 @@
 
 use crate::scene::{EquationOfState, KernelChoice, NeighbourSearch, Scene, SceneIssue, TimeStep};
 
-/// The two families of physics a study compares.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModelKind {
-    /// Mueller et al. 2003 as in the thesis: linear EOS, fixed step.
-    Thesis,
-    /// Wendland or cubic spline, Tait, boundary particles, adaptive step.
-    Improved,
-}
-
-impl ModelKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Thesis => "thesis",
-            ModelKind::Improved => "improved",
-        }
-    }
-}
-
 /// The CFL number the time-step multiples of a study refer to: dt_CFL =
 /// 0.2 h / c0 (h the smoothing length; the support radius for Mueller's
 /// kernels), the number the shipped scenes use.

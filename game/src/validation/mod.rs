@@ -8,12 +8,14 @@ mod dam_break;
 pub mod experiment;
 mod hydrostatic;
 pub mod metrics;
+pub mod plan;
 mod spheric;
 mod taylor_green;
 
 pub use case_run::{CaseRun, ValidationError, run_with_probes};
 pub use dam_break::{DamBreak, column_width, dam_break};
 pub use hydrostatic::{Hydrostatic, hydrostatic, water_depth};
+pub use plan::{Case, CasePlan, ModelKind};
 pub use spheric::{Spheric, spheric};
 pub use taylor_green::{TaylorGreen, taylor_green};
 
