@@ -1,6 +1,5 @@
-//! The actors' own events: an actor went live or was removed (whoever
-//! loaded or removed it queues them: the app at start, live editing on a
-//! changed actor file).
+//! The actors' own events: an actor went live (whoever loaded it queues
+//! it: the app, for each actor file it loads).
 
 use std::path::PathBuf;
 
@@ -12,11 +11,4 @@ pub struct ActorCreated {
     pub actor: ActorId,
     pub name: String,
     pub file: PathBuf,
-}
-
-/// An actor and its components were removed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ActorDestroyed {
-    pub actor: ActorId,
-    pub name: String,
 }

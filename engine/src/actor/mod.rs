@@ -20,7 +20,7 @@ mod world;
 
 pub use component::{Component, ComponentDefinition, ComponentError, KeyBinding};
 pub use error::{ActorError, ActorErrorKind};
-pub use events::{ActorCreated, ActorDestroyed};
+pub use events::ActorCreated;
 pub use factory::ActorFactory;
 pub use id::{Actor, ActorId};
 pub use siblings::Siblings;

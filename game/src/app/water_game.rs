@@ -187,6 +187,7 @@ pub(super) fn loaded(actor: ActorId, model: &WaterModel) -> SceneLoaded {
 /// The console's share of the events: what a person running the app from
 /// a terminal reads (listeners, called as each event is delivered).
 fn log_to_console(events: &mut EventManager) {
+    events.add_listener(|created: &ActorCreated| eprintln!("actor {} from {}", created.name, created.file.display()));
     events.add_listener(|loaded: &SceneLoaded| eprintln!("{}: {} fluid particles", loaded.name, loaded.fluid));
     events.add_listener(|unstable: &SimulationUnstable| eprintln!("{}; the reset key restarts", unstable.report));
     events.add_listener(|rejected: &DataRejected| eprintln!("error: {}", rejected.message));
