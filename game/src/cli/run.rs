@@ -9,7 +9,7 @@ use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 use engine::render::RenderError;
 
-use crate::components::WaterRenderDef;
+use crate::components::{GameContext, WaterModel, WaterModelDef, WaterRenderDef};
 use crate::error::GameError;
 use crate::output::{FrameFormat, Outcome, OutputError, Summary, write_preview};
 use crate::probe::ProbeRecorder;
@@ -127,7 +127,11 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
         eprintln!("note: {notice}");
     }
     std::fs::create_dir_all(&args.out).map_err(OutputError::at(&args.out))?;
-    let mut sim = Simulation::new(&cl, &scene)?;
+    // the fluid lives in a WaterModel, as the app's water actor holds it
+    let context = GameContext { cl: Some(cl.clone()) };
+    let settings = WaterModelDef { scene: args.scene.clone() };
+    let mut model = WaterModel::with_scene(&context, settings, scene.clone(), &args.scene)?;
+    let sim = model.simulation_mut().ok_or_else(|| GameError::Usage("the model was built without a device".into()))?;
     sim.pipeline_mut().enable_timings();
     eprintln!(
         "{}: {} fluid + {} boundary particles on {}",
@@ -150,7 +154,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     if !probes.set.is_empty() {
         samplers.push(&mut probes);
     }
-    let failure = drive(&mut sim, stop, &mut samplers, &progress)?;
+    let failure = drive(sim, stop, &mut samplers, &progress)?;
     if !probes.set.is_empty() {
         probes.series.write_csv(&args.out.join("probes.csv"))?;
     }
@@ -158,7 +162,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     progress.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     let outcome = Outcome::new(failure.as_deref(), sim.retries());
-    let summary = summarise(&sim, &cl, wall, outcome)?;
+    let summary = summarise(sim, &cl, wall, outcome)?;
     summary.write(&args.out.join("summary.json"))?;
     if failure.is_none() {
         write_preview_png(&args.out.join("preview.png"), &sim.frame()?, &scene)?;

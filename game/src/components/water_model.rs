@@ -12,7 +12,7 @@ use serde::Deserialize;
 use super::GameContext;
 use crate::error::GameError;
 use crate::scene::{Scene, load_scene};
-use crate::sph::Simulation;
+use crate::sph::{Simulation, SimulationError};
 
 /// `WaterModel(scene: "../scenes/dam_break.ron")`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -46,14 +46,25 @@ impl WaterModelDef {
         }
         let path = origin.parent().unwrap_or(Path::new("")).join(&self.scene);
         let scene = load_scene(&path).map_err(|e| ComponentError::new("scene", e.to_string()))?;
-        let cl = context.cl.clone();
-        let simulation = cl.as_ref().map(|cl| Simulation::new(cl, &scene)).transpose();
-        let simulation = simulation.map_err(|e| ComponentError::new("scene", format!("{}: {e}", path.display())))?;
-        Ok(WaterModel { path, settings: self, scene, cl, simulation, generation: 0 })
+        WaterModel::with_scene(context, self, scene, &path)
+            .map_err(|e| ComponentError::new("scene", format!("{}: {e}", path.display())))
     }
 }
 
 impl WaterModel {
+    /// The model of `scene`, read from `path` (and maybe changed since, as
+    /// `sph run`'s `--spacing` does), simulated when the context has a device.
+    pub fn with_scene(
+        context: &GameContext,
+        settings: WaterModelDef,
+        scene: Scene,
+        path: &Path,
+    ) -> Result<WaterModel, SimulationError> {
+        let cl = context.cl.clone();
+        let simulation = cl.as_ref().map(|cl| Simulation::new(cl, &scene)).transpose()?;
+        Ok(WaterModel { path: path.to_path_buf(), settings, scene, cl, simulation, generation: 0 })
+    }
+
     /// The definition from the actor file.
     pub fn settings(&self) -> &WaterModelDef {
         &self.settings
