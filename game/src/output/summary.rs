@@ -19,6 +19,8 @@ pub enum Outcome {
     Unstable {
         step: u64,
         time: f64,
+        /// The check that tripped (`Cause::check`: nan, compression, escape, energy).
+        check: String,
         cause: String,
         #[serde(skip_serializing_if = "Option::is_none")]
         worst_particle: Option<WorstParticle>,
@@ -33,6 +35,7 @@ impl Outcome {
             Some(i) => Outcome::Unstable {
                 step: i.step,
                 time: i.time,
+                check: i.cause.check().to_string(),
                 cause: i.cause.to_string(),
                 worst_particle: i.worst.clone(),
                 retries: i.retries,
@@ -101,7 +104,7 @@ mod tests {
         };
         assert_eq!(
             json(&Outcome::new(Some(&failure), 6)),
-            r#"{"outcome":"unstable","step":12,"time":0.25,"cause":"4 fluid particles hold NaN or infinite values","worst_particle":{"id":7,"quantity":"velocity"},"retries":6}"#
+            r#"{"outcome":"unstable","step":12,"time":0.25,"check":"nan","cause":"4 fluid particles hold NaN or infinite values","worst_particle":{"id":7,"quantity":"velocity"},"retries":6}"#
         );
         // no null where there is no worst particle
         failure.worst = None;

@@ -19,6 +19,10 @@ pub enum OutcomeKind {
     Recovered,
     /// Stopped as unstable: red.
     Unstable,
+    /// Not run, taken to be stable (a longer step held): pale green.
+    InferredStable,
+    /// Not run, taken to be unstable (a shorter step failed): pale red.
+    InferredUnstable,
     /// Not run: grey (a little blue, so that no grey of anti-aliased text
     /// matches it).
     NotRun,
@@ -26,8 +30,14 @@ pub enum OutcomeKind {
 
 impl OutcomeKind {
     /// Every kind, in the order of the legend.
-    pub const ALL: [OutcomeKind; 4] =
-        [OutcomeKind::Stable, OutcomeKind::Recovered, OutcomeKind::Unstable, OutcomeKind::NotRun];
+    pub const ALL: [OutcomeKind; 6] = [
+        OutcomeKind::Stable,
+        OutcomeKind::Recovered,
+        OutcomeKind::Unstable,
+        OutcomeKind::InferredStable,
+        OutcomeKind::InferredUnstable,
+        OutcomeKind::NotRun,
+    ];
 
     /// The colour of a cell of this kind.
     pub fn colour(self) -> RGBColor {
@@ -35,6 +45,8 @@ impl OutcomeKind {
             OutcomeKind::Stable => RGBColor(44, 160, 44),
             OutcomeKind::Recovered => RGBColor(255, 191, 0),
             OutcomeKind::Unstable => RGBColor(214, 39, 40),
+            OutcomeKind::InferredStable => RGBColor(178, 223, 178),
+            OutcomeKind::InferredUnstable => RGBColor(240, 178, 178),
             OutcomeKind::NotRun => RGBColor(168, 170, 180),
         }
     }
@@ -53,6 +65,8 @@ impl OutcomeKind {
             OutcomeKind::Stable => "stable",
             OutcomeKind::Recovered => "recovered",
             OutcomeKind::Unstable => "unstable",
+            OutcomeKind::InferredStable => "stable (not run)",
+            OutcomeKind::InferredUnstable => "unstable (not run)",
             OutcomeKind::NotRun => "not run",
         }
     }
@@ -72,21 +86,27 @@ pub struct OutcomeCell {
 /// The colour of the outline of every cell, given or not.
 const OUTLINE: RGBColor = RGBColor(225, 225, 225);
 
+/// The colour of the boundary line.
+const BOUNDARY: RGBColor = BLACK;
+
 /// Draws an outcome map into the PNG at `path`: one column per x label
 /// (left to right), one row per y label (bottom to top), each cell of
 /// `cells` filled with its kind's colour and its label in the middle, a
 /// legend of the kinds. Cells not given stay white; a cell given twice is
-/// drawn as the later one. Fails with [`PlotError::NoData`] when there are
-/// no x or no y labels, and with [`PlotError::CellOutside`] when a cell's
-/// column or row has no label.
+/// drawn as the later one. `boundary` (one entry per row, or empty) marks a
+/// position along each row, in column units (column i's centre at i), as
+/// a thick black line through the rows: where a row's outcome changes.
+/// Fails with [`PlotError::NoData`] when there are no x or no y labels,
+/// and with [`PlotError::CellOutside`] when a cell's column or row has no label.
 pub fn outcome_map(
     path: &Path,
     text: &ChartText,
     x_labels: &[String],
     y_labels: &[String],
     cells: &[OutcomeCell],
+    boundary: &[Option<f64>],
 ) -> Result<(), PlotError> {
-    draw(path, font::text_available().then_some(text), x_labels, y_labels, cells)
+    draw(path, font::text_available().then_some(text), x_labels, y_labels, cells, boundary)
 }
 
 /// [`outcome_map`], with text only when `text` is given.
@@ -96,6 +116,7 @@ fn draw(
     x_labels: &[String],
     y_labels: &[String],
     cells: &[OutcomeCell],
+    boundary: &[Option<f64>],
 ) -> Result<(), PlotError> {
     let (columns, rows) = (x_labels.len(), y_labels.len());
     if columns == 0 || rows == 0 {
@@ -116,6 +137,16 @@ fn draw(
             let [a, b] = grid.cell(cell.x, cell.y);
             plot.draw(&Rectangle::new([(a.0 + 1, a.1 + 1), (b.0 - 1, b.1 - 1)], cell.kind.colour().filled()))?;
         }
+        let line: Vec<(i32, i32)> = boundary
+            .iter()
+            .enumerate()
+            .filter_map(|(y, x)| x.map(|x| (grid.at(x), y)))
+            .flat_map(|(px, y)| {
+                let [top, bottom] = grid.cell(0, y);
+                [(px, bottom.1), (px, top.1)]
+            })
+            .collect();
+        plot.draw(&PathElement::new(line, BOUNDARY.stroke_width(4)))?;
         if let Some(text) = text {
             for cell in cells.iter().filter(|c| !c.label.is_empty()) {
                 let style = text_style(14, cell.kind.text_colour(), HPos::Center, VPos::Center);
@@ -202,6 +233,11 @@ impl Grid {
         [(x0, y0), (x0 + self.cell_width - 1, y0 + self.cell_height - 1)]
     }
 
+    /// The pixel column of position `x` along the rows (column i's centre at i).
+    fn at(&self, x: f64) -> i32 {
+        self.left + ((x + 0.5) * self.cell_width as f64).round() as i32
+    }
+
     /// The middle of the cell in column `x`, row `y`.
     fn centre(&self, x: usize, y: usize) -> (i32, i32) {
         let [a, b] = self.cell(x, y);
@@ -268,7 +304,7 @@ mod tests {
     #[test]
     fn each_kind_is_in_its_quadrant() {
         let path = temp_path("outcome_quadrants.png");
-        outcome_map(&path, &text(), &labels("dx", 2), &labels("cfl", 2), &two_by_two()).unwrap();
+        outcome_map(&path, &text(), &labels("dx", 2), &labels("cfl", 2), &two_by_two(), &[]).unwrap();
         let image = read_chart(&path);
         let with_text = font::text_available();
         check_quadrants(&image, &Grid::new(2, 2, with_text));
@@ -282,7 +318,7 @@ mod tests {
     #[test]
     fn without_a_font_the_map_is_drawn_without_text() {
         let path = temp_path("outcome_no_font.png");
-        draw(&path, None, &labels("dx", 2), &labels("cfl", 2), &two_by_two()).unwrap();
+        draw(&path, None, &labels("dx", 2), &labels("cfl", 2), &two_by_two(), &[]).unwrap();
         let image = read_chart(&path);
         check_quadrants(&image, &Grid::new(2, 2, false));
         // Without text the labelled cell is one flat colour.
@@ -303,7 +339,7 @@ mod tests {
             .collect();
         cells.push(cell(0, 0, OutcomeKind::Unstable, "again"));
         let path = temp_path("outcome_pattern.png");
-        outcome_map(&path, &text(), &labels("dx", 5), &labels("cfl", 3), &cells).unwrap();
+        outcome_map(&path, &text(), &labels("dx", 5), &labels("cfl", 3), &cells, &[]).unwrap();
         let image = read_chart(&path);
         let with_text = font::text_available();
         let grid = Grid::new(5, 3, with_text);
@@ -329,12 +365,29 @@ mod tests {
     }
 
     #[test]
+    fn the_boundary_line_runs_through_each_row_where_it_is_put() {
+        let cells: Vec<OutcomeCell> =
+            (0..4).flat_map(|x| (0..2).map(move |y| cell(x, y, OutcomeKind::Stable, ""))).collect();
+        let path = temp_path("outcome_boundary.png");
+        // row 0 between columns 1 and 2, row 1 at column 0's centre
+        outcome_map(&path, &text(), &labels("dt", 4), &labels("c0", 2), &cells, &[Some(1.5), Some(0.0)]).unwrap();
+        let image = read_chart(&path);
+        let grid = Grid::new(4, 2, font::text_available());
+        for (y, x) in [(0, 1.5), (1, 0.0)] {
+            let (_, cy) = grid.centre(0, y);
+            let px = grid.at(x);
+            assert_eq!(pixel(&image, (px, cy)), [0, 0, 0], "row {y} at column {x}");
+            assert_eq!(pixel(&image, (px + 20, cy)), rgb(OutcomeKind::Stable.colour()), "a line, not a band");
+        }
+    }
+
+    #[test]
     fn bad_grids_are_errors_naming_the_file() {
         let path = temp_path("outcome_bad.png");
-        let error = outcome_map(&path, &text(), &[], &labels("cfl", 2), &[]).unwrap_err();
+        let error = outcome_map(&path, &text(), &[], &labels("cfl", 2), &[], &[]).unwrap_err();
         assert!(matches!(error, PlotError::NoData { .. }) && error.to_string().contains(&path.display().to_string()));
         let outside = [cell(1, 2, OutcomeKind::Stable, "")];
-        let error = outcome_map(&path, &text(), &labels("dx", 2), &labels("cfl", 2), &outside).unwrap_err();
+        let error = outcome_map(&path, &text(), &labels("dx", 2), &labels("cfl", 2), &outside, &[]).unwrap_err();
         assert!(matches!(error, PlotError::CellOutside { x: 1, y: 2, columns: 2, rows: 2, .. }), "{error}");
         assert!(!path.exists());
     }

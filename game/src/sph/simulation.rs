@@ -345,6 +345,15 @@ impl Simulation {
         self.failure.as_deref()
     }
 
+    /// Turns the watch's energy check off from the next step on (NaN,
+    /// compression and escape are still watched): a run the energy check
+    /// stopped is run on so, to see whether it was failing.
+    pub fn ignore_energy_growth(&mut self) -> Result<(), SimulationError> {
+        self.watch.ignore_energy();
+        let (max_compression, initial_energy, allowed_gain) = self.watch.bounds();
+        Ok(self.pipeline.set_watch(max_compression, initial_energy, allowed_gain)?)
+    }
+
     /// Retries with a halved time step so far (a step retried twice counts 2).
     pub fn retries(&self) -> u32 {
         self.retries

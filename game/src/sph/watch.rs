@@ -52,6 +52,19 @@ pub enum Cause {
     EnergyGrowth { energy: f64, initial: f64, allowed: f64 },
 }
 
+impl Cause {
+    /// Which of the watch's checks tripped, in one word: `nan`,
+    /// `compression`, `escape` or `energy`.
+    pub fn check(&self) -> &'static str {
+        match self {
+            Cause::NonFinite { .. } => "nan",
+            Cause::DensityRunaway { .. } => "compression",
+            Cause::Escaped { .. } => "escape",
+            Cause::EnergyGrowth { .. } => "energy",
+        }
+    }
+}
+
 impl fmt::Display for Cause {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -215,6 +228,12 @@ impl Watch {
         } else {
             None
         }
+    }
+
+    /// Drops the energy check; the others stay. For reruns that test
+    /// whether a run it stopped was failing (`sph study stability`).
+    pub fn ignore_energy(&mut self) {
+        self.allowed_gain = f64::INFINITY;
     }
 
     /// The bounds the device's watch is given: the largest compression, the

@@ -1,7 +1,7 @@
 //! One configuration of a study: a base scene with its sound speed, time
 //! step, resolution, kernel and neighbour cap changed.
 
-use crate::scene::{EquationOfState, KernelChoice, NeighbourSearch, Scene, SceneIssue, TimeStep};
+use crate::scene::{EquationOfState, KernelChoice, NeighbourSearch, Scene, SceneIssue, TimeStep, Viscosity};
 
 /// The CFL number the time-step multiples of a study refer to: dt_CFL =
 /// 0.2 h / c0 (h the smoothing length; the support radius for Mueller's
@@ -21,6 +21,13 @@ pub struct Variant {
     pub dt_multiple: Option<f64>,
     /// The CFL number of an adaptive step (ignored with a fixed one).
     pub cfl: Option<f64>,
+    /// A fixed step of this multiple of dt_CFL, whatever step the scene
+    /// has (`dt_multiple` and `cfl` are then ignored): the stability maps probe the method, not a step controller
+    /// (which would retreat from a step too long, or refuse a CFL number over 1).
+    pub fixed_dt_multiple: Option<f64>,
+    /// The dynamic viscosity mu (Pa s) of a physical viscosity (Laplacian
+    /// or Morris; ignored with another).
+    pub dynamic_viscosity: Option<f64>,
     pub kernel: Option<KernelChoice>,
     /// A neighbour cap: the octant map's stored lists of this length.
     pub neighbours_to_find: Option<u32>,
@@ -56,18 +63,30 @@ impl Variant {
                 EquationOfState::Tait { speed_of_sound, .. } => *speed_of_sound = c0,
             }
         }
+        if let Some(mu) = self.dynamic_viscosity {
+            match &mut physics.viscosity {
+                Viscosity::Laplacian { dynamic_viscosity } | Viscosity::Morris { dynamic_viscosity } => {
+                    *dynamic_viscosity = mu
+                }
+                Viscosity::None | Viscosity::Artificial { .. } => {}
+            }
+        }
         let dt_cfl = REFERENCE_CFL * scene.smoothing_length() / scene.physics.equation_of_state.speed_of_sound();
-        match (&mut scene.physics.time_step, self.dt_multiple, self.cfl) {
-            (TimeStep::Fixed(dt), Some(m), _) => *dt = m * dt_cfl,
-            (TimeStep::Adaptive { cfl, max }, Some(m), _) => {
-                *cfl = m * REFERENCE_CFL;
-                *max = m * dt_cfl;
+        if let Some(multiple) = self.fixed_dt_multiple {
+            scene.physics.time_step = TimeStep::Fixed(multiple * dt_cfl);
+        } else {
+            match (&mut scene.physics.time_step, self.dt_multiple, self.cfl) {
+                (TimeStep::Fixed(dt), Some(m), _) => *dt = m * dt_cfl,
+                (TimeStep::Adaptive { cfl, max }, Some(m), _) => {
+                    *cfl = m * REFERENCE_CFL;
+                    *max = m * dt_cfl;
+                }
+                (TimeStep::Adaptive { cfl, max }, None, Some(c)) => {
+                    *cfl = c;
+                    *max = max.max(c / REFERENCE_CFL * dt_cfl);
+                }
+                _ => {}
             }
-            (TimeStep::Adaptive { cfl, max }, None, Some(c)) => {
-                *cfl = c;
-                *max = max.max(c / REFERENCE_CFL * dt_cfl);
-            }
-            _ => {}
         }
         scene.validate()?;
         Ok(scene)
@@ -100,6 +119,13 @@ mod tests {
                     assert!((max / (0.5 * 0.2 * h / expected) - 1.0).abs() < 1e-12);
                 }
                 other => panic!("{file}: unexpected {other:?}"),
+            }
+            let fixed =
+                Variant { fixed_dt_multiple: Some(8.0), dynamic_viscosity: Some(0.05), ..v }.apply(&base).unwrap();
+            let dt_cfl = 0.2 * fixed.smoothing_length() / fixed.physics.equation_of_state.speed_of_sound();
+            assert_eq!(fixed.physics.time_step, TimeStep::Fixed(8.0 * dt_cfl), "{file}: fixed, beyond a CFL of 1");
+            if thesis {
+                assert_eq!(fixed.physics.viscosity, Viscosity::Laplacian { dynamic_viscosity: 0.05 });
             }
         }
     }

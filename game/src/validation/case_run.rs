@@ -69,7 +69,32 @@ pub fn run_with_probes(
     until: f64,
     progress: &ProgressBar,
 ) -> Result<(CaseRun, Simulation), ValidationError> {
+    run(Simulation::new(cl, scene)?, scene, probes, every, until, progress)
+}
+
+/// [`run_with_probes`] without probes and with the watch's energy check
+/// off (NaN, compression and escape still stop the run): whether a run the
+/// energy check stopped was really failing.
+pub fn run_without_energy_check(
+    cl: &OpenCLSystem,
+    scene: &Scene,
+    every: f64,
+    until: f64,
+    progress: &ProgressBar,
+) -> Result<CaseRun, ValidationError> {
     let mut sim = Simulation::new(cl, scene)?;
+    sim.ignore_energy_growth()?;
+    Ok(run(sim, scene, Vec::new(), every, until, progress)?.0)
+}
+
+fn run(
+    mut sim: Simulation,
+    scene: &Scene,
+    probes: Vec<Probe>,
+    every: f64,
+    until: f64,
+    progress: &ProgressBar,
+) -> Result<(CaseRun, Simulation), ValidationError> {
     let mut recorder = ProbeRecorder::with_set(ProbeSet::with_probes(scene, probes), every);
     let mut compression = CompressionWatch { every, rest_density: scene.physics.rest_density, max: 0.0 };
     progress.set_length(Stop::Time(until).progress_units().0);

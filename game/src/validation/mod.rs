@@ -12,7 +12,7 @@ pub mod plan;
 mod spheric;
 mod taylor_green;
 
-pub use case_run::{CaseRun, ValidationError, run_with_probes};
+pub use case_run::{CaseRun, ValidationError, run_with_probes, run_without_energy_check};
 pub use dam_break::{DamBreak, column_width, dam_break};
 pub use hydrostatic::{Hydrostatic, hydrostatic, water_depth};
 pub use plan::{Case, CasePlan, ModelKind};
