@@ -6,6 +6,10 @@
 // kernels do; iterator chains would hide that correspondence.
 #![allow(clippy::needless_range_loop)]
 
+/// The commit the binary was built from (`git rev-parse --short`, or
+/// "unknown" outside a checkout), for what charts and benchmarks print.
+pub const COMMIT: &str = env!("SPH_COMMIT");
+
 pub mod app;
 pub mod cli;
 pub mod components;

@@ -333,6 +333,7 @@ fn chart(path: &std::path::Path, rows: &[Row], scene: &str, device: &str) -> Res
         title: format!("{scene}: wall time per step ({device})"),
         x_label: "particles (fluid + boundary)".into(),
         y_label: "ms per step".into(),
+        footer: super::made_on(device),
     };
     line_chart(path, &text, &series, Axes::LogLog)?;
     Ok(())

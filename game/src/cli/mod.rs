@@ -52,6 +52,11 @@ fn csv_value(x: f64) -> String {
     if x.is_finite() { format!("{x:.5}") } else { String::new() }
 }
 
+/// The footer of a chart made on `device`: the device and the commit.
+fn made_on(device: &str) -> String {
+    format!("{device}  |  sph commit {}", crate::COMMIT)
+}
+
 /// A relative error as a percentage for a table, or "none" where an
 /// unstable run gave no value.
 fn percent(x: f64) -> String {

@@ -11,7 +11,7 @@ use super::run::progress_bar;
 use super::{csv_value, percent};
 use crate::error::GameError;
 use crate::output::{Outcome, OutputError};
-use crate::plot::{ChartText, OutcomeCell, OutcomeKind, Series, SeriesStyle, font_notice, outcome_map, pareto_chart};
+use crate::plot::{ChartText, OutcomeCell, OutcomeKind, ParetoSeries, font_notice, outcome_map, pareto_chart};
 use crate::scene::load_scene;
 use crate::sph::Stop;
 use crate::study::speed_accuracy::{AccuracyCase, AccuracyPoint, accuracy_point, configurations};
@@ -96,9 +96,13 @@ pub struct SpeedAccuracyArgs {
     /// The tank runs this many seconds (the second half is the settled window).
     #[arg(long, default_value_t = 1.0)]
     pub tank_seconds: f64,
-    /// Also run the salva3d peer at these a/dp (needs the `salva` feature).
-    #[arg(long, value_delimiter = ',')]
-    pub peer: Vec<f64>,
+    /// Also run the salva3d peer, at every resolution it is expected to
+    /// finish within --peer-limit (needs the `salva` feature).
+    #[arg(long)]
+    pub peer: bool,
+    /// Wall seconds a peer run may be expected to take.
+    #[arg(long, default_value_t = 900.0)]
+    pub peer_limit: f64,
 }
 
 fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, GameError> {
@@ -282,6 +286,7 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, GameError> {
                     ),
                     x_label: "fixed time step / dt_CFL (dt_CFL = 0.2 h / c0); line: largest stable step".into(),
                     y_label: rows.axis.clone(),
+                    footer: super::made_on(&cl.device().label()),
                 };
                 let chart = args.out.join(format!("{case}_{}{}.png", model.name(), rows.name));
                 outcome_map(&chart, &text, &x_labels, &y_labels, &cells, &boundary)?;
@@ -308,7 +313,7 @@ fn recheck_alarms(
     args: &StabilityArgs,
 ) -> Result<usize, GameError> {
     let mut csv = String::from(
-        "case,model,row,dt_multiple,stopped_step,stopped_time,rerun_outcome,rerun_check,rerun_step,rerun_time,rerun_max_compression,verdict\n",
+        "case,model,row,dt_multiple,stopped_step,stopped_time,rerun_outcome,rerun_check,rerun_step,rerun_time,rerun_max_compression,rerun_max_energy_gain,verdict\n",
     );
     let sample = alarm_sample(stopped, args.alarm_sample);
     let until = args.alarm_until.unwrap_or(4.0 * args.until);
@@ -330,18 +335,26 @@ fn recheck_alarms(
             map.case,
             map.model.name(),
             if check.is_empty() {
-                format!("bounded to {until} s (compression {})", percent_label(rerun.max_compression))
+                format!(
+                    "bounded to {until} s (compression {}, energy gain up to {:.1}x the allowed)",
+                    percent_label(rerun.max_compression),
+                    rerun.max_energy_gain
+                )
             } else {
-                format!("{check} at step {step} (t = {time} s)")
+                format!(
+                    "{check} at step {step} (t = {time} s; energy gain up to {:.1}x the allowed)",
+                    rerun.max_energy_gain
+                )
             }
         );
         let _ = writeln!(
             csv,
-            "{},{},\"{label}\",{dt:.5},{stopped_step},{stopped_time},{},{check},{step},{time},{:.5},{verdict}",
+            "{},{},\"{label}\",{dt:.5},{stopped_step},{stopped_time},{},{check},{step},{time},{:.5},{:.3},{verdict}",
             map.case,
             map.model.name(),
             outcome_cell_kind(&rerun.outcome),
-            rerun.max_compression
+            rerun.max_compression,
+            rerun.max_energy_gain
         );
     }
     write(&args.out.join("alarms.csv"), &csv)?;
@@ -409,12 +422,14 @@ fn report_cell(csv: &mut String, map: &StabilityMap, row: &str, value: f64, cell
 fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, GameError> {
     let cl = open(&args.options, &args.out)?;
     let mut csv = String::from(
-        "case,series,resolution,neighbours_to_find,cfl,particles,steps,wall_s,wall_s_per_simulated_s,particle_steps_per_s,error,outcome\n",
+        "case,series,resolution,neighbours_to_find,cfl,particles,steps,wall_s,wall_s_per_simulated_s,particle_steps_per_s,error_a,error_b,outcome\n",
     );
     let list = configurations(&args.resolutions, &args.caps, &args.cfls);
+    let device = cl.device();
+    let ours = format!("{} ({} compute units)", device.label(), device.compute_units);
     for case in [AccuracyCase::DamBreak, AccuracyCase::Hydrostatic] {
         let until = if case == AccuracyCase::DamBreak { args.until_t } else { args.tank_seconds };
-        let mut points: Vec<AccuracyPoint> = Vec::new();
+        let mut series: Vec<ParetoSeries> = Vec::new();
         for configuration in &list {
             let file = case.case().scene_file(configuration.model).expect("both models have a scene");
             let base = load_scene(&args.options.scenes.join(file))?;
@@ -422,81 +437,124 @@ fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, GameError> {
             progress.set_message(format!("{} {} {}", case.name(), configuration.label, configuration.resolution));
             let point = accuracy_point(&cl, case, &base, configuration, until, &progress)?;
             progress.finish_and_clear();
-            let scene_cap = base.physics.neighbour_list_length();
-            let (cap, cfl) = (
-                configuration.variant.neighbours_to_find.or(scene_cap).map_or(String::from("none"), |c| c.to_string()),
-                configuration.variant.cfl.map_or(String::from("scene"), |c| c.to_string()),
-            );
-            println!(
-                "{:>11} {:<42} res {:>5} cap {cap:>3} cfl {cfl:>5}: {:>9.2} wall s/sim s, {:.3e} p-s/s, error {:>7}",
-                case.name(),
-                configuration.label,
-                configuration.resolution,
-                point.run.wall_per_simulated_second(),
-                point.run.particle_steps_per_second(),
-                percent(point.error)
-            );
-            let _ = writeln!(
-                csv,
-                "{},\"{}\",{},{cap},{cfl},{},{},{:.3},{:.4},{:.4e},{},{}",
-                case.name(),
-                configuration.label,
-                configuration.resolution,
-                point.run.particles,
-                point.run.steps,
-                point.run.wall_seconds,
-                point.run.wall_per_simulated_second(),
-                point.run.particle_steps_per_second(),
-                csv_value(point.error),
-                if matches!(point.run.outcome, Outcome::Unstable { .. }) { "unstable" } else { "stable" }
-            );
-            points.push(point);
-        }
-        let mut series: Vec<Series> = Vec::new();
-        for point in &points {
-            let xy = (point.run.wall_per_simulated_second(), point.error);
-            match series.iter_mut().find(|s| s.name == point.configuration.label) {
-                Some(s) => s.points.push(xy),
-                None => series.push(Series {
-                    name: point.configuration.label.clone(),
-                    points: vec![xy],
-                    style: SeriesStyle::Markers,
-                }),
+            report_point(&mut csv, case, &base, &point);
+            let cost_errors = (point.run.wall_per_simulated_second(), point.errors.to_vec());
+            match series.iter_mut().find(|s| s.name == configuration.label) {
+                Some(s) => s.points.push(cost_errors),
+                None => series.push(ParetoSeries { name: configuration.label.clone(), points: vec![cost_errors] }),
             }
         }
-        if case == AccuracyCase::DamBreak {
-            for &resolution in &args.peer {
-                let peer = peer_point(resolution, args.until_t)?;
-                let _ = writeln!(csv, "{}", peer.1);
-                println!("{}", peer.1);
-                series.push(Series {
-                    name: "salva3d 0.11 DFSPH (CPU)".into(),
-                    points: vec![peer.0],
-                    style: SeriesStyle::Markers,
-                });
-            }
+        if case == AccuracyCase::DamBreak
+            && args.peer
+            && let Some(peer) = peer_series(&args.resolutions, args.until_t, args.peer_limit, &mut csv)?
+        {
+            series.push(peer);
         }
-        let y_label = match case {
-            AccuracyCase::DamBreak => format!("mean front error vs Martin & Moyce, T <= {}", args.until_t),
-            AccuracyCase::Hydrostatic => "mean |p / (rho0 g d) - 1| of two probes".into(),
+        let [first, second] = case.error_names();
+        let until_note = match case {
+            AccuracyCase::DamBreak => format!("T <= {}", args.until_t),
+            AccuracyCase::Hydrostatic => format!("{} s, settled half", args.tank_seconds),
         };
         let text = ChartText {
-            title: format!("Speed against accuracy: {} on {}", case.name(), cl.device().name),
-            x_label: "wall seconds per simulated second".into(),
-            y_label,
+            title: format!("Speed against accuracy: {} ({until_note})", case.name()),
+            x_label: "wall seconds per simulated second (s/s)".into(),
+            y_label: String::new(),
+            footer: super::made_on(&ours),
         };
-        pareto_chart(&args.out.join(format!("{}.png", case.name())), &text, &series, true)?;
+        let errors = [first.to_string(), second.to_string()];
+        pareto_chart(&args.out.join(format!("{}.png", case.name())), &text, &errors, &series, true)?;
     }
     write(&args.out.join("speed_accuracy.csv"), &csv)?;
     eprintln!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }
 
+/// Prints a point and adds its CSV row (error_a, error_b: the case's two
+/// errors, see `AccuracyCase::error_names`).
+fn report_point(csv: &mut String, case: AccuracyCase, base: &crate::scene::Scene, point: &AccuracyPoint) {
+    let configuration = &point.configuration;
+    let scene_cap = base.physics.neighbour_list_length();
+    let (cap, cfl) = (
+        configuration.variant.neighbours_to_find.or(scene_cap).map_or(String::from("none"), |c| c.to_string()),
+        configuration.variant.cfl.map_or(String::from("scene"), |c| c.to_string()),
+    );
+    let [a, b] = point.errors;
+    println!(
+        "{:>11} {:<44} res {:>5} cap {cap:>4} cfl {cfl:>5}: {:>9.2} wall s/sim s, {:.3e} p-s/s, errors {:>7} {:>7}",
+        case.name(),
+        configuration.label,
+        configuration.resolution,
+        point.run.wall_per_simulated_second(),
+        point.run.particle_steps_per_second(),
+        percent(a),
+        percent(b)
+    );
+    let _ = writeln!(
+        csv,
+        "{},\"{}\",{},{cap},{cfl},{},{},{:.3},{:.4},{:.4e},{},{},{}",
+        case.name(),
+        configuration.label,
+        configuration.resolution,
+        point.run.particles,
+        point.run.steps,
+        point.run.wall_seconds,
+        point.run.wall_per_simulated_second(),
+        point.run.particle_steps_per_second(),
+        csv_value(a),
+        csv_value(b),
+        if matches!(point.run.outcome, Outcome::Unstable { .. }) { "unstable" } else { "stable" }
+    );
+}
+
+/// The salva3d peer's dam break at each of `resolutions` (coarse to fine)
+/// whose run is expected to finish within `limit` wall seconds (from the
+/// last run's time, scaled as a/dp^4: particles^(3/2) in 3D, times the
+/// steps), in the same run as ours. Its compression is not measured (salva
+/// keeps its densities private), so its points have the front error only:
+/// they stand on the first panel and are not counted in the front.
+fn peer_series(
+    resolutions: &[f64],
+    until_t: f64,
+    limit: f64,
+    csv: &mut String,
+) -> Result<Option<ParetoSeries>, GameError> {
+    let mut points = Vec::new();
+    let mut name = None;
+    let mut last: Option<(f64, f64)> = None; // (resolution, wall seconds)
+    for &resolution in resolutions {
+        if let Some((r, wall)) = last {
+            let expected = wall * (resolution / r).powi(4);
+            if expected > limit {
+                println!(
+                    "salva3d peer: a/dp = {resolution} left out: expected {expected:.0} s > --peer-limit {limit} s"
+                );
+                continue;
+            }
+        }
+        let peer = peer_point(resolution, until_t)?;
+        let _ = writeln!(csv, "{}", peer.row);
+        println!("{}", peer.row);
+        points.push((peer.cost, vec![peer.front_error, f64::NAN]));
+        name = Some(peer.name);
+        last = Some((resolution, peer.wall_seconds));
+    }
+    Ok(name.map(|name| ParetoSeries { name, points }))
+}
+
+/// One run of the peer.
+struct PeerPoint {
+    /// The series name, with its thread count.
+    name: String,
+    cost: f64,
+    front_error: f64,
+    wall_seconds: f64,
+    row: String,
+}
+
 /// The salva3d peer's dam break at `resolution` a/dp (a = 0.5 m, as our
-/// scene; `game::peer` says how its tank matches ours) to T = `until_t`:
-/// its (wall s per simulated s, mean front error) and its CSV row.
+/// scene; `game::peer` says how its tank matches ours) to T = `until_t`.
 #[cfg(feature = "salva")]
-fn peer_point(resolution: f64, until_t: f64) -> Result<((f64, f64), String), GameError> {
+fn peer_point(resolution: f64, until_t: f64) -> Result<PeerPoint, GameError> {
     use crate::peer::{PeerDamBreak, run_salva_dam_break};
     use crate::validation::experiment::{MARTIN_MOYCE_A225, martin_moyce};
     use crate::validation::metrics::mean_relative_error;
@@ -507,21 +565,26 @@ fn peer_point(resolution: f64, until_t: f64) -> Result<((f64, f64), String), Gam
     let run = run_salva_dam_break(&config, |t| progress.set_position((t * 1000.0) as u64))?;
     progress.finish_and_clear();
     let (error, _) = mean_relative_error(&run.front, &martin_moyce(MARTIN_MOYCE_A225), until_t);
+    let name = format!("{} (CPU, {} threads)", run.solver, run.threads);
     let row = format!(
-        "dam_break,\"{} ({} threads)\",{resolution},,,{},{},{:.3},{:.4},{:.4e},{error:.5},stable",
-        run.solver,
-        run.threads,
+        "dam_break,\"{name}\",{resolution},,,{},{},{:.3},{:.4},{:.4e},{error:.5},,stable",
         run.fluid_particles,
         run.steps,
         run.wall_seconds,
         run.wall_seconds_per_simulated_second(),
         run.particle_steps_per_second()
     );
-    Ok(((run.wall_seconds_per_simulated_second(), error), row))
+    Ok(PeerPoint {
+        name,
+        cost: run.wall_seconds_per_simulated_second(),
+        front_error: error,
+        wall_seconds: run.wall_seconds,
+        row,
+    })
 }
 
 /// Without the `salva` feature there is no peer to run.
 #[cfg(not(feature = "salva"))]
-fn peer_point(_resolution: f64, _until_t: f64) -> Result<((f64, f64), String), GameError> {
+fn peer_point(_resolution: f64, _until_t: f64) -> Result<PeerPoint, GameError> {
     Err(GameError::Usage("--peer needs the salva3d peer: build with `cargo build --release --features salva`".into()))
 }

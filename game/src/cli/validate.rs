@@ -115,7 +115,7 @@ fn validate_case(cl: &OpenCLSystem, case: Case, args: &ValidateArgs) -> Result<b
     if !(until.is_finite() && until > 0.0) {
         return Err(GameError::Usage(format!("--until must be a positive number, found {until}")));
     }
-    let mut report = CaseReport::new(case);
+    let mut report = CaseReport::new(case, super::made_on(&cl.device().label()));
     for &model in plan.models {
         let file = case.scene_file(model).expect("a planned model has its scene");
         let path = args.scenes.join(file);
@@ -146,6 +146,8 @@ fn validate_case(cl: &OpenCLSystem, case: Case, args: &ValidateArgs) -> Result<b
 /// printed table.
 struct CaseReport {
     case: Case,
+    /// The charts' footer: what made them.
+    footer: String,
     /// The per-run table (errors.csv).
     rows: String,
     /// The series of all runs (one CSV, long format).
@@ -157,7 +159,7 @@ struct CaseReport {
 }
 
 impl CaseReport {
-    fn new(case: Case) -> Self {
+    fn new(case: Case, footer: String) -> Self {
         let (errors_header, series_header) = match case {
             Case::DamBreak => {
                 ("mean_front_error,points,fitted_delay_T,error_with_fitted_delay", "model,resolution,T,Z")
@@ -173,6 +175,7 @@ impl CaseReport {
         };
         let mut report = Self {
             case,
+            footer,
             rows: format!("{RUN_HEADER},{errors_header}\n"),
             series_csv: format!("{series_header}\n"),
             charts: Vec::new(),
@@ -184,8 +187,13 @@ impl CaseReport {
     }
 
     fn start_charts(&mut self) {
-        let text =
-            |title: &str, x: &str, y: &str| ChartText { title: title.into(), x_label: x.into(), y_label: y.into() };
+        let footer = self.footer.clone();
+        let text = |title: &str, x: &str, y: &str| ChartText {
+            title: title.into(),
+            x_label: x.into(),
+            y_label: y.into(),
+            footer: footer.clone(),
+        };
         self.charts = match self.case {
             Case::DamBreak => {
                 let experiment = Series {

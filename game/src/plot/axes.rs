@@ -103,7 +103,10 @@ pub(crate) fn frame<'a, 'b>(
     let mut builder = ChartBuilder::on(area);
     builder.margin(20);
     if let Some(text) = text {
-        builder.caption(&text.title, (FAMILY, 28)).x_label_area_size(60).y_label_area_size(90);
+        if !text.title.is_empty() {
+            builder.caption(&text.title, (FAMILY, 28));
+        }
+        builder.x_label_area_size(60).y_label_area_size(90);
     }
     let mut chart = builder.build_cartesian_2d(x.range.clone(), y.range.clone())?;
     let (x_span, y_span) = (x.span(), y.span());

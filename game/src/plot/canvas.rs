@@ -41,8 +41,13 @@ pub(crate) struct LegendEntry<'s> {
 }
 
 /// Draws a chart with `draw` (given the plot area and the legend strip) on
-/// a white [`WIDTH`] x [`HEIGHT`] bitmap and saves it at `path` as PNG.
-pub(crate) fn render(path: &Path, draw: impl FnOnce(&Area, &Area) -> Result<(), DrawError>) -> Result<(), PlotError> {
+/// a white [`WIDTH`] x [`HEIGHT`] bitmap, then `footer` small in the
+/// bottom-left corner, and saves it at `path` as PNG.
+pub(crate) fn render(
+    path: &Path,
+    footer: Option<&str>,
+    draw: impl FnOnce(&Area, &Area) -> Result<(), DrawError>,
+) -> Result<(), PlotError> {
     let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     let drawn = {
         let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area();
@@ -50,6 +55,15 @@ pub(crate) fn render(path: &Path, draw: impl FnOnce(&Area, &Area) -> Result<(), 
             .and_then(|()| {
                 let (plot, legend) = root.split_horizontally(WIDTH - LEGEND_WIDTH);
                 draw(&plot, &legend)
+            })
+            .and_then(|()| match footer.filter(|f| !f.is_empty()) {
+                Some(footer) => {
+                    let style = TextStyle::from((FAMILY, 13).into_font())
+                        .color(&RGBColor(110, 110, 110))
+                        .pos(Pos::new(HPos::Left, VPos::Bottom));
+                    root.draw_text(&fit(&root, footer, &style, WIDTH as i32 - 16)?, &style, (8, HEIGHT as i32 - 4))
+                }
+                None => Ok(()),
             })
             .and_then(|()| root.present())
     };
@@ -60,14 +74,15 @@ pub(crate) fn render(path: &Path, draw: impl FnOnce(&Area, &Area) -> Result<(), 
         .map_err(|source| PlotError::Write { path: path.to_path_buf(), source })
 }
 
-/// Draws `entries` top down in the legend strip, each a swatch and its name
-/// (cut short with "..." where it would not fit).
+/// Draws `entries` top down in the legend strip, each a swatch and its
+/// name, wrapped at spaces onto as many lines as it needs (a single word
+/// wider than the strip is cut short with "...").
 pub(crate) fn legend(area: &Area, entries: &[LegendEntry]) -> Result<(), DrawError> {
     let style = TextStyle::from((FAMILY, 16).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
     let text_x = 46;
     let room = LEGEND_WIDTH as i32 - text_x - 8;
-    for (i, entry) in entries.iter().enumerate() {
-        let y = 70 + 26 * i as i32;
+    let mut y = 70;
+    for entry in entries {
         let colour = entry.colour;
         match entry.swatch {
             Swatch::Line => area.draw(&PathElement::new([(8, y), (38, y)], colour.stroke_width(3)))?,
@@ -78,9 +93,40 @@ pub(crate) fn legend(area: &Area, entries: &[LegendEntry]) -> Result<(), DrawErr
             }
             Swatch::Square => area.draw(&Rectangle::new([(12, y - 8), (34, y + 8)], colour.filled()))?,
         }
-        area.draw_text(&fit(area, entry.name, &style, room)?, &style, (text_x, y))?;
+        for line in wrap(area, entry.name, &style, room)? {
+            area.draw_text(&line, &style, (text_x, y))?;
+            y += LEGEND_LINE;
+        }
+        y += LEGEND_GAP;
     }
     Ok(())
+}
+
+/// The height of a legend line and the gap after each entry, pixels.
+const LEGEND_LINE: i32 = 19;
+const LEGEND_GAP: i32 = 8;
+
+/// `text` in lines of at most `room` pixels in `style`, broken at spaces;
+/// a word that does not fit on a line of its own is cut short with "...".
+pub(crate) fn wrap(area: &Area, text: &str, style: &TextStyle, room: i32) -> Result<Vec<String>, DrawError> {
+    let width = |t: &str| area.estimate_text_size(t, style).map(|(w, _)| w as i32);
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let longer = if line.is_empty() { word.to_string() } else { format!("{line} {word}") };
+        if width(&longer)? <= room {
+            line = longer;
+            continue;
+        }
+        if !line.is_empty() {
+            lines.push(std::mem::take(&mut line));
+        }
+        line = fit(area, word, style, room)?;
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    Ok(lines)
 }
 
 /// `text` as it is, or cut short and ended with "..." so that it is at most
@@ -98,4 +144,29 @@ pub(crate) fn fit(area: &Area, text: &str, style: &TextStyle, room: i32) -> Resu
         }
     }
     Ok(String::new())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::font;
+    use crate::plot::test_png::{read_chart, temp_path};
+
+    #[test]
+    fn a_long_label_is_wrapped_inside_the_legend_and_the_footer_is_drawn() {
+        assert!(font::text_available(), "the setup installs a font (tools/setup.sh): {:?}", font::font_notice());
+        let label = "improved, Wendland, neighbour cap / CFL, longer than any label a chart has";
+        let path = temp_path("legend_wrap.png");
+        let entries = [LegendEntry { name: label, colour: BLUE, swatch: Swatch::Dot }];
+        render(&path, Some("a device  |  sph commit 0000000"), |_, strip| legend(strip, &entries)).unwrap();
+        let image = read_chart(&path);
+        let dark = |x: u32, y: u32| image.get_pixel(x, y).0.iter().all(|&c| c < 120);
+        let strip = WIDTH - LEGEND_WIDTH;
+        let text_rows: Vec<u32> = (0..HEIGHT).filter(|&y| (strip + 40..WIDTH).any(|x| dark(x, y))).collect();
+        let lines = 1 + text_rows.windows(2).filter(|w| w[1] - w[0] > 2).count();
+        assert!(lines >= 3, "the label takes {lines} lines");
+        assert!((0..HEIGHT).all(|y| (WIDTH - 4..WIDTH).all(|x| !dark(x, y))), "text runs off the right edge");
+        let grey = (0..400).any(|x| (HEIGHT - 20..HEIGHT).any(|y| image.get_pixel(x, y).0 != [255, 255, 255]));
+        assert!(grey, "no footer at the bottom-left");
+    }
 }

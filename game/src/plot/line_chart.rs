@@ -46,7 +46,7 @@ fn draw(path: &Path, text: Option<&ChartText>, series: &[Series], axes: Axes) ->
         };
         return Err(PlotError::NoData { path: path.to_path_buf(), what: what.to_string() });
     };
-    canvas::render(path, |plot, legend| {
+    canvas::render(path, text.map(|t| t.footer.as_str()), |plot, legend| {
         let mut chart = axes::frame(plot, text, &x, &y)?;
         for (i, (s, points)) in series.iter().zip(&plotted).enumerate() {
             draw_series(&mut chart, s.style, points, series::colour(i))?;
@@ -100,7 +100,7 @@ mod tests {
     const THIRD: u32 = PLOT_WIDTH / 3;
 
     fn text() -> ChartText {
-        ChartText { title: "Dam front".into(), x_label: "t (s)".into(), y_label: "Z".into() }
+        ChartText { title: "Dam front".into(), x_label: "t (s)".into(), y_label: "Z".into(), ..ChartText::default() }
     }
 
     /// A rising curve with a wobble, a falling one, and scattered

@@ -21,7 +21,7 @@ pub use canvas::{HEIGHT, LEGEND_WIDTH, WIDTH};
 pub use font::font_notice;
 pub use line_chart::{Axes, line_chart};
 pub use outcome_map::{OutcomeCell, OutcomeKind, outcome_map};
-pub use pareto_chart::{pareto_chart, pareto_front};
+pub use pareto_chart::{ParetoSeries, pareto_chart, pareto_front};
 pub use series::{PALETTE, Series, SeriesStyle};
 
 use std::path::PathBuf;
@@ -29,12 +29,15 @@ use std::path::PathBuf;
 use plotters::prelude::{BitMapBackend, DrawingAreaErrorKind, DrawingBackend};
 use thiserror::Error;
 
-/// The words on a chart: its title and the description of each axis.
+/// The words on a chart: its title, the description of each axis (with
+/// its unit) and a footer line saying what made it (the device, the
+/// commit), drawn small at the bottom-left corner.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ChartText {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
+    pub footer: String,
 }
 
 /// The error plotters reports while drawing into its bitmap.

@@ -127,7 +127,7 @@ fn draw(
         return Err(PlotError::CellOutside { path: path.to_path_buf(), x: cell.x, y: cell.y, columns, rows });
     }
     let grid = Grid::new(columns, rows, text.is_some());
-    canvas::render(path, |plot, legend| {
+    canvas::render(path, text.map(|t| t.footer.as_str()), |plot, legend| {
         for x in 0..columns {
             for y in 0..rows {
                 plot.draw(&Rectangle::new(grid.cell(x, y), OUTLINE.stroke_width(1)))?;
@@ -261,7 +261,12 @@ mod tests {
     }
 
     fn text() -> ChartText {
-        ChartText { title: "Stability".into(), x_label: "spacing (m)".into(), y_label: "CFL number".into() }
+        ChartText {
+            title: "Stability".into(),
+            x_label: "spacing (m)".into(),
+            y_label: "CFL number".into(),
+            ..ChartText::default()
+        }
     }
 
     fn pixel(image: &RgbImage, (x, y): (i32, i32)) -> [u8; 3] {

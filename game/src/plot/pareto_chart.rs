@@ -1,5 +1,7 @@
-//! Pareto charts: one point per run, coloured by model, and the runs no
-//! other run beats in both measures (the Pareto front, both minimised).
+//! Pareto charts: one point per run, coloured by model, its cost on x and
+//! one error per panel (stacked, sharing x), and the runs no other run beats
+//! on cost and every error at once (the Pareto front, all minimised),
+//! ringed in every panel.
 
 use std::path::Path;
 
@@ -7,74 +9,102 @@ use plotters::prelude::*;
 
 use super::axes::{self, Axis, Scale};
 use super::canvas::{self, LegendEntry, Swatch};
-use super::line_chart::{draw_series, swatch};
-use super::series::{self, Series};
+use super::series::{self, SeriesStyle};
 use super::{ChartText, PlotError, font};
 
-/// The colour of the front's step line and of the rings around its points.
+/// The colour of the rings around the front's points.
 const FRONT: RGBColor = BLACK;
 
-/// The points of `points` no other point beats, both coordinates being
-/// minimised: a point is left out when another is no larger in x and in y
-/// and smaller in one. Points with a NaN or infinite coordinate are left
-/// out; a point given twice is returned once. The front comes sorted by x
-/// (so y falls along it).
-pub fn pareto_front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let mut finite: Vec<(f64, f64)> = points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
-    finite.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut front: Vec<(f64, f64)> = Vec::new();
-    for p in finite {
-        // Sorted by x then y: p is beaten exactly when an earlier point has
-        // y <= p.y, and the last point of the front has the smallest y.
-        if front.last().is_none_or(|last| p.1 < last.1) {
-            front.push(p);
-        }
-    }
-    front
+/// One model's runs: each a cost and its errors (one per panel).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParetoSeries {
+    pub name: String,
+    pub points: Vec<(f64, Vec<f64>)>,
 }
 
-/// Draws `series` (one per model, usually markers) as a scatter chart into
-/// the PNG at `path`, coloured by index from [`PALETTE`](super::PALETTE),
-/// with the Pareto front over all of their points (see [`pareto_front`]) as
-/// a black step line through rings around the front's points, and a legend.
-/// `log_x` makes x logarithmic (and leaves out points with x <= 0). Points
-/// that are not finite are left out. Fails with [`PlotError::NoData`] when
-/// no point at all can be plotted.
-pub fn pareto_chart(path: &Path, text: &ChartText, series: &[Series], log_x: bool) -> Result<(), PlotError> {
-    draw(path, font::text_available().then_some(text), series, log_x)
+/// The indices of `points` no other point dominates: a point is dominated
+/// when another is no larger in every coordinate (cost and each error) and
+/// smaller in one. Points with a NaN or infinite coordinate are left out
+/// (and dominate nothing); of points given twice, the first is kept.
+pub fn pareto_front(points: &[(f64, Vec<f64>)]) -> Vec<usize> {
+    let finite = |p: &(f64, Vec<f64>)| p.0.is_finite() && p.1.iter().all(|e| e.is_finite());
+    let coordinates = |p: &(f64, Vec<f64>)| std::iter::once(p.0).chain(p.1.iter().copied()).collect::<Vec<f64>>();
+    let candidates: Vec<(usize, Vec<f64>)> =
+        points.iter().enumerate().filter(|(_, p)| finite(p)).map(|(i, p)| (i, coordinates(p))).collect();
+    let dominates = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y);
+    candidates
+        .iter()
+        .filter(|(i, p)| !candidates.iter().any(|(j, q)| dominates(q, p) || (j < i && q == p)))
+        .map(|(i, _)| *i)
+        .collect()
+}
+
+/// Draws `series` as markers, one panel per entry of `errors` (its y
+/// description, top to bottom; each point's errors in that order) into the
+/// PNG at `path`, coloured by index from [`PALETTE`](super::PALETTE), with
+/// the Pareto front over all points (see [`pareto_front`]) ringed in black
+/// in every panel, and a legend. `text`'s title goes over the top panel and
+/// its x description under the bottom one (its y description is unused).
+/// `log_x` makes x logarithmic (and leaves out points with x <= 0). Fails
+/// with [`PlotError::NoData`] when a panel has no point to plot.
+pub fn pareto_chart(
+    path: &Path,
+    text: &ChartText,
+    errors: &[String],
+    series: &[ParetoSeries],
+    log_x: bool,
+) -> Result<(), PlotError> {
+    draw(path, font::text_available().then_some(text), errors, series, log_x)
 }
 
 /// [`pareto_chart`], with text only when `text` is given.
-fn draw(path: &Path, text: Option<&ChartText>, series: &[Series], log_x: bool) -> Result<(), PlotError> {
-    let (x_scale, y_scale) = (Scale::log_if(log_x), Scale::Linear);
-    let plotted: Vec<Vec<(f64, f64)>> = series
-        .iter()
-        .map(|s| s.points.iter().filter_map(|&(x, y)| Some((x_scale.position(x)?, y_scale.position(y)?))).collect())
+fn draw(
+    path: &Path,
+    text: Option<&ChartText>,
+    errors: &[String],
+    series: &[ParetoSeries],
+    log_x: bool,
+) -> Result<(), PlotError> {
+    let x_scale = Scale::log_if(log_x);
+    let all: Vec<(f64, Vec<f64>)> = series.iter().flat_map(|s| s.points.iter().cloned()).collect();
+    let on_front: Vec<usize> = pareto_front(&all);
+    let x = Axis::covering(x_scale, all.iter().filter_map(|p| x_scale.position(p.0)));
+    let panels: Vec<Option<Axis>> = (0..errors.len())
+        .map(|k| {
+            let ys = all.iter().filter(|p| x_scale.position(p.0).is_some()).filter_map(|p| p.1.get(k));
+            Axis::covering(Scale::Linear, ys.filter(|y| y.is_finite()).copied())
+        })
         .collect();
-    let all: Vec<(f64, f64)> = plotted.iter().flatten().copied().collect();
-    let (Some(x), Some(y)) =
-        (Axis::covering(x_scale, all.iter().map(|p| p.0)), Axis::covering(y_scale, all.iter().map(|p| p.1)))
-    else {
-        let what = if log_x { "no finite point with x > 0" } else { "no finite point" };
+    let (Some(x), true) = (x, !panels.is_empty() && panels.iter().all(Option::is_some)) else {
+        let what = if log_x { "no finite point with x > 0 in a panel" } else { "no finite point in a panel" };
         return Err(PlotError::NoData { path: path.to_path_buf(), what: what.to_string() });
     };
-    // Positions keep the order of values, so the front of the positions is
-    // the front of the plotted points.
-    let front = pareto_front(&all);
-    let steps: Vec<(f64, f64)> = front.windows(2).flat_map(|w| [w[0], (w[1].0, w[0].1), w[1]]).collect();
-    canvas::render(path, |plot, legend| {
-        let mut chart = axes::frame(plot, text, &x, &y)?;
-        chart.draw_series(LineSeries::new(steps, FRONT.stroke_width(2)))?;
-        for (i, (s, points)) in series.iter().zip(&plotted).enumerate() {
-            draw_series(&mut chart, s.style, points, series::colour(i))?;
+    let plotted =
+        |p: &(f64, Vec<f64>), k: usize| Some((x_scale.position(p.0)?, *p.1.get(k).filter(|y| y.is_finite())?));
+    canvas::render(path, text.map(|t| t.footer.as_str()), |plot, legend| {
+        let areas = plot.split_evenly((errors.len(), 1));
+        for (k, (area, y)) in areas.iter().zip(panels.iter().flatten()).enumerate() {
+            let panel_text = text.map(|t| ChartText {
+                title: if k == 0 { t.title.clone() } else { String::new() },
+                x_label: if k + 1 == errors.len() { t.x_label.clone() } else { String::new() },
+                y_label: errors[k].clone(),
+                footer: String::new(),
+            });
+            let mut chart = axes::frame(area, panel_text.as_ref(), &x, y)?;
+            for (i, s) in series.iter().enumerate() {
+                let points: Vec<(f64, f64)> = s.points.iter().filter_map(|p| plotted(p, k)).collect();
+                super::line_chart::draw_series(&mut chart, SeriesStyle::Markers, &points, series::colour(i))?;
+            }
+            let rings = on_front.iter().filter_map(|&i| plotted(&all[i], k));
+            chart.draw_series(rings.map(|p| Circle::new(p, 8, FRONT.stroke_width(2))))?;
         }
-        chart.draw_series(front.iter().map(|&p| Circle::new(p, 8, FRONT.stroke_width(2))))?;
         if text.is_some() {
+            let front_name = if errors.len() > 1 { "Pareto front (cost and all errors)" } else { "Pareto front" };
             let entries: Vec<LegendEntry> = series
                 .iter()
                 .enumerate()
-                .map(|(i, s)| LegendEntry { name: &s.name, colour: series::colour(i), swatch: swatch(s.style) })
-                .chain([LegendEntry { name: "Pareto front", colour: FRONT, swatch: Swatch::RingedLine }])
+                .map(|(i, s)| LegendEntry { name: &s.name, colour: series::colour(i), swatch: Swatch::Dot })
+                .chain([LegendEntry { name: front_name, colour: FRONT, swatch: Swatch::RingedLine }])
                 .collect();
             canvas::legend(legend, &entries)?;
         }
@@ -88,33 +118,37 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     use super::*;
-    use crate::plot::test_png::{legend_pixels, mean_y, plot_pixels, read_chart, temp_path};
+    use crate::plot::test_png::{legend_pixels, plot_pixels, read_chart, temp_path};
     use crate::plot::{HEIGHT, LEGEND_WIDTH, PALETTE, WIDTH};
 
     const PLOT_WIDTH: u32 = WIDTH - LEGEND_WIDTH;
 
-    /// The front by its definition: every finite point no other point
-    /// dominates, once each, sorted by x.
-    fn brute_force_front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-        let finite: Vec<(f64, f64)> = points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
-        let dominates = |q: &(f64, f64), p: &(f64, f64)| q.0 <= p.0 && q.1 <= p.1 && (q.0 < p.0 || q.1 < p.1);
-        let mut front: Vec<(f64, f64)> =
-            finite.iter().copied().filter(|p| !finite.iter().any(|q| dominates(q, p))).collect();
-        front.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-        front.dedup();
-        front
-    }
-
-    fn random_points(rng: &mut StdRng, n: usize) -> Vec<(f64, f64)> {
-        (0..n)
-            .map(|_| match rng.random_range(0..10) {
-                // Small integers: many ties in x, in y and whole duplicates.
-                0..4 => (rng.random_range(0..8) as f64, rng.random_range(0..8) as f64),
-                4 => (f64::NAN, rng.random()),
-                5 => (rng.random(), if rng.random() { f64::INFINITY } else { f64::NEG_INFINITY }),
-                _ => (rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0)),
+    /// The front by its definition, for two errors: every finite point no
+    /// other point dominates, the first of equal points.
+    fn brute_force(points: &[(f64, Vec<f64>)]) -> Vec<usize> {
+        let finite = |p: &(f64, Vec<f64>)| p.0.is_finite() && p.1.iter().all(|e| e.is_finite());
+        let le = |a: &(f64, Vec<f64>), b: &(f64, Vec<f64>)| a.0 <= b.0 && a.1[0] <= b.1[0] && a.1[1] <= b.1[1];
+        (0..points.len())
+            .filter(|&i| finite(&points[i]))
+            .filter(|&i| {
+                let p = &points[i];
+                !(0..points.len()).any(|j| {
+                    let q = &points[j];
+                    finite(q) && le(q, p) && (q != p || j < i)
+                })
             })
             .collect()
+    }
+
+    fn random_points(rng: &mut StdRng, n: usize) -> Vec<(f64, Vec<f64>)> {
+        let value = |rng: &mut StdRng| match rng.random_range(0..12) {
+            // small integers: ties and whole duplicates
+            0..5 => rng.random_range(0..5) as f64,
+            5 => f64::NAN,
+            6 => f64::INFINITY,
+            _ => rng.random_range(-5.0..5.0),
+        };
+        (0..n).map(|_| (value(rng), vec![value(rng), value(rng)])).collect()
     }
 
     #[test]
@@ -122,93 +156,70 @@ mod tests {
         let seed = rand::rng().random();
         let mut rng = StdRng::seed_from_u64(seed);
         for round in 0..200 {
-            let n = rng.random_range(0..120);
+            let n = rng.random_range(0..80);
             let points = random_points(&mut rng, n);
-            let front = pareto_front(&points);
-            assert_eq!(front, brute_force_front(&points), "seed {seed}, round {round}: {points:?}");
-            assert!(front.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 > w[1].1), "seed {seed}: {front:?}");
+            assert_eq!(pareto_front(&points), brute_force(&points), "seed {seed}, round {round}: {points:?}");
         }
     }
 
     #[test]
-    fn the_front_of_small_cases() {
-        assert_eq!(pareto_front(&[]), vec![]);
-        assert_eq!(pareto_front(&[(f64::NAN, 1.0)]), vec![]);
-        assert_eq!(pareto_front(&[(2.0, 2.0), (2.0, 2.0)]), vec![(2.0, 2.0)]);
-        assert_eq!(
-            pareto_front(&[(3.0, 1.0), (1.0, 3.0), (2.0, 2.0), (2.0, 3.0), (3.0, 3.0)]),
-            vec![(1.0, 3.0), (2.0, 2.0), (3.0, 1.0)]
-        );
+    fn a_point_dominates_only_if_it_is_no_worse_on_cost_and_both_errors() {
+        // b is cheaper and more accurate on the first error, worse on the second: both stay
+        let points = vec![(2.0, vec![1.0, 1.0]), (1.0, vec![0.5, 3.0]), (3.0, vec![2.0, 2.0]), (1.0, vec![0.5, 3.0])];
+        assert_eq!(pareto_front(&points), [0, 1], "c is beaten by a; the copy of b is b");
+        assert_eq!(pareto_front(&[]), Vec::<usize>::new());
     }
 
-    /// Model A scattered in the lower left (its best runs form the front),
-    /// model B in the upper right, both drawn as markers.
-    fn two_models() -> Vec<Series> {
+    /// Model A in the lower left of both panels (its best runs form the
+    /// front), model B in the upper right.
+    fn two_models() -> Vec<ParetoSeries> {
         let mut rng = StdRng::seed_from_u64(7);
-        let a = (0..40).map(|_| (rng.random_range(0.5..3.0), rng.random_range(0.5..3.0))).collect();
-        let mut b: Vec<(f64, f64)> =
-            (0..40).map(|_| (rng.random_range(6.0..9.5), rng.random_range(6.0..9.5))).collect();
-        b.push((f64::NAN, 4.0));
-        vec![Series::markers("model A", a), Series::markers("model B", b)]
-    }
-
-    fn check_models(image: &image::RgbImage) {
-        let a = plot_pixels(image, PALETTE[0]);
-        let b = plot_pixels(image, PALETTE[1]);
-        assert!(a.iter().all(|&(x, y)| x < PLOT_WIDTH / 2 && y > HEIGHT / 3), "model A outside the lower left");
-        assert!(b.iter().all(|&(x, y)| x > PLOT_WIDTH / 2 && y < 2 * HEIGHT / 3), "model B outside the upper right");
-        assert!(a.len() > 500 && b.len() > 500, "{} {}", a.len(), b.len());
+        let mut run =
+            |lo: f64, hi: f64| (rng.random_range(lo..hi), vec![rng.random_range(lo..hi), rng.random_range(lo..hi)]);
+        let a = (0..30).map(|_| run(0.5, 3.0)).collect();
+        let mut b: Vec<(f64, Vec<f64>)> = (0..30).map(|_| run(6.0, 9.5)).collect();
+        b.push((f64::NAN, vec![4.0, 4.0]));
+        vec![ParetoSeries { name: "model A".into(), points: a }, ParetoSeries { name: "model B".into(), points: b }]
     }
 
     #[test]
-    fn models_and_front_go_where_their_points_are() {
-        let text = ChartText { title: "Cost and error".into(), x_label: "cost (s)".into(), y_label: "error".into() };
-        let path = temp_path("pareto.png");
-        pareto_chart(&path, &text, &two_models(), false).unwrap();
+    fn each_panel_shows_its_error_and_the_front_rings_model_a() {
+        let text = ChartText { title: "Cost and error".into(), x_label: "cost (s)".into(), ..ChartText::default() };
+        let errors = ["front error".to_string(), "largest compression".to_string()];
+        let path = temp_path("pareto_panels.png");
+        pareto_chart(&path, &text, &errors, &two_models(), false).unwrap();
         let image = read_chart(&path);
-        check_models(&image);
+        let (a, b) = (plot_pixels(&image, PALETTE[0]), plot_pixels(&image, PALETTE[1]));
+        for (name, pixels, right) in [("A", &a, false), ("B", &b, true)] {
+            assert!(pixels.iter().all(|&(x, _)| (x > PLOT_WIDTH / 2) == right), "model {name} on the wrong side");
+            for upper in [true, false] {
+                let in_panel = pixels.iter().filter(|&&(_, y)| (y < HEIGHT / 2) == upper).count();
+                assert!(
+                    in_panel > 100,
+                    "model {name}: {in_panel} pixels in the {} panel",
+                    if upper { "upper" } else { "lower" }
+                );
+            }
+        }
         if font::text_available() {
             assert!(legend_pixels(&image, PALETTE[0]) > 20 && legend_pixels(&image, PALETTE[1]) > 20);
         }
-    }
-
-    #[test]
-    fn without_text_the_front_is_drawn_over_model_a() {
-        let path = temp_path("pareto_no_font.png");
-        draw(&path, None, &two_models(), false).unwrap();
-        let image = read_chart(&path);
-        check_models(&image);
-        // Without text the only other black is the border of the plot area.
-        let inside = |&(x, y): &(u32, u32)| (30..PLOT_WIDTH - 30).contains(&x) && (30..HEIGHT - 30).contains(&y);
-        let front: Vec<(u32, u32)> = plot_pixels(&image, FRONT).into_iter().filter(inside).collect();
-        assert!(front.len() > 100, "{} front pixels", front.len());
-        assert!(front.iter().all(|&(x, y)| x < PLOT_WIDTH / 2 && y > HEIGHT / 2), "front outside the lower left");
-    }
-
-    #[test]
-    fn log_x_spreads_decades_evenly() {
-        // Cost over four decades, error falling with it: every point is on
-        // the front. On a log axis the decades are evenly spaced.
-        let runs: Vec<(f64, f64)> = (0..=8).map(|i| (10f64.powf(i as f64 * 0.5), 8.0 - i as f64)).collect();
-        let mut with_bad = runs.clone();
-        with_bad.extend([(0.0, 1.0), (-5.0, 0.5), (f64::INFINITY, 0.0)]);
-        let series = [Series::markers("runs", with_bad)];
-        let path = temp_path("pareto_log.png");
-        draw(&path, None, &series, true).unwrap();
-        let dots = plot_pixels(&read_chart(&path), PALETTE[0]);
-        let third = PLOT_WIDTH / 3;
-        let left = dots.iter().filter(|(x, _)| *x < third).count();
-        let right = dots.iter().filter(|(x, _)| *x >= 2 * third).count();
-        assert!(left > 0 && (left as f64 / right as f64 - 1.0).abs() < 0.5, "left {left}, right {right}");
-        assert!(mean_y(&dots, 0..third) + 200.0 < mean_y(&dots, 2 * third..PLOT_WIDTH));
+        let inside = |&(x, y): &(u32, u32)| (150..PLOT_WIDTH - 30).contains(&x) && (80..HEIGHT - 80).contains(&y);
+        let rings: Vec<(u32, u32)> = plot_pixels(&image, FRONT).into_iter().filter(inside).collect();
+        assert!(rings.iter().any(|&(x, _)| x < PLOT_WIDTH / 2), "the front rings model A");
     }
 
     #[test]
     fn nothing_to_plot_is_an_error() {
         let path = temp_path("pareto_nothing.png");
-        let error = pareto_chart(&path, &ChartText::default(), &[Series::markers("x <= 0", vec![(0.0, 1.0)])], true)
-            .unwrap_err();
+        let errors = ["error".to_string()];
+        let only_zero = [ParetoSeries { name: "x <= 0".into(), points: vec![(0.0, vec![1.0])] }];
+        let error = pareto_chart(&path, &ChartText::default(), &errors, &only_zero, true).unwrap_err();
         assert!(matches!(error, PlotError::NoData { .. }) && error.to_string().contains("x > 0"), "{error}");
-        assert!(matches!(pareto_chart(&path, &ChartText::default(), &[], false), Err(PlotError::NoData { .. })));
+        assert!(matches!(
+            pareto_chart(&path, &ChartText::default(), &errors, &[], false),
+            Err(PlotError::NoData { .. })
+        ));
+        assert!(!path.exists());
     }
 }

@@ -354,6 +354,12 @@ impl Simulation {
         Ok(self.pipeline.set_watch(max_compression, initial_energy, allowed_gain)?)
     }
 
+    /// How far the mechanical energy has risen over its start, in units of
+    /// the gain the watch allows (over 1 the energy check trips).
+    pub fn energy_gain(&self) -> f64 {
+        self.watch.energy_gain(&self.health)
+    }
+
     /// Retries with a halved time step so far (a step retried twice counts 2).
     pub fn retries(&self) -> u32 {
         self.retries

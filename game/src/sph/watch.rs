@@ -166,6 +166,8 @@ pub struct Watch {
     initial_energy: f64,
     /// The most E may rise over `initial_energy`.
     allowed_gain: f64,
+    /// Whether energy growth stops a run (see [`Watch::ignore_energy`]).
+    energy_checked: bool,
     rest_density: f64,
     domain: Aabb,
     periodic: [bool; 3],
@@ -184,6 +186,7 @@ impl Watch {
             max_compression: scene.physics.max_compression,
             initial_energy: initial.mechanical_energy(),
             allowed_gain: elastic + ENERGY_TOLERANCE * scale,
+            energy_checked: true,
             rest_density: model.rest_density,
             domain: scene.domain,
             periodic: model.grid.periodic,
@@ -216,7 +219,7 @@ impl Watch {
     /// values, compression over `max_compression`, escape, then energy
     /// growth (see [`ENERGY_TOLERANCE`]).
     pub fn check(&self, h: &Health) -> Option<Cause> {
-        let allowed = self.allowed_gain;
+        let allowed = self.checked_gain();
         if h.non_finite > 0 {
             Some(Cause::NonFinite { particles: h.non_finite })
         } else if h.max_compression > self.max_compression {
@@ -233,20 +236,31 @@ impl Watch {
     /// Drops the energy check; the others stay. For reruns that test
     /// whether a run it stopped was failing (`sph study stability`).
     pub fn ignore_energy(&mut self) {
-        self.allowed_gain = f64::INFINITY;
+        self.energy_checked = false;
+    }
+
+    /// How far E rose over its start in `h`, in units of the allowed gain:
+    /// over 1 the energy check trips (whether or not it is checked).
+    pub fn energy_gain(&self, h: &Health) -> f64 {
+        (h.mechanical_energy() - self.initial_energy) / self.allowed_gain
     }
 
     /// The bounds the device's watch is given: the largest compression, the
-    /// initial mechanical energy and the gain allowed over it.
+    /// initial mechanical energy and the gain allowed over it (infinite
+    /// when energy is not checked).
     pub fn bounds(&self) -> (f64, f64, f64) {
-        (self.max_compression, self.initial_energy, self.allowed_gain)
+        (self.max_compression, self.initial_energy, self.checked_gain())
+    }
+
+    fn checked_gain(&self) -> f64 {
+        if self.energy_checked { self.allowed_gain } else { f64::INFINITY }
     }
 
     /// The cause of a step the device's watch failed (kernels/step_control.cl),
     /// with the values of the record's health; `None` for a record that did not fail.
     pub fn cause_of(&self, record: &StepRecord) -> Option<Cause> {
         let h = record.health();
-        let allowed = self.allowed_gain;
+        let allowed = self.checked_gain();
         if record.status() != StepStatus::Failed {
             return None;
         }

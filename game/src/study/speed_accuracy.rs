@@ -1,7 +1,8 @@
-//! What accuracy costs: runs of the dam break (front error against Martin
-//! & Moyce) and the hydrostatic tank (pressure error) over resolution,
-//! model, kernel, neighbour cap and CFL number, each a point of wall
-//! seconds per simulated second against error.
+//! What accuracy costs: runs of the dam break and the hydrostatic tank
+//! over resolution, model, kernel, neighbour cap and CFL number, each a
+//! point of wall seconds per simulated second against two errors: the dam
+//! break's front error (against Martin & Moyce) and its largest
+//! compression, the tank's pressure error and its interior density error.
 
 use indicatif::ProgressBar;
 
@@ -15,11 +16,22 @@ use crate::validation::{self, Case, CaseRun, ValidationError};
 /// The two cases of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AccuracyCase {
-    /// Mean relative front error against Martin & Moyce up to T.
+    /// Mean relative front error against Martin & Moyce up to T, and the
+    /// largest compression max(rho / rho0 - 1) over the run.
     DamBreak,
-    /// Mean |p / (rho0 g d) - 1| of the mid-depth and bottom probes after settling.
+    /// Mean |p / (rho0 g d) - 1| of the mid-depth and bottom probes after
+    /// settling, and max |rho / rho0 - 1| of the interior at the end.
     Hydrostatic,
 }
+
+/// The thesis model as the thesis ran it: a soft linear equation of state
+/// (k = c0^2 with c0 this multiple of sqrt(2 g H)) and a fixed step (this
+/// multiple of dt_CFL), inside the stable region of its stability maps
+/// (`sph study stability`: stable up to about 1.2 dt_CFL at 2x on the dam
+/// break, 2 dt_CFL in the tank, at a/dp = H/dp = 20), where its points
+/// reach the chart; at the scenes' own stiffness it is unstable.
+pub const THESIS_SOUND_MULTIPLE: f64 = 2.0;
+pub const THESIS_DT_MULTIPLE: f64 = 0.5;
 
 impl AccuracyCase {
     /// The validation case it measures (its scenes and resolutions).
@@ -32,6 +44,18 @@ impl AccuracyCase {
 
     pub fn name(self) -> &'static str {
         self.case().name()
+    }
+
+    /// What the two errors are, with their units, as the chart's panels say.
+    pub fn error_names(self) -> [&'static str; 2] {
+        match self {
+            AccuracyCase::DamBreak => {
+                ["mean front error vs Martin & Moyce (fraction)", "largest compression rho/rho0 - 1 (fraction)"]
+            }
+            AccuracyCase::Hydrostatic => {
+                ["pressure error |p / (rho0 g d) - 1| (fraction)", "interior density error |rho/rho0 - 1| (fraction)"]
+            }
+        }
     }
 }
 
@@ -50,15 +74,27 @@ pub struct Configuration {
 /// kernel at each resolution, and at the middle resolution the improved
 /// Wendland model with a lower neighbour cap and other CFL numbers.
 pub fn configurations(resolutions: &[f64], caps: &[u32], cfls: &[f64]) -> Vec<Configuration> {
+    let thesis = Variant {
+        sound_multiple: Some(THESIS_SOUND_MULTIPLE),
+        fixed_dt_multiple: Some(THESIS_DT_MULTIPLE),
+        ..Variant::default()
+    };
     let models = [
-        (ModelKind::Thesis, "thesis (Mueller)", None),
-        (ModelKind::Improved, "improved, Wendland", Some(KernelChoice::Wendland)),
-        (ModelKind::Improved, "improved, cubic spline", Some(KernelChoice::CubicSpline)),
+        (ModelKind::Thesis, "thesis (Mueller, soft linear EOS, fixed dt)", thesis),
+        (
+            ModelKind::Improved,
+            "improved, Wendland",
+            Variant { kernel: Some(KernelChoice::Wendland), ..Variant::default() },
+        ),
+        (
+            ModelKind::Improved,
+            "improved, cubic spline",
+            Variant { kernel: Some(KernelChoice::CubicSpline), ..Variant::default() },
+        ),
     ];
     let mut list = Vec::new();
-    for &(model, label, kernel) in &models {
+    for &(model, label, variant) in &models {
         for &resolution in resolutions {
-            let variant = Variant { kernel, ..Variant::default() };
             list.push(Configuration { model, label: label.to_string(), resolution, variant });
         }
     }
@@ -92,8 +128,9 @@ pub struct AccuracyPoint {
     pub case: AccuracyCase,
     pub configuration: Configuration,
     pub run: CaseRun,
-    /// NaN when the run was unstable.
-    pub error: f64,
+    /// The case's two errors ([`AccuracyCase::error_names`]); NaN when the
+    /// run was unstable.
+    pub errors: [f64; 2],
 }
 
 /// Runs one configuration of `case` on `base` (the scene of its model):
@@ -109,19 +146,20 @@ pub fn accuracy_point(
     let variant =
         Variant { spacing: Some(case.case().spacing(base, configuration.resolution)), ..configuration.variant };
     let scene = variant.apply(base).map_err(|issue| ValidationError::Scene { scene: base.name.clone(), issue })?;
-    let (run, error) = match case {
+    let (run, errors) = match case {
         AccuracyCase::DamBreak => {
             let r = validation::dam_break(cl, &scene, until, progress)?;
-            (r.run, r.mean_error)
+            let compression = r.run.max_compression;
+            (r.run, [r.mean_error, compression])
         }
         AccuracyCase::Hydrostatic => {
             let r = validation::hydrostatic(cl, &scene, until, progress)?;
-            let error = r.pressures.iter().map(|p| p.4.abs()).sum::<f64>() / r.pressures.len() as f64;
-            (r.run, error)
+            let pressure = r.pressures.iter().map(|p| p.4.abs()).sum::<f64>() / r.pressures.len() as f64;
+            (r.run, [pressure, r.interior_density_error])
         }
     };
-    let error = if matches!(run.outcome, Outcome::Unstable { .. }) { f64::NAN } else { error };
-    Ok(AccuracyPoint { case, configuration: configuration.clone(), run, error })
+    let errors = if matches!(run.outcome, Outcome::Unstable { .. }) { [f64::NAN; 2] } else { errors };
+    Ok(AccuracyPoint { case, configuration: configuration.clone(), run, errors })
 }
 
 #[cfg(test)]

@@ -45,6 +45,10 @@ pub struct CaseRun {
     /// max(rho / rho0 - 1) over the fluid at the samples: the compression
     /// (summation density's free-surface deficit left out).
     pub max_compression: f64,
+    /// The largest rise of the mechanical energy over its start at the
+    /// samples, in units of the gain the watch allows (over 1: the energy
+    /// check trips).
+    pub max_energy_gain: f64,
 }
 
 impl CaseRun {
@@ -96,12 +100,11 @@ fn run(
     progress: &ProgressBar,
 ) -> Result<(CaseRun, Simulation), ValidationError> {
     let mut recorder = ProbeRecorder::with_set(ProbeSet::with_probes(scene, probes), every);
-    let mut compression = CompressionWatch { every, rest_density: scene.physics.rest_density, max: 0.0 };
+    let mut extremes = Extremes { every, rest_density: scene.physics.rest_density, compression: 0.0, energy_gain: 0.0 };
     progress.set_length(Stop::Time(until).progress_units().0);
     progress.set_position(0);
     let started = Instant::now();
-    let failure =
-        drive::<ValidationError>(&mut sim, Stop::Time(until), &mut [&mut recorder, &mut compression], progress)?;
+    let failure = drive::<ValidationError>(&mut sim, Stop::Time(until), &mut [&mut recorder, &mut extremes], progress)?;
     let outcome = Outcome::new(failure.as_deref(), sim.retries());
     let run = CaseRun {
         scene: scene.name.clone(),
@@ -113,26 +116,32 @@ fn run(
         wall_seconds: started.elapsed().as_secs_f64(),
         outcome,
         series: recorder.series,
-        max_compression: compression.max,
+        max_compression: extremes.compression,
+        max_energy_gain: extremes.energy_gain,
     };
     Ok((run, sim))
 }
 
-/// The largest compression seen at the samples.
-struct CompressionWatch {
+/// The largest compression and energy gain seen at the samples.
+struct Extremes {
     every: f64,
     rest_density: f64,
-    max: f64,
+    compression: f64,
+    energy_gain: f64,
 }
 
-impl Sampler<ValidationError> for CompressionWatch {
+impl Sampler<ValidationError> for Extremes {
     fn interval(&self) -> f64 {
         self.every
     }
 
-    fn sample(&mut self, _: &Simulation, frame: &Frame) -> Result<(), ValidationError> {
+    fn sample(&mut self, sim: &Simulation, frame: &Frame) -> Result<(), ValidationError> {
         let finite = frame.density.iter().filter(|rho| rho.is_finite());
-        self.max = finite.map(|rho| rho / self.rest_density - 1.0).fold(self.max, f64::max);
+        self.compression = finite.map(|rho| rho / self.rest_density - 1.0).fold(self.compression, f64::max);
+        let gain = sim.energy_gain();
+        if gain.is_finite() {
+            self.energy_gain = self.energy_gain.max(gain);
+        }
         Ok(())
     }
 }
