@@ -1,7 +1,7 @@
 // Density (by kernel summation, or carried by the continuity equation) and
 // pressure by the equation of state (equation_of_state.cl).
 
-#if DENSITY_SUMMATION
+#if DENSITY_SUMMATION && !PRESSURE_DFSPH
 // Summation: rho_i = m_i W(0) + sum_j m_j W(|x_i - x_j|) + sum_b Psi_b W(|x_i - x_b|),
 // Akinci et al.'s (2012) weights Psi_b in mass_of(boundary_position).
 __kernel void compute_density_pressure(__global const float4* position, __global float* density,
@@ -19,7 +19,9 @@ __kernel void compute_density_pressure(__global const float4* position, __global
     density[i] = rho;
     pressure[i] = equation_of_state(rho);
 }
+#endif
 
+#if DENSITY_SUMMATION
 // Akinci et al.'s (2012, eq. 4-5) boundary weight Psi_b = rho0 / sum_{k in
 // boundary} W_bk (itself included), written into mass_of(boundary_position); run
 // once (the boundary is static), with summation density only. On a wall of

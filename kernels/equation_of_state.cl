@@ -1,4 +1,5 @@
-// Pressure from density, the scene's equation of state.
+// Pressure from density, the scene's equation of state (none with DFSPH,
+// whose pressure is its solver's, dfsph.cl).
 
 #if EOS_TAIT
 // (rho / rho0)^gamma: for a whole gamma (7, the usual) a product of gamma
@@ -15,6 +16,7 @@ inline float tait_power(float x) {
 }
 #endif
 
+#if !PRESSURE_DFSPH
 inline float equation_of_state(float rho) {
 #if EOS_LINEAR
     // Desbrun & Gascuel 1996, as in Mueller et al. 2003 and the thesis.
@@ -30,3 +32,4 @@ inline float equation_of_state(float rho) {
 #error "no equation of state chosen (EOS_LINEAR or EOS_TAIT)"
 #endif
 }
+#endif

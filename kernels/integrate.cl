@@ -42,7 +42,10 @@ __kernel void integrate(__global float4* position, __global float4* velocity, __
     float dt = step_dt(record);
     float4 v = velocity[i];
     float4 p = position[i];
+#if !PRESSURE_DFSPH
+    // (DFSPH's velocity is already v*, dfsph_predict and the density solve's)
     v.xyz += acceleration[i].xyz * dt;
+#endif
     p.xyz += v.xyz * dt;
     float2 x = keep_in_axis((float2)(p.x, v.x), PERIODIC_X, GRID_MIN_X, DOMAIN_SIZE_X, WALL_MIN_X, WALL_MAX_X);
     float2 y = keep_in_axis((float2)(p.y, v.y), PERIODIC_Y, GRID_MIN_Y, DOMAIN_SIZE_Y, WALL_MIN_Y, WALL_MAX_Y);

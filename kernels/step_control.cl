@@ -41,6 +41,14 @@ __kernel void begin_batch(__global StepRecord* record, float target_hi, float ta
     record->target_hi = target_hi;
     record->target_lo = target_lo;
     record->backoff = backoff;
+    record->solve_done = 0;
+    record->solve_failed = 0;
+    record->solve_short = 0;
+    record->density_iterations = 0;
+    record->density_iterations_max = 0;
+    record->divergence_iterations = 0;
+    record->divergence_iterations_max = 0;
+    record->divergence_unconverged = 0;
 }
 
 #define FINISH_GROUP 256
@@ -51,7 +59,9 @@ __kernel void begin_batch(__global StepRecord* record, float target_hi, float ta
 // watch (twin: sph::Watch::check) and chooses the next time step. A failed
 // watch or a reached target stops the batch: the steps after it change
 // nothing (integrate and the density update skip, the rest recomputes
-// the same state).
+// the same state). A DFSPH step whose density solve did not converge
+// fails (WATCH_UNCONVERGED): with the adaptive step it is retried with dt
+// halved, as a step that compresses too much.
 __kernel __attribute__((reqd_work_group_size(FINISH_GROUP, 1, 1)))
 void finish_step(__global const float4* partial, uint groups, __global StepRecord* record, float max_compression,
                  float initial_energy, float allowed_gain, uint advance) {
@@ -92,6 +102,8 @@ void finish_step(__global const float4* partial, uint groups, __global StepRecor
     record->potential_energy = s.z;
     uint cause = WATCH_NONE;
     if (m.w > 0.0f) cause = WATCH_NON_FINITE;
+    else if (advance && record->solve_short) cause = WATCH_SOLVER_BUDGET;
+    else if (advance && record->solve_failed) cause = WATCH_UNCONVERGED;
     else if (m.z > max_compression) cause = WATCH_DENSITY_RUNAWAY;
     else if (s.x > 0.0f) cause = WATCH_ESCAPED;
     else if (s.y + s.z - initial_energy > allowed_gain) cause = WATCH_ENERGY_GROWTH;

@@ -142,3 +142,24 @@ fn shifting_is_refused_at_walls_and_free_surfaces() {
     assert_eq!((line, col), (18, 9), "points at physics.shifting");
     assert!(message.contains("200 of its 400 lattice points hold fluid"), "{message}");
 }
+
+#[test]
+fn dfsph_settings_and_the_model_it_needs() {
+    for (name, at, start) in [
+        ("dfsph_zero_tolerance", (13, 25), "physics.density_tolerance: must be a positive number"),
+        ("dfsph_negative_divergence_tolerance", (13, 51), "physics.divergence_tolerance: must be a positive number"),
+        ("dfsph_no_iterations", (13, 79), "physics.max_iterations: must be between 1 and 10000, found 0"),
+        ("dfsph_reflecting_walls", (15, 9), "physics.walls: DFSPH needs walls of boundary particles"),
+        ("dfsph_thin_walls", (15, 34), "physics.layers: DFSPH needs walls as deep as the support radius (3 layers"),
+        (
+            "dfsph_with_equation_of_state",
+            (17, 9),
+            "physics.equation_of_state: DFSPH finds the pressure with its solver",
+        ),
+        ("missing_equation_of_state", (10, 5), "physics: equation_of_state is missing"),
+    ] {
+        let (line, col, message) = refused(name);
+        assert_eq!((line, col), at, "{name}: {message}");
+        assert!(message.starts_with(start), "{name}: {message}");
+    }
+}

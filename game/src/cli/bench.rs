@@ -356,5 +356,8 @@ fn short(stage: Stage) -> &'static str {
         Stage::Snapshot => "snapshot",
         Stage::Integrate => "integrate",
         Stage::Shift => "shift",
+        Stage::DfsphFactor => "factor",
+        Stage::DivergenceSolve => "div_solve",
+        Stage::DensitySolve => "rho_solve",
     }
 }

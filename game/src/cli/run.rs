@@ -385,6 +385,7 @@ pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcom
         neighbour_overflow: sim.pipeline().overflow().map_err(SimulationError::from)?,
         last_dt: sim.last_dt(),
         kernel_ms_per_step,
+        pressure_solver: sim.solver_stats().copied(),
         outcome,
         failure,
     })

@@ -16,8 +16,8 @@ use crate::scene::load_scene;
 use crate::sph::Stop;
 use crate::study::speed_accuracy::{AccuracyCase, AccuracyPoint, accuracy_point, configurations};
 use crate::study::stability::{
-    BISECTIONS, DT_MULTIPLES, RowBoundary, SOUND_MULTIPLES, StabilityCell, StabilityMap, VISCOSITIES, alarm_sample,
-    column_position, next_start, search_row,
+    BISECTIONS, DFSPH_TOLERANCES, DT_MULTIPLES, RowBoundary, SOUND_MULTIPLES, StabilityCell, StabilityMap, VISCOSITIES,
+    alarm_sample, column_position, next_start, search_row,
 };
 use crate::study::{ModelKind, Variant};
 use crate::validation::Case;
@@ -61,6 +61,9 @@ pub struct StabilityArgs {
     /// The thesis model's dynamic viscosities (Pa s), a map of their own.
     #[arg(long, value_delimiter = ',', default_values_t = VISCOSITIES)]
     pub viscosities: Vec<f64>,
+    /// DFSPH's density tolerances, the rows of its maps (it has no speed of sound).
+    #[arg(long, value_delimiter = ',', default_values_t = DFSPH_TOLERANCES)]
+    pub tolerances: Vec<f64>,
     /// Halvings of each row's bracket around its boundary.
     #[arg(long, default_value_t = BISECTIONS)]
     pub bisections: u32,
@@ -137,14 +140,16 @@ pub fn study(command: &StudyCommand) -> Result<ExitCode, GameError> {
             let quick = StabilityArgs {
                 sound_multiples: vec![2.0, 10.0, 40.0],
                 viscosities: vec![0.1, 8.0],
+                tolerances: vec![1e-2, 1e-3],
                 resolution: 12.5,
                 until: 0.2,
                 alarm_sample: 4,
                 ..args.clone()
             };
             eprintln!(
-                "quick: c0 at 2, 10, 40x, viscosities 0.1 and 8 Pa s, a/dp = H/dp = 12.5, runs of 0.2 s; left out: \
-                 the other speeds and viscosities, the default resolution 20 and 0.4 s (run without --quick)"
+                "quick: c0 at 2, 10, 40x, viscosities 0.1 and 8 Pa s, DFSPH tolerances 1% and 0.1%, a/dp = H/dp = \
+                 12.5, runs of 0.2 s; left out: the other speeds, viscosities and tolerances, the default \
+                 resolution 20 and 0.4 s (run without --quick)"
             );
             stability(&quick)
         }
@@ -211,8 +216,17 @@ struct MapRows {
     rows: Vec<(String, f64, Variant)>,
 }
 
-/// The map of speeds of sound (the thesis model's stiffness), both models.
+/// The map of speeds of sound (the thesis model's stiffness), both weakly
+/// compressible models; DFSPH's of density tolerances.
 fn sound_rows(args: &StabilityArgs, model: ModelKind) -> MapRows {
+    if model == ModelKind::Dfsph {
+        let rows = args
+            .tolerances
+            .iter()
+            .map(|&t| (format!("{}%", 100.0 * t), t, Variant { density_tolerance: Some(t), ..Variant::default() }))
+            .collect();
+        return MapRows { name: "", axis: "density tolerance (mean rho*/rho0 - 1)".into(), rows };
+    }
     let rows = args
         .sound_multiples
         .iter()
@@ -221,6 +235,7 @@ fn sound_rows(args: &StabilityArgs, model: ModelKind) -> MapRows {
     let axis = match model {
         ModelKind::Improved => "speed of sound c0 / sqrt(2 g H)",
         ModelKind::Thesis => "c0 / sqrt(2 g H), stiffness k = c0^2 (m^2/s^2)",
+        ModelKind::Dfsph => unreachable!("DFSPH's rows are its tolerances"),
     };
     MapRows { name: "", axis: axis.into(), rows }
 }
@@ -259,9 +274,9 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, GameError> {
     let mut maps: Vec<StabilityMap> = Vec::new();
     let mut stopped: Vec<(usize, Variant, String, f64, Outcome)> = Vec::new();
     for case in [Case::DamBreak, Case::Hydrostatic] {
-        for model in [ModelKind::Improved, ModelKind::Thesis] {
+        for model in [ModelKind::Improved, ModelKind::Thesis, ModelKind::Dfsph] {
             let path = crate::data_dir::locate(
-                &args.options.scenes.join(case.scene_file(model).expect("both models have a scene")),
+                &args.options.scenes.join(case.scene_file(model).expect("each model has a scene of both cases")),
             );
             let file = load_scene(&path)?;
             let base = Variant { spacing: Some(case.spacing(&file, args.resolution)), ..Variant::default() }
@@ -320,7 +335,13 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, GameError> {
                         args.until,
                         note
                     ),
-                    x_label: "fixed time step / dt_CFL (dt_CFL = 0.2 h / c0); line: largest stable step".into(),
+                    x_label: if model == ModelKind::Dfsph {
+                        "fixed time step / dt_CFL (dt_CFL = 0.2 h / sqrt(2 g H), H the domain's height); line: \
+                         largest stable step"
+                            .into()
+                    } else {
+                        "fixed time step / dt_CFL (dt_CFL = 0.2 h / c0); line: largest stable step".into()
+                    },
                     y_label: rows.axis.clone(),
                     footer: super::made_on(&cl.device().label()),
                 };

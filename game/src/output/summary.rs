@@ -4,7 +4,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::OutputError;
-use crate::sph::{End, Instability, Simulation, WorstParticle};
+use crate::sph::{End, Instability, Simulation, SolverStats, WorstParticle};
 
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -121,6 +121,9 @@ pub struct Summary {
     pub last_dt: f64,
     /// Device milliseconds per step, per kernel.
     pub kernel_ms_per_step: BTreeMap<String, f64>,
+    /// DFSPH's solver iterations per step (DFSPH scenes only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_solver: Option<SolverStats>,
     #[serde(flatten)]
     pub outcome: Outcome,
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -58,7 +58,33 @@ impl Scene {
     /// h / c0 (s): the time sound takes to cross a smoothing length, the
     /// scene's own time scale.
     pub fn acoustic_time(&self) -> f64 {
-        self.smoothing_length() / self.physics.equation_of_state.speed_of_sound()
+        self.smoothing_length() / self.signal_speed()
+    }
+
+    /// The fastest signal of the scene's fluid: the speed of sound, or for
+    /// DFSPH's incompressible fluid (whose time step follows the flow) the
+    /// fastest flow it can have, sqrt(2 |g| H) over the domain's extent H
+    /// along gravity plus the fastest initial speed (at least 1 mm/s).
+    pub fn signal_speed(&self) -> f64 {
+        if !self.physics.pressure.is_dfsph() {
+            return self.physics.speed_of_sound();
+        }
+        let size = self.domain.size();
+        let fall: f64 = (0..3).map(|a| self.physics.gravity[a].abs() * size[a]).sum();
+        ((2.0 * fall).sqrt() + self.fastest_initial_speed()).max(1e-3)
+    }
+
+    /// The fastest initial speed of any fluid block (m/s), NaN if one is.
+    fn fastest_initial_speed(&self) -> f64 {
+        self.fluid
+            .iter()
+            .map(|block| match block.velocity {
+                InitialVelocity::Rest => 0.0,
+                InitialVelocity::Uniform(v) => v.iter().map(|x| x * x).sum::<f64>().sqrt(),
+                InitialVelocity::TaylorGreen { speed, .. } => speed,
+            })
+            // NaN wins, so a NaN speed is refused
+            .fold(0.0, |a: f64, b: f64| if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) })
     }
 
     /// The shortest interval (s) a time step, a probe or a frame may have.
@@ -82,14 +108,15 @@ impl Scene {
         let p = &self.physics;
         within(&["physics", "rest_density"], p.rest_density, REST_DENSITY, "kg/m^3")?;
         match p.equation_of_state {
-            EquationOfState::Linear { stiffness } => {
+            Some(EquationOfState::Linear { stiffness }) => {
                 let (lo, hi) = SPEED_OF_SOUND;
                 within(&["physics", "stiffness"], stiffness, (lo * lo, hi * hi), "m^2/s^2")?
             }
-            EquationOfState::Tait { speed_of_sound, gamma, .. } => {
+            Some(EquationOfState::Tait { speed_of_sound, gamma, .. }) => {
                 within(&["physics", "speed_of_sound"], speed_of_sound, SPEED_OF_SOUND, "m/s")?;
                 within(&["physics", "gamma"], gamma, GAMMA, "")?;
             }
+            None => {}
         }
         let g = self.gravity_magnitude();
         if g > MAX_GRAVITY {
@@ -135,24 +162,23 @@ impl Scene {
     }
 
     /// Initial speeds below the speed of sound: weakly compressible SPH
-    /// holds density within 1% only well below it (Mach 0.1).
+    /// holds density within 1% only well below it (Mach 0.1). DFSPH's
+    /// incompressible fluid has no sound, and its speeds are held to the
+    /// largest speed of sound a scene may have.
     fn validate_speeds(&self) -> Result<(), SceneIssue> {
-        let c0 = self.physics.equation_of_state.speed_of_sound();
-        for block in &self.fluid {
-            let speed = match block.velocity {
-                InitialVelocity::Rest => 0.0,
-                InitialVelocity::Uniform(v) => v.iter().map(|x| x * x).sum::<f64>().sqrt(),
-                InitialVelocity::TaylorGreen { speed, .. } => speed,
+        let speed = self.fastest_initial_speed();
+        let dfsph = self.physics.pressure.is_dfsph();
+        let bound = if dfsph { SPEED_OF_SOUND.1 } else { self.physics.speed_of_sound() };
+        if speed.is_nan() || speed >= bound {
+            let why = if dfsph {
+                format!("over the bound of {bound:e} m/s")
+            } else {
+                format!(
+                    "not below the speed of sound ({bound} m/s): weakly compressible SPH needs the flow well below \
+                     it (Mach 0.1 for 1% density error)"
+                )
             };
-            if speed.is_nan() || speed >= c0 {
-                return Err(issue(
-                    &["fluid", "velocity"],
-                    format!(
-                        "an initial speed of {speed:e} m/s is not below the speed of sound ({c0} m/s): weakly \
-                         compressible SPH needs the flow well below it (Mach 0.1 for 1% density error)"
-                    ),
-                ));
-            }
+            return Err(issue(&["fluid", "velocity"], format!("an initial speed of {speed:e} m/s is {why}")));
         }
         Ok(())
     }
@@ -242,20 +268,20 @@ mod tests {
         s.physics.rest_density = 1e39;
         assert!(refused(&s).starts_with("physics.rest_density: must be between"), "{}", refused(&s));
         let mut s = scene();
-        s.physics.equation_of_state = EquationOfState::Tait {
+        s.physics.equation_of_state = Some(EquationOfState::Tait {
             speed_of_sound: 1e-300,
             gamma: 7.0,
             clamp_negative: true,
             background_pressure: 0.0,
-        };
+        });
         assert!(refused(&s).starts_with("physics.speed_of_sound"), "{}", refused(&s));
         let mut s = scene();
-        s.physics.equation_of_state = EquationOfState::Tait {
+        s.physics.equation_of_state = Some(EquationOfState::Tait {
             speed_of_sound: 44.3,
             gamma: 1e300,
             clamp_negative: true,
             background_pressure: 0.0,
-        };
+        });
         assert!(refused(&s).starts_with("physics.gamma"), "{}", refused(&s));
         let mut s = scene();
         s.physics.gravity = [0.0, -1e39, 0.0];

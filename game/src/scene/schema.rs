@@ -113,7 +113,13 @@ pub struct Physics {
     /// How density is found: by summation (the thesis) or by the continuity equation.
     #[serde(default)]
     pub density: DensityMethod,
-    pub equation_of_state: EquationOfState,
+    /// How pressure is found: from density by `equation_of_state` (weakly
+    /// compressible, the default) or by DFSPH's incompressible solver.
+    #[serde(default)]
+    pub pressure: PressureSolver,
+    /// Pressure from density; weakly compressible scenes only (DFSPH has none).
+    #[serde(default)]
+    pub equation_of_state: Option<EquationOfState>,
     #[serde(default)]
     pub viscosity: Viscosity,
     #[serde(default)]
@@ -159,6 +165,12 @@ fn default_max_compression() -> f64 {
 pub const DEFAULT_NEIGHBOURS_TO_FIND: u32 = 64;
 
 impl Physics {
+    /// The speed of sound c0 of the equation of state; 0 with DFSPH, whose
+    /// fluid is incompressible (its time step then follows the flow alone).
+    pub fn speed_of_sound(&self) -> f64 {
+        self.equation_of_state.map_or(0.0, |eos| eos.speed_of_sound())
+    }
+
     /// The octant map's list length, or `None` with the cell list (no lists).
     pub fn neighbour_list_length(&self) -> Option<u32> {
         match self.neighbour_search {
@@ -269,6 +281,48 @@ pub enum DensityMethod {
         #[serde(default)]
         diffusion: f64,
     },
+}
+
+/// How the pressure that keeps the fluid's density is found.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum PressureSolver {
+    /// Weakly compressible: the pressure follows the density by the scene's
+    /// `equation_of_state`, and the time step by the speed of sound.
+    #[default]
+    EquationOfState,
+    /// Divergence-free SPH (Bender & Koschier 2015, 2017, IEEE TVCG 23(3)):
+    /// each step a solver makes the velocity field divergence-free and the
+    /// predicted density the rest density, to the tolerances given (each the
+    /// mean over the fluid of the density error relative to rest density:
+    /// of the predicted density, and of the change the velocity divergence
+    /// makes over one step), in at most `max_iterations` iterations each.
+    /// The time step is limited by the flow's speed, not by sound's.
+    /// Summation density and boundary-particle walls only (kernels/dfsph.cl).
+    Dfsph {
+        #[serde(default = "default_density_tolerance")]
+        density_tolerance: f64,
+        #[serde(default = "default_divergence_tolerance")]
+        divergence_tolerance: f64,
+        #[serde(default = "default_max_iterations")]
+        max_iterations: u32,
+    },
+}
+
+fn default_density_tolerance() -> f64 {
+    0.001
+}
+fn default_divergence_tolerance() -> f64 {
+    0.01
+}
+fn default_max_iterations() -> u32 {
+    100
+}
+
+impl PressureSolver {
+    pub fn is_dfsph(self) -> bool {
+        matches!(self, PressureSolver::Dfsph { .. })
+    }
 }
 
 /// Pressure from density.

@@ -301,6 +301,92 @@ impl Physics {
         Ok(())
     }
 
+    /// The equation of state of a weakly compressible scene, or DFSPH's
+    /// settings and the parts of the model its solver is built on.
+    fn validate_pressure(&self, spacing: f64) -> Result<(), SceneIssue> {
+        match (self.pressure, self.equation_of_state) {
+            (PressureSolver::EquationOfState, None) => {
+                return Err(issue(
+                    &["physics"],
+                    "equation_of_state is missing: a weakly compressible scene (the default pressure model) needs \
+                     one, e.g. equation_of_state: Tait(speed_of_sound: 40.0), or choose pressure: Dfsph(...)",
+                ));
+            }
+            (PressureSolver::EquationOfState, Some(EquationOfState::Linear { stiffness })) => {
+                positive(&["physics", "stiffness"], stiffness)?
+            }
+            (
+                PressureSolver::EquationOfState,
+                Some(EquationOfState::Tait { speed_of_sound, gamma, background_pressure, .. }),
+            ) => {
+                positive(&["physics", "speed_of_sound"], speed_of_sound)?;
+                if !(gamma.is_finite() && gamma >= 1.0) {
+                    return Err(issue(&["physics", "gamma"], format!("must be at least 1, found {gamma}")));
+                }
+                non_negative(&["physics", "background_pressure"], background_pressure)?;
+            }
+            (PressureSolver::Dfsph { .. }, Some(_)) => {
+                return Err(issue(
+                    &["physics", "equation_of_state"],
+                    "DFSPH finds the pressure with its solver, not from the density: remove the equation of state",
+                ));
+            }
+            (PressureSolver::Dfsph { density_tolerance, divergence_tolerance, max_iterations }, None) => {
+                positive(&["physics", "density_tolerance"], density_tolerance)?;
+                positive(&["physics", "divergence_tolerance"], divergence_tolerance)?;
+                if !(1..=10_000).contains(&max_iterations) {
+                    return Err(issue(
+                        &["physics", "max_iterations"],
+                        format!("must be between 1 and 10000, found {max_iterations}"),
+                    ));
+                }
+                let refuse = |path: &'static str, why: &str| Err(issue(&["physics", path], why.to_string()));
+                match self.walls {
+                    Walls::Reflect { .. } => {
+                        return refuse(
+                            "walls",
+                            "DFSPH needs walls of boundary particles (walls: BoundaryParticles(layers: 3)): its \
+                             solver holds the fluid off a wall by the wall's share of the density (Akinci et al. \
+                             2012), which a reflecting wall does not have",
+                        );
+                    }
+                    Walls::BoundaryParticles { layers, .. } => {
+                        let support = self.kernel.support_factor() * self.smoothing_length.metres(spacing);
+                        let needed = (support / spacing - 1e-9).ceil();
+                        if (layers as f64) < needed {
+                            return Err(issue(
+                                &["physics", "layers"],
+                                format!(
+                                    "DFSPH needs walls as deep as the support radius ({needed} layers at this \
+                                     smoothing length, found {layers}): the fluid by a thinner wall misses part \
+                                     of its density and is drawn into it"
+                                ),
+                            ));
+                        }
+                    }
+                }
+                if self.density != DensityMethod::Summation {
+                    return refuse("density", "DFSPH sums the density each step: use density: Summation");
+                }
+                if self.kernel == KernelChoice::Mueller {
+                    return refuse(
+                        "kernel",
+                        "DFSPH predicts the density with the gradient of the kernel it sums with, and Mueller's \
+                         pair (poly6 and the spiky gradient) is not one kernel: use Wendland or CubicSpline",
+                    );
+                }
+                if let Viscosity::Artificial { .. } = self.viscosity {
+                    return refuse(
+                        "viscosity",
+                        "Monaghan's artificial viscosity scales with a speed of sound, which DFSPH's \
+                         incompressible fluid has not: use Morris(dynamic_viscosity: ...) or None",
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn validate(&self, spacing: f64, dimensions: usize) -> Result<(), SceneIssue> {
         for (a, g) in self.gravity.iter().enumerate() {
             if !g.is_finite() {
@@ -318,16 +404,7 @@ impl Physics {
             ));
         }
         self.validate_neighbour_list(spacing, dimensions, h)?;
-        match self.equation_of_state {
-            EquationOfState::Linear { stiffness } => positive(&["physics", "stiffness"], stiffness)?,
-            EquationOfState::Tait { speed_of_sound, gamma, background_pressure, .. } => {
-                positive(&["physics", "speed_of_sound"], speed_of_sound)?;
-                if !(gamma.is_finite() && gamma >= 1.0) {
-                    return Err(issue(&["physics", "gamma"], format!("must be at least 1, found {gamma}")));
-                }
-                non_negative(&["physics", "background_pressure"], background_pressure)?;
-            }
-        }
+        self.validate_pressure(spacing)?;
         if let DensityMethod::Continuity { diffusion } = self.density
             && !(diffusion.is_finite() && (0.0..=1.0).contains(&diffusion))
         {

@@ -85,6 +85,8 @@ pub struct BufferPlan {
     pub snapshot: bool,
     /// The fused interaction's density rate and predicted pressure.
     pub fused: bool,
+    /// DFSPH's factor, stiffness and carried stiffness.
+    pub dfsph: bool,
 }
 
 impl BufferPlan {
@@ -99,6 +101,7 @@ impl BufferPlan {
             shifting: model.shifting.is_on(),
             snapshot: model.keeps_snapshot(),
             fused: model.fused(),
+            dfsph: model.dfsph(),
         }
     }
 
@@ -114,6 +117,8 @@ impl BufferPlan {
         let shift = if self.shifting { n } else { 1 } * f4;
         // the density rate (and its snapshot) and the predicted pressure
         let fused = if self.fused { n * if self.snapshot { 3 } else { 2 } } else { 2 } * 4;
+        // the factor, the stiffness and its total, two carried per particle id, the groups' errors
+        let dfsph = if self.dfsph { 5 * n + self.health_groups as u64 } else { 5 } * 4;
         n * per_fluid
             + 2 * self.counts.boundary.max(1) as u64 * f4
             + 2 * 4 * self.cell_table as u64
@@ -125,6 +130,7 @@ impl BufferPlan {
             + records * size_of::<StepRecord>() as u64
             + shift
             + fused
+            + dfsph
     }
 }
 
@@ -166,6 +172,15 @@ pub struct Buffers {
     /// predicts for the forces (one entry each otherwise).
     pub density_rate: Buffer<f32>,
     pub predicted_pressure: Buffer<f32>,
+    /// DFSPH (kernels/dfsph.cl; one entry each otherwise): each particle's
+    /// factor alpha, the solve's stiffness kappa of this iteration and its
+    /// total, the totals of the last density and divergence solves by
+    /// particle id (2 id and 2 id + 1), and the solver's group sums.
+    pub factor: Buffer<f32>,
+    pub stiffness: Buffer<f32>,
+    pub stiffness_total: Buffer<f32>,
+    pub carried_stiffness: Buffer<f32>,
+    pub solver_partial: Buffer<f32>,
 }
 
 impl Buffers {
@@ -198,6 +213,11 @@ impl Buffers {
             shift: buffer(queue, if plan.shifting { n } else { 1 })?,
             density_rate: buffer(queue, if plan.fused { n } else { 1 })?,
             predicted_pressure: buffer(queue, if plan.fused { n } else { 1 })?,
+            factor: buffer(queue, if plan.dfsph { n } else { 1 })?,
+            stiffness: buffer(queue, if plan.dfsph { n } else { 1 })?,
+            stiffness_total: buffer(queue, if plan.dfsph { n } else { 1 })?,
+            carried_stiffness: filled(queue, if plan.dfsph { 2 * n } else { 1 })?,
+            solver_partial: buffer(queue, if plan.dfsph { plan.health_groups } else { 1 })?,
         })
     }
 
@@ -241,12 +261,17 @@ impl Buffers {
             "shift" => Binding::Float4s(&self.shift),
             "density_rate" => Binding::Floats(&self.density_rate),
             "predicted_pressure" => Binding::Floats(&self.predicted_pressure),
+            "factor" => Binding::Floats(&self.factor),
+            "stiffness" => Binding::Floats(&self.stiffness),
+            "stiffness_total" => Binding::Floats(&self.stiffness_total),
+            "carried_stiffness" => Binding::Floats(&self.carried_stiffness),
+            "solver_partial" => Binding::Floats(&self.solver_partial),
             "particle_count" => Binding::Uint(self.plan.counts.fluid as u32),
             "boundary_count" => Binding::Uint(self.plan.counts.boundary as u32),
             "obstacle_count" => Binding::Uint(self.plan.counts.obstacles as u32),
             "groups" => Binding::Uint(self.plan.health_groups as u32),
             // set by the pipeline before each launch that needs them
-            "advance" => Binding::Uint(0),
+            "advance" | "divergence" => Binding::Uint(0),
             "target_hi" | "target_lo" | "backoff" | "max_compression" | "initial_energy" | "allowed_gain" => {
                 Binding::Float(0.0)
             }
@@ -278,12 +303,24 @@ impl Buffers {
             + bytes(&self.shift)
             + bytes(&self.density_rate)
             + bytes(&self.predicted_pressure)
+            + bytes(&self.factor)
+            + bytes(&self.stiffness)
+            + bytes(&self.stiffness_total)
+            + bytes(&self.carried_stiffness)
+            + bytes(&self.solver_partial)
             + snapshot.map_or(0, |s| state(&s.state) + bytes(&s.record) + s.density_rate.as_ref().map_or(0, bytes))
     }
 }
 
 fn bytes<T: OclPrm>(buffer: &Buffer<T>) -> u64 {
     (buffer.len() * size_of::<T>()) as u64
+}
+
+/// A buffer of zeros (a warm start's first step starts from nothing).
+fn filled(queue: &Queue, len: usize) -> Result<Buffer<f32>, ComputeError> {
+    let b = buffer(queue, len)?;
+    b.cmd().fill(0.0, None).enq().map_err(|e| ComputeError::ocl("clearing a device buffer", e))?;
+    Ok(b)
 }
 
 pub(super) fn buffer<T: OclPrm>(queue: &Queue, len: usize) -> Result<Buffer<T>, ComputeError> {

@@ -5,7 +5,7 @@
 //! belongs to by a fingerprint and ends with a checksum; either failing
 //! refuses it.
 //!
-//! Layout (little-endian): `SPHCKPT1`, the fingerprint (u64), the host
+//! Layout (little-endian): `SPHCKPT2`, the fingerprint (u64), the host
 //! state, each array as a length (u64) and its values, the step record's
 //! words, the caller's bytes, then FNV-1a 64 of everything before it.
 
@@ -15,7 +15,7 @@ use thiserror::Error;
 use super::{Carried, Health, Passed, StepRecord};
 use crate::scene::Scene;
 
-const MAGIC: &[u8; 8] = b"SPHCKPT1";
+const MAGIC: &[u8; 8] = b"SPHCKPT2";
 
 #[derive(Debug, Error)]
 pub enum CheckpointError {
@@ -196,6 +196,7 @@ impl Checkpoint {
         e.f32s(&c.density_rate);
         e.f32s(&c.predicted_pressure);
         e.float4s(&c.shift);
+        e.f32s(&c.carried_stiffness);
         e.u32s(&c.record.to_words());
         e.bytes(&self.samplers);
         let sum = fnv1a(&e.0);
@@ -206,7 +207,9 @@ impl Checkpoint {
     /// The checkpoint in `bytes`, if it is whole and made for `scene`.
     pub fn decode(bytes: &[u8], scene: &Scene) -> Result<Self, CheckpointError> {
         if bytes.len() < MAGIC.len() + 16 || &bytes[..MAGIC.len()] != MAGIC {
-            return Err(CheckpointError::Corrupt("it is not an sph checkpoint (no SPHCKPT1 header)".into()));
+            return Err(CheckpointError::Corrupt(
+                "it is not a checkpoint of this sph (no SPHCKPT2 header: an older version's, or another file)".into(),
+            ));
         }
         let (body, sum) = bytes.split_at(bytes.len() - 8);
         let sum = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
@@ -238,6 +241,7 @@ impl Checkpoint {
             density_rate: d.f32s()?,
             predicted_pressure: d.f32s()?,
             shift: d.float4s()?,
+            carried_stiffness: d.f32s()?,
             record: StepRecord::from_words(&d.u32s()?)
                 .ok_or_else(|| CheckpointError::Corrupt("the step record has the wrong size".into()))?,
         };
@@ -282,6 +286,7 @@ mod tests {
                 density_rate: vec![0.0],
                 predicted_pressure: vec![0.0],
                 shift: vec![f4(0.0)],
+                carried_stiffness: vec![0.5, 0.25, 0.0, 1.5],
                 record: StepRecord { time_hi: 0.125, steps: 7, ..StepRecord::start() },
             },
             samplers: b"frames 3".to_vec(),
@@ -303,7 +308,7 @@ mod tests {
         flipped[40] ^= 1;
         assert!(Checkpoint::decode(&flipped, &scene).unwrap_err().to_string().contains("checksum"));
         assert!(Checkpoint::decode(&bytes[..bytes.len() / 2], &scene).is_err());
-        assert!(Checkpoint::decode(b"not a checkpoint at all", &scene).unwrap_err().to_string().contains("SPHCKPT1"));
+        assert!(Checkpoint::decode(b"not a checkpoint at all", &scene).unwrap_err().to_string().contains("SPHCKPT2"));
         let mut other = scene.clone();
         other.spacing *= 0.5;
         let err = Checkpoint::decode(&bytes, &other).unwrap_err();

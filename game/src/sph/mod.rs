@@ -4,6 +4,7 @@
 
 mod buffers;
 pub mod checkpoint;
+mod dfsph;
 mod drive;
 mod fluid_view;
 mod front;
@@ -24,6 +25,7 @@ mod watch;
 pub use crate::scene::Grid;
 pub use buffers::{BufferPlan, Buffers, Counts, ParticleState, Snapshot};
 pub use checkpoint::{Checkpoint, CheckpointError};
+pub use dfsph::SolverStats;
 pub use drive::{End, Sampler, Stop, drive};
 pub use fluid_view::FluidView;
 pub use front::surge_front;
@@ -37,6 +39,8 @@ pub use step_record::{STEP_RECORD_SOURCE, StepRecord, StepStatus};
 pub use timestep::{Backoff, MAX_HALVINGS, RECOVERY_STEPS, adaptive_dt};
 pub use tuning::Tuning;
 pub use watch::{Cause, ENERGY_TOLERANCE, Instability, Quantity, Watch, WorstParticle, elastic_energy};
+#[cfg(test)]
+mod dfsph_tests;
 #[cfg(test)]
 mod pipeline_tests;
 #[cfg(test)]

@@ -5,8 +5,8 @@ use engine::compute::Defines;
 
 use super::{Grid, SmoothingKernel, StepRecord};
 use crate::scene::{
-    CellOrder, DensityMethod, EquationOfState, Interaction, KernelChoice, NeighbourSearch, Scene, Shifting, Slip,
-    TimeStep, Viscosity, Walls,
+    CellOrder, DensityMethod, EquationOfState, Interaction, KernelChoice, NeighbourSearch, PressureSolver, Scene,
+    Shifting, Slip, TimeStep, Viscosity, Walls,
 };
 
 /// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
@@ -29,9 +29,13 @@ pub struct Model {
     /// Mass of a fluid particle: rho0 dp^D, so the lattice starts at rest density.
     pub particle_mass: f64,
     pub rest_density: f64,
+    /// The initial particle spacing dp (m).
+    pub spacing: f64,
     pub gravity: [f64; 3],
     pub density: DensityMethod,
-    pub equation_of_state: EquationOfState,
+    /// The weakly compressible models' pressure from density (None with DFSPH).
+    pub equation_of_state: Option<EquationOfState>,
+    pub pressure_solver: PressureSolver,
     pub viscosity: Viscosity,
     pub walls: Walls,
     pub time_step: TimeStep,
@@ -58,9 +62,11 @@ impl Model {
             kernel: SmoothingKernel::new(physics.kernel, scene.smoothing_length(), scene.dimensions as usize),
             particle_mass: physics.rest_density * scene.spacing.powi(scene.dimensions as i32),
             rest_density: physics.rest_density,
+            spacing: scene.spacing,
             gravity: physics.gravity,
             density: physics.density,
             equation_of_state: physics.equation_of_state,
+            pressure_solver: physics.pressure,
             viscosity: physics.viscosity,
             walls: physics.walls,
             time_step: physics.time_step,
@@ -75,24 +81,60 @@ impl Model {
         }
     }
 
-    /// The speed of sound c0 = sqrt(dp/drho) at rest density.
+    /// The speed of sound c0 = sqrt(dp/drho) at rest density; 0 for DFSPH's
+    /// incompressible fluid.
     pub fn speed_of_sound(&self) -> f64 {
-        self.equation_of_state.speed_of_sound()
+        self.equation_of_state.map_or(0.0, |eos| eos.speed_of_sound())
+    }
+
+    /// Whether the step runs DFSPH's pressure solver (kernels/dfsph.cl).
+    pub fn dfsph(&self) -> bool {
+        self.pressure_solver.is_dfsph()
+    }
+
+    /// The factor on every particle's volume (its lattice cell's) that makes
+    /// the initial lattice sum to rest density: 1 / (dp^D sum_k W(|k| dp))
+    /// over the lattice points k within the support, with DFSPH; 1 for the
+    /// weakly compressible models, which absorb the lattice's few tenths of
+    /// a percent of excess as a pressure. DFSPH's solver would have to
+    /// remove it, and a uniform excess has no pressure gradient to remove
+    /// it with but at the free surface: the solve then crawls.
+    pub fn volume_scale(&self) -> f64 {
+        if !self.dfsph() {
+            return 1.0;
+        }
+        let dp = self.spacing;
+        let reach = (self.kernel.support_radius / dp).ceil() as i64;
+        let z = if self.grid.dimensions == 3 { reach } else { 0 };
+        let mut sum = 0.0;
+        for i in -reach..=reach {
+            for j in -reach..=reach {
+                for k in -z..=z {
+                    sum += self.kernel.w(dp * ((i * i + j * j + k * k) as f64).sqrt());
+                }
+            }
+        }
+        1.0 / (sum * dp.powi(self.grid.dimensions as i32))
     }
 
     /// Tait's B = c0^2 rho0 / gamma.
     pub fn tait_b(&self) -> f64 {
         match self.equation_of_state {
-            EquationOfState::Tait { speed_of_sound, gamma, .. } => speed_of_sound.powi(2) * self.rest_density / gamma,
-            EquationOfState::Linear { .. } => 0.0,
+            Some(EquationOfState::Tait { speed_of_sound, gamma, .. }) => {
+                speed_of_sound.powi(2) * self.rest_density / gamma
+            }
+            Some(EquationOfState::Linear { .. }) | None => 0.0,
         }
     }
 
-    /// Pressure from density (the CPU twin of `equation_of_state` in kernels/density.cl).
+    /// Pressure from density (the CPU twin of `equation_of_state` in
+    /// kernels/equation_of_state.cl); 0 with DFSPH, whose pressure is its
+    /// solver's, not a function of density.
     pub fn pressure(&self, density: f64) -> f64 {
         match self.equation_of_state {
-            EquationOfState::Linear { stiffness } => stiffness * (density - self.rest_density),
-            EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. } => {
+            None => 0.0,
+            Some(EquationOfState::Linear { stiffness }) => stiffness * (density - self.rest_density),
+            Some(EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. }) => {
                 let p = self.tait_b() * ((density / self.rest_density).powf(gamma) - 1.0) + background_pressure;
                 if clamp_negative { p.max(0.0) } else { p }
             }
@@ -100,11 +142,12 @@ impl Model {
     }
 
     /// The density whose (unclamped) pressure is `pressure`: the equation of
-    /// state inverted.
+    /// state inverted (rest density for DFSPH's incompressible fluid).
     pub fn density_of_pressure(&self, pressure: f64) -> f64 {
         match self.equation_of_state {
-            EquationOfState::Linear { stiffness } => self.rest_density + pressure / stiffness,
-            EquationOfState::Tait { gamma, background_pressure, .. } => {
+            None => self.rest_density,
+            Some(EquationOfState::Linear { stiffness }) => self.rest_density + pressure / stiffness,
+            Some(EquationOfState::Tait { gamma, background_pressure, .. }) => {
                 self.rest_density * ((pressure - background_pressure) / self.tait_b() + 1.0).powf(1.0 / gamma)
             }
         }
@@ -116,12 +159,14 @@ impl Model {
     /// integral of SPH's energy equation du/dt = (p / rho^2) d rho/dt
     /// (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30) for a barotropic
     /// fluid. Zero at rest density; with the negative pressures clamped,
-    /// nothing is stored below the density where p = 0.
+    /// nothing is stored below the density where p = 0. DFSPH's fluid is
+    /// incompressible and stores none.
     pub fn internal_energy(&self, density: f64) -> f64 {
         let rho0 = self.rest_density;
         match self.equation_of_state {
-            EquationOfState::Linear { stiffness } => stiffness * ((density / rho0).ln() + rho0 / density - 1.0),
-            EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. } => {
+            None => 0.0,
+            Some(EquationOfState::Linear { stiffness }) => stiffness * ((density / rho0).ln() + rho0 / density - 1.0),
+            Some(EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. }) => {
                 let b = self.tait_b();
                 // an antiderivative of p(r) / r^2 for the unclamped p
                 let compressed = |r: f64| match gamma - 1.0 {
@@ -144,10 +189,12 @@ impl Model {
     /// constant c^2 (linear, or gamma = 1) to rho = rho0 exp(g depth / c0^2).
     /// The column weighs what its pressure carries at every depth, so it
     /// starts in equilibrium (rho0 g depth would be light by ~g depth / c0^2).
+    /// DFSPH's incompressible fluid is at rest density at every depth.
     pub fn hydrostatic_density(&self, g: f64, depth: f64) -> f64 {
         let c2 = self.speed_of_sound().powi(2);
         match self.equation_of_state {
-            EquationOfState::Tait { gamma, .. } if gamma > 1.0 => {
+            None => self.rest_density,
+            Some(EquationOfState::Tait { gamma, .. }) if gamma > 1.0 => {
                 self.rest_density * (1.0 + (gamma - 1.0) * g * depth / c2).powf(1.0 / (gamma - 1.0))
             }
             _ => self.rest_density * (g * depth / c2).exp(),
@@ -233,10 +280,11 @@ impl Model {
         }
         d.set_float("SPEED_OF_SOUND", self.speed_of_sound());
         match self.equation_of_state {
-            EquationOfState::Linear { stiffness } => {
+            None => {}
+            Some(EquationOfState::Linear { stiffness }) => {
                 d.flag("EOS_LINEAR").set_float("STIFFNESS", stiffness);
             }
-            EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. } => {
+            Some(EquationOfState::Tait { gamma, clamp_negative, background_pressure, .. }) => {
                 d.flag("EOS_TAIT")
                     .set_float("TAIT_B", self.tait_b())
                     .set_float("TAIT_GAMMA", gamma)
@@ -244,6 +292,13 @@ impl Model {
                     .set("CLAMP_NEGATIVE_PRESSURE", clamp_negative as u32)
                     .set_float("BACKGROUND_PRESSURE", background_pressure);
             }
+        }
+        d.set("PRESSURE_DFSPH", self.dfsph() as u32);
+        if let PressureSolver::Dfsph { density_tolerance, divergence_tolerance, max_iterations } = self.pressure_solver
+        {
+            d.set_float("DENSITY_TOLERANCE", density_tolerance)
+                .set_float("DIVERGENCE_TOLERANCE", divergence_tolerance)
+                .set("MAX_ITERATIONS", max_iterations);
         }
         match self.viscosity {
             Viscosity::None => {}

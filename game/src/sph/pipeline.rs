@@ -16,6 +16,7 @@ use ocl::{Buffer, Event, Program};
 use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitting_work_group_size};
 
 use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, Snapshot, buffer};
+use super::dfsph::{DfsphSolver, Solve};
 use super::kernel_args::{Binding, NamedKernel};
 use super::model::HEALTH_GROUP;
 use super::{Buffers, Health, Model, STEP_RECORD_SOURCE, Stage, StageTimings, StepRecord, Tuning};
@@ -28,7 +29,7 @@ macro_rules! source {
 }
 
 /// The OpenCL C sources of the step, in build order.
-pub const SOURCES: [KernelSource; 16] = [
+pub const SOURCES: [KernelSource; 17] = [
     STEP_RECORD_SOURCE,
     source!("common.cl"),
     source!("smoothing.cl"),
@@ -42,6 +43,7 @@ pub const SOURCES: [KernelSource; 16] = [
     source!("viscosity_term.cl"),
     source!("density.cl"),
     source!("forces.cl"),
+    source!("dfsph.cl"),
     source!("integrate.cl"),
     source!("shifting.cl"),
     source!("view.cl"),
@@ -92,8 +94,9 @@ struct Kernels {
     cell_table: CellTable,
     /// The octant map only.
     neighbour_map: Option<NamedKernel>,
-    /// compute_density_pressure (summation), compute_density_rate
-    /// (continuity) or compute_interaction (continuity, fused).
+    /// compute_density_pressure (summation), compute_dfsph_factor (DFSPH),
+    /// compute_density_rate (continuity) or compute_interaction
+    /// (continuity, fused).
     density: NamedKernel,
     /// None with the fused interaction, which finds the forces with the density rate.
     compute_acceleration: Option<NamedKernel>,
@@ -104,6 +107,8 @@ struct Kernels {
     /// Particle shifting only.
     compute_shift: Option<NamedKernel>,
     apply_shift: Option<NamedKernel>,
+    /// DFSPH only.
+    dfsph: Option<DfsphSolver>,
 }
 
 impl Kernels {
@@ -125,6 +130,7 @@ impl Kernels {
         ]
         .into_iter()
         .flatten()
+        .chain(self.dfsph.iter().flat_map(|solver| solver.kernels()))
     }
 }
 
@@ -178,18 +184,18 @@ impl CellTable {
 
 /// Enqueues kernels with the tuned work-group size, and buffer commands,
 /// recording an event per command and its stage while timings are on.
-struct Launcher {
+pub(super) struct Launcher {
     work_group: usize,
     pending: Option<Vec<(Stage, Event)>>,
 }
 
 impl Launcher {
-    fn launch(&mut self, stage: Stage, kernel: &NamedKernel, items: usize) -> Result<(), ComputeError> {
+    pub(super) fn launch(&mut self, stage: Stage, kernel: &NamedKernel, items: usize) -> Result<(), ComputeError> {
         let global = items.max(1).next_multiple_of(self.work_group);
         self.launch_sized(stage, kernel, global, self.work_group)
     }
 
-    fn launch_sized(
+    pub(super) fn launch_sized(
         &mut self,
         stage: Stage,
         kernel: &NamedKernel,
@@ -268,6 +274,8 @@ pub struct Carried {
     pub density_rate: Vec<f32>,
     pub predicted_pressure: Vec<f32>,
     pub shift: Vec<Float4>,
+    /// DFSPH's stiffness of the last solves, by particle id (warm starts).
+    pub carried_stiffness: Vec<f32>,
     pub record: StepRecord,
 }
 
@@ -375,7 +383,9 @@ impl Pipeline {
         b.boundary_wall.write(&sorted(boundary.wall)).enq().map_err(ocl_err("uploading the boundary's wall sites"))?;
         let b = &self.buffers;
         cell_table.build(&mut self.launcher, &b.boundary_cell_start, count, b.plan.cell_table)?;
-        if self.model.density == DensityMethod::Summation {
+        // Akinci's weights with summation density; DFSPH's walls are as deep
+        // as the support, and their lattice volumes sum to rest density as the bulk does
+        if self.model.density == DensityMethod::Summation && !self.model.dfsph() {
             let volume = NamedKernel::new(program, queue, "compute_boundary_volume", |n| self.buffers.binding(n))?;
             self.launcher.launch(Stage::DensityPressure, &volume, count)?;
         }
@@ -469,7 +479,15 @@ impl Pipeline {
         let n = self.particle_count();
         let k = &self.kernels;
         match self.model.density {
-            DensityMethod::Summation => self.launcher.launch(Stage::DensityPressure, &k.density, n)?,
+            DensityMethod::Summation => match &k.dfsph {
+                None => self.launcher.launch(Stage::DensityPressure, &k.density, n)?,
+                Some(solver) => {
+                    self.launcher.launch(Stage::DfsphFactor, &k.density, n)?;
+                    if advance {
+                        solver.solve(&mut self.launcher, Solve::Divergence, n, self.buffers.plan.health_groups)?;
+                    }
+                }
+            },
             DensityMethod::Continuity { .. } => {
                 k.density.set_arg("advance", Binding::Uint(advance as u32))?;
                 let stage = if self.model.fused() { Stage::Interaction } else { Stage::DensityRate };
@@ -493,11 +511,24 @@ impl Pipeline {
     /// particle shifting, shifts it), unless the batch has stopped.
     pub fn integrate(&mut self) -> Result<(), ComputeError> {
         let n = self.particle_count();
+        if let Some(solver) = &self.kernels.dfsph {
+            solver.predict(&mut self.launcher, n)?;
+            solver.solve(&mut self.launcher, Solve::Density, n, self.buffers.plan.health_groups)?;
+        }
         self.launcher.launch(Stage::Integrate, &self.kernels.integrate, n)?;
         if let Some(shift) = &self.kernels.apply_shift {
             self.launcher.launch(Stage::Shift, shift, n)?;
         }
         Ok(())
+    }
+
+    /// DFSPH's iterations enqueued per solve (see [`super::dfsph::budget`]):
+    /// `Some(n)` for n of them, `None` for all `max_iterations`. Nothing
+    /// without DFSPH.
+    pub fn set_solver_budget(&mut self, iterations: Option<u32>) {
+        if let Some(solver) = &mut self.kernels.dfsph {
+            solver.set_budget(iterations.unwrap_or(u32::MAX));
+        }
     }
 
     /// Reduces the health of the current state into the record, advances
@@ -602,6 +633,7 @@ impl Pipeline {
             density_rate: self.read(|b| &b.density_rate)?,
             predicted_pressure: self.read(|b| &b.predicted_pressure)?,
             shift: self.read(|b| &b.shift)?,
+            carried_stiffness: self.read(|b| &b.carried_stiffness)?,
             record: self.read(|b| &b.record)?.first().copied().unwrap_or_else(StepRecord::start),
         })
     }
@@ -626,6 +658,7 @@ impl Pipeline {
         put(&b.density_rate, &c.density_rate, "restoring the density rate")?;
         put(&b.predicted_pressure, &c.predicted_pressure, "restoring the predicted pressure")?;
         put(&b.shift, &c.shift, "restoring the shift")?;
+        put(&b.carried_stiffness, &c.carried_stiffness, "restoring the stiffness")?;
         put(&b.record, &[c.record], "restoring the step record")?;
         self.cl.finish()
     }
@@ -780,6 +813,7 @@ impl Kernels {
             cell_table: CellTable::new(model.search, &kernel)?,
             neighbour_map: octant.then(|| kernel("neighbour_map")).transpose()?,
             density: match (model.density, model.fused()) {
+                (DensityMethod::Summation, _) if model.dfsph() => kernel("compute_dfsph_factor")?,
                 (DensityMethod::Summation, _) => kernel("compute_density_pressure")?,
                 (DensityMethod::Continuity { .. }, false) => kernel("compute_density_rate")?,
                 (DensityMethod::Continuity { .. }, true) => kernel("compute_interaction")?,
@@ -791,6 +825,7 @@ impl Kernels {
             begin_batch: kernel("begin_batch")?,
             compute_shift: shifting.then(|| kernel("compute_shift")).transpose()?,
             apply_shift: shifting.then(|| kernel("apply_shift")).transpose()?,
+            dfsph: DfsphSolver::new(model, &kernel)?,
         })
     }
 }

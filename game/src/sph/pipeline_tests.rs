@@ -37,7 +37,8 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
             smoothing_length: SmoothingLength::Metres(if kernel == KernelChoice::Mueller { 0.1 } else { 0.05 }),
             kernel,
             density: DensityMethod::Summation,
-            equation_of_state: eos,
+            pressure: PressureSolver::EquationOfState,
+            equation_of_state: Some(eos),
             viscosity,
             walls: Walls::Reflect { restitution: 0.4 },
             time_step: TimeStep::Fixed(1e-3),
@@ -872,7 +873,7 @@ fn a_particle_whose_pressure_alone_is_not_finite_is_counted() {
     let (mut rng, seed) = seeded();
     // the continuity model with unclamped Tait: a negative carried density has a NaN pressure (powr)
     let mut scene = models().remove(3);
-    if let EquationOfState::Tait { clamp_negative, .. } = &mut scene.physics.equation_of_state {
+    if let Some(EquationOfState::Tait { clamp_negative, .. }) = &mut scene.physics.equation_of_state {
         *clamp_negative = false;
     }
     let model = Model::new(&scene);
@@ -981,5 +982,142 @@ fn integrate_pushes_particles_out_of_box_obstacles_like_the_reference() {
             pushed += (moved.velocity[i] != rounded(&p).velocity[i]) as usize;
         }
         assert!(pushed > 10, "seed {seed}: only {pushed} particles met the obstacle {obstacle:?}");
+    }
+}
+
+/// DFSPH's models: Wendland and the cubic spline, 3D and 2D, walls of
+/// boundary particles, a physical viscosity (its acceleration is what the
+/// density solve starts from).
+fn dfsph_models() -> Vec<Scene> {
+    let dfsph = |mut scene: Scene| {
+        scene.physics.pressure =
+            PressureSolver::Dfsph { density_tolerance: 1e-3, divergence_tolerance: 1e-2, max_iterations: 50 };
+        scene.physics.equation_of_state = None;
+        scene.physics.walls = Walls::BoundaryParticles { layers: 3, slip: Slip::Free };
+        scene.physics.time_step = TimeStep::Adaptive { cfl: 0.4, max: 0.01 };
+        scene
+    };
+    let tait =
+        EquationOfState::Tait { speed_of_sound: 30.0, gamma: 7.0, clamp_negative: false, background_pressure: 0.0 };
+    vec![
+        dfsph(scene(KernelChoice::Wendland, tait, Viscosity::Morris { dynamic_viscosity: 5.0 }, Periodic::default())),
+        dfsph(planar(scene(
+            KernelChoice::CubicSpline,
+            tait,
+            Viscosity::None,
+            Periodic { x: true, y: false, z: false },
+        ))),
+        dfsph(planar(scene(
+            KernelChoice::Wendland,
+            tait,
+            Viscosity::Morris { dynamic_viscosity: 5.0 },
+            Periodic::default(),
+        ))),
+    ]
+}
+
+#[test]
+fn dfsph_factor_and_one_solver_iteration_match_the_reference() {
+    let (mut rng, seed) = seeded();
+    for (index, base) in dfsph_models().into_iter().enumerate() {
+        for search in SEARCHES {
+            let scene = with_search(base.clone(), search);
+            let label = format!(
+                "seed {seed}, DFSPH {}D {:?}, {:?} {:?}",
+                scene.dimensions, scene.physics.kernel, search.0, search.1
+            );
+            let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
+            let model = Model::new(&scene);
+            let mut p = jittered_lattice(&mut rng, &scene, &model);
+            // 3% heavier: most of the lattice compressed, for the solver to work on
+            for (mass, _) in p.mass.iter_mut().zip(&p.boundary).filter(|(_, b)| !**b) {
+                *mass *= 1.03;
+            }
+            let mut placed = place(&model, &p, &[], tuning);
+            let nf = placed.fluid_count();
+            placed.pipeline.find_neighbours(false).unwrap();
+            placed.pipeline.compute_forces(false).unwrap();
+            let sorted = placed.sorted_reference(&p);
+            let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+            let (density, alpha) = reference::dfsph::factor(&model, &sorted, &neighbours);
+            let got_density = placed.pipeline.read(|b| &b.state.density).unwrap();
+            let got_alpha = placed.pipeline.read(|b| &b.factor).unwrap();
+            for i in 0..nf {
+                // f32 sums of ~100 terms: 1e-5 of the density; alpha's sums of gradients 1e-3
+                assert!((got_density[i] as f64 - density[i]).abs() <= 1e-5 * density[i], "{label}: density {i}");
+                assert!(
+                    (got_alpha[i] as f64 - alpha[i]).abs() <= 1e-3 * alpha[i],
+                    "{label}: alpha {i}: {} vs {}",
+                    got_alpha[i],
+                    alpha[i]
+                );
+            }
+            // the other accelerations only: the pressure is the solver's
+            let want = reference::acceleration(&model, &sorted, &neighbours, &density, &vec![0.0; density.len()]);
+            let acceleration = read_vectors(&placed.pipeline, |b| &b.acceleration);
+            assert!(worst_error(&acceleration[..nf], &want[..nf]) < 1e-3, "{label}: acceleration");
+
+            // one iteration of the density solve over dt, from v* = v + dt a
+            let dt = 2e-3;
+            placed.pipeline.write_record(&record_with_dt(dt)).unwrap();
+            placed.pipeline.set_solver_budget(Some(1));
+            placed.pipeline.integrate().unwrap();
+            let mut predicted = sorted.clone();
+            for i in 0..nf {
+                for a in 0..3 {
+                    predicted.velocity[i][a] = sorted.velocity[i][a] as f32 as f64 + dt * acceleration[i][a];
+                }
+            }
+            let rate = reference::dfsph::density_change_rate(&model, &predicted, &neighbours);
+            let (error, kappa) =
+                reference::dfsph::stiffness(&model, &predicted, &neighbours, (&density, &alpha), dt, false);
+            let got_kappa: Vec<f64> =
+                placed.pipeline.read(|b| &b.stiffness).unwrap().iter().map(|&k| k as f64).collect();
+            let mut excess = 0;
+            for i in 0..nf {
+                // the error's f32 rounding: of the density and of the rate's sum
+                let slack = 2e-5 * density[i] + 2e-3 * dt * rate[i].abs() + 1e-6;
+                let tolerance = slack * alpha[i] / (dt * dt) + 1e-3 * kappa[i];
+                assert!(
+                    (got_kappa[i] - kappa[i]).abs() <= tolerance,
+                    "{label}: stiffness {i}: {} vs {}",
+                    got_kappa[i],
+                    kappa[i]
+                );
+                excess += (error[i] > 0.0) as usize;
+            }
+            assert!(excess > nf / 10, "{label}: only {excess} of {nf} particles compressed: a test of nothing");
+            // the velocity change of the stiffness the device found
+            let state = placed.pipeline.read_state().unwrap();
+            let want = reference::dfsph::velocity(&model, &predicted, &neighbours, &density, &got_kappa, dt);
+            // (but of the particles integrate's backstop stops at a wall's face this step)
+            let stopped = |i: usize| {
+                (0..scene.dimensions as usize).any(|a| {
+                    let x = sorted.position[i][a] + dt * want[i][a];
+                    !model.grid.periodic[a] && (x < model.wall_min[a] || x > model.wall_max[a])
+                })
+            };
+            let kept: Vec<usize> = (0..nf).filter(|&i| !stopped(i)).collect();
+            let change = |v: &[[f64; 3]]| -> Vec<[f64; 3]> {
+                kept.iter().map(|&i| [0, 1, 2].map(|a| v[i][a] - predicted.velocity[i][a])).collect()
+            };
+            let got_v: Vec<[f64; 3]> = state.velocity.iter().map(|v| [v[0] as f64, v[1] as f64, v[2] as f64]).collect();
+            let err = worst_error(&change(&got_v), &change(&want));
+            assert!(err < 1e-3, "{label}: velocity change error {err}");
+            // the mean error the check kernel found, and the iteration it counted
+            let record = placed.pipeline.read_record().unwrap();
+            let mean = error[..nf].iter().sum::<f64>() / nf as f64 / model.rest_density;
+            assert!(
+                (record.solve_error as f64 - mean).abs() <= 1e-3 * mean + 1e-7,
+                "{label}: mean error {} vs {mean}",
+                record.solve_error
+            );
+            assert_eq!(record.solve_iterations, 1, "{label}");
+            assert_eq!(
+                record.solve_short,
+                (record.solve_done == 0) as u32,
+                "{label}: an unfinished solve is marked short"
+            );
+        }
     }
 }

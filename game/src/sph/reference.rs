@@ -2,6 +2,8 @@
 //! rather than speed (the neighbour search is brute force, O(N^2)). The
 //! tests compare each kernel's output with these functions.
 
+pub mod dfsph;
+
 use super::{Grid, Model};
 use crate::scene::{DensityMethod, EquationOfState, KernelChoice, Slip, Viscosity, Walls};
 
@@ -220,7 +222,7 @@ pub fn acceleration(
 fn wall_pressure(model: &Model, p_i: f64, rho_i: f64, d: [f64; 3]) -> f64 {
     let p_b = p_i - rho_i * dot(model.gravity, d);
     match model.equation_of_state {
-        EquationOfState::Tait { clamp_negative: true, .. } => p_b.max(0.0),
+        Some(EquationOfState::Tait { clamp_negative: true, .. }) => p_b.max(0.0),
         _ => p_b,
     }
 }
@@ -410,11 +412,11 @@ pub fn energies(model: &Model, p: &Particles) -> (f64, f64) {
     })
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 

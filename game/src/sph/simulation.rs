@@ -17,11 +17,13 @@ use thiserror::Error;
 use engine::compute::{ComputeError, OpenCLSystem};
 
 use super::checkpoint::{self, Checkpoint, HostState};
+use super::dfsph;
+use super::step_record::WatchCode;
 use super::{
-    Backoff, BoundarySet, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, StepRecord,
-    StepStatus, Tuning, ViewField, Watch, elastic_energy, mass_of, packed_position,
+    Backoff, BoundarySet, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, SolverStats,
+    StepRecord, StepStatus, Tuning, ViewField, Watch, elastic_energy, mass_of, packed_position,
 };
-use crate::scene::{DensityMethod, Layout, Scene, count_boundary, fluid_upper_bound, initial_pressure};
+use crate::scene::{DensityMethod, Layout, PressureSolver, Scene, count_boundary, fluid_upper_bound, initial_pressure};
 
 #[derive(Debug, Error)]
 pub enum SimulationError {
@@ -112,6 +114,8 @@ pub struct Simulation {
     batching: Batching,
     /// The instability the simulation stopped at: its state is the failed one.
     failure: Option<Box<Instability>>,
+    /// DFSPH's iterations so far (None without DFSPH).
+    solver: Option<SolverStats>,
 }
 
 impl Simulation {
@@ -142,15 +146,16 @@ impl Simulation {
             .map(|p| Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, 0.0))
             .collect();
         let fluid = layout.fluid_count;
+        let scale = model.volume_scale();
         let boundary: Vec<Float4> = (fluid..layout.len())
-            .map(|i| packed_position(layout.positions[i], model.rest_density * layout.volumes[i]))
+            .map(|i| packed_position(layout.positions[i], model.rest_density * layout.volumes[i] * scale))
             .collect();
         let walls: Vec<Float4> =
             layout.walls[fluid..].iter().map(|site| packed_position(site.normal, site.depth)).collect();
         let boundary_set = BoundarySet { position: &boundary, wall: &walls };
         let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, &obstacles, tuning)?;
         let density = initial_density(scene, &model, &layout);
-        let (position, velocity) = initial_state(&layout, &density);
+        let (position, velocity) = initial_state(&layout, &density, scale);
         let ids: Vec<u32> = (0..fluid as u32).collect();
         let density: Vec<f32> = density[..fluid].iter().map(|&rho| rho as f32).collect();
         pipeline.upload(&position, &velocity, &ids, &density)?;
@@ -166,6 +171,7 @@ impl Simulation {
         let (max_compression, initial_energy, allowed_gain) = watch.bounds();
         pipeline.set_watch(max_compression, initial_energy, allowed_gain)?;
         let batching = Batching { check: measure_check(&mut pipeline, snapshot.as_ref())?, step: 0.0 };
+        let model_dfsph = model.dfsph();
         let mut sim = Self {
             scene: scene.clone(),
             model,
@@ -183,6 +189,7 @@ impl Simulation {
             retries: 0,
             batching,
             failure: None,
+            solver: model_dfsph.then(SolverStats::default),
         };
         if let Some(cause) = sim.watch.check(&health) {
             sim.failure = Some(sim.instability(cause)?);
@@ -253,6 +260,14 @@ impl Simulation {
         self.batching.observe(steps, started.elapsed().as_secs_f64());
         if record.status() != StepStatus::Failed {
             self.take(&record);
+            self.adapt_solver_budget(&record);
+            return Ok(());
+        }
+        if let (Some(snapshot), WatchCode::SolverBudget) = (&self.snapshot, record.watch_code()) {
+            // a solve needed more iterations than were enqueued: the batch again, with all of them
+            self.pipeline.restore_state(snapshot)?;
+            examine(&mut self.pipeline, false)?;
+            self.pipeline.set_solver_budget(None);
             return Ok(());
         }
         let Some(snapshot) = &self.snapshot else {
@@ -267,9 +282,22 @@ impl Simulation {
         Ok(())
     }
 
+    /// DFSPH with retries: after a batch that passed, as many iterations
+    /// per solve as its solves took and some more ([`dfsph::budget`]); a
+    /// short one is run again ([`Simulation::batch`]). Without a snapshot to
+    /// run a batch again from, every solve gets all its iterations.
+    fn adapt_solver_budget(&mut self, record: &StepRecord) {
+        if let (Some(_), PressureSolver::Dfsph { max_iterations, .. }) = (&self.snapshot, self.model.pressure_solver) {
+            let most = record.density_iterations_max.max(record.divergence_iterations_max);
+            self.pipeline.set_solver_budget(Some(dfsph::budget(most, max_iterations)));
+        }
+    }
+
     /// One checked step with the backed-off time step: retried from its
     /// snapshot with dt halved until it passes or the halvings run out.
+    /// DFSPH's solves get all their iterations.
     fn careful_step(&mut self, until: f64) -> Result<(), SimulationError> {
+        self.pipeline.set_solver_budget(None);
         let snapshot = self.snapshot.as_ref().expect("a backed-off time step is adaptive, with a snapshot");
         self.pipeline.begin_batch(until, self.backoff.factor())?;
         self.pipeline.save_state(snapshot)?;
@@ -294,6 +322,9 @@ impl Simulation {
 
     /// The clock and health of a record read at the end of a batch.
     fn take(&mut self, record: &StepRecord) {
+        if let Some(solver) = &mut self.solver {
+            solver.add(record);
+        }
         self.time = record.time();
         self.steps += record.steps as u64;
         if record.steps > 0 {
@@ -376,6 +407,11 @@ impl Simulation {
     /// the gain the watch allows (over 1 the energy check trips).
     pub fn energy_gain(&self) -> f64 {
         self.watch.energy_gain(&self.health)
+    }
+
+    /// DFSPH's iterations per step so far (None without DFSPH).
+    pub fn solver_stats(&self) -> Option<&SolverStats> {
+        self.solver.as_ref()
     }
 
     /// Retries with a halved time step so far (a step retried twice counts 2).
@@ -581,10 +617,11 @@ fn initial_density(scene: &Scene, model: &Model, layout: &Layout) -> Vec<f64> {
 /// over its weight). A boundary particle's is rho0 V_b, the mass of the
 /// fluid its lattice cell would hold at rest (summation density replaces it
 /// by Akinci's Psi_b, kernels/density.cl).
-fn initial_state(layout: &Layout, density: &[f64]) -> (Vec<Float4>, Vec<Float4>) {
+/// `volume_scale` ([`Model::volume_scale`]) scales every volume.
+fn initial_state(layout: &Layout, density: &[f64], volume_scale: f64) -> (Vec<Float4>, Vec<Float4>) {
     let fluid = 0..layout.fluid_count;
-    let position =
-        fluid.clone().map(|i| packed_position(layout.positions[i], density[i] * layout.volumes[i])).collect();
+    let mass = |i: usize| density[i] * layout.volumes[i] * volume_scale;
+    let position = fluid.clone().map(|i| packed_position(layout.positions[i], mass(i))).collect();
     let velocity =
         fluid.map(|i| layout.velocities[i]).map(|v| Float4::new(v[0] as f32, v[1] as f32, v[2] as f32, 0.0)).collect();
     (position, velocity)

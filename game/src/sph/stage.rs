@@ -24,10 +24,16 @@ pub enum Stage {
     Integrate,
     /// Particle shifting: `compute_shift` with the forces, `apply_shift` after `integrate`.
     Shift,
+    /// DFSPH's factor alpha with the summed density (`compute_dfsph_factor`).
+    DfsphFactor,
+    /// DFSPH's divergence solve, every iteration (kernels/dfsph.cl).
+    DivergenceSolve,
+    /// DFSPH's prediction v* and density solve, every iteration.
+    DensitySolve,
 }
 
 impl Stage {
-    pub const ALL: [Stage; 14] = [
+    pub const ALL: [Stage; 17] = [
         Stage::HashParticles,
         Stage::Sort,
         Stage::SortPostPass,
@@ -42,6 +48,9 @@ impl Stage {
         Stage::Snapshot,
         Stage::Integrate,
         Stage::Shift,
+        Stage::DfsphFactor,
+        Stage::DivergenceSolve,
+        Stage::DensitySolve,
     ];
 
     /// The kernel's name in kernels/*.cl (the sort is several kernels).
@@ -61,6 +70,9 @@ impl Stage {
             Stage::Snapshot => "snapshot",
             Stage::Integrate => "integrate",
             Stage::Shift => "shift",
+            Stage::DfsphFactor => "compute_dfsph_factor",
+            Stage::DivergenceSolve => "divergence_solve",
+            Stage::DensitySolve => "density_solve",
         }
     }
 }

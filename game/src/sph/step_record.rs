@@ -92,6 +92,27 @@ device_record! {
         pub potential_energy: f32,
         pub non_finite: u32,
         pub escaped: u32,
+        /// DFSPH (kernels/dfsph.cl): the solve in flight's iterations so
+        /// far, whether it is done (1), its last mean error, and whether
+        /// this step's density solve ended unconverged (1; the watch fails
+        /// the step).
+        pub solve_iterations: u32,
+        pub solve_done: u32,
+        pub solve_error: f32,
+        pub solve_failed: u32,
+        /// Whether a solve of this step ran out of the iterations the host
+        /// enqueued before it was done (1; the host runs the step again with all).
+        pub solve_short: u32,
+        /// Over the batch's steps: the density solves' iterations (sum and
+        /// most in one step), the divergence solves' likewise, the
+        /// divergence solves that ended unconverged, and the last density
+        /// solve's final mean error (rho/rho0 - 1 averaged over the fluid).
+        pub density_iterations: u32,
+        pub density_iterations_max: u32,
+        pub divergence_iterations: u32,
+        pub divergence_iterations_max: u32,
+        pub divergence_unconverged: u32,
+        pub density_error: f32,
     }
 }
 
@@ -118,16 +139,23 @@ pub enum WatchCode {
     DensityRunaway = 2,
     Escaped = 3,
     EnergyGrowth = 4,
+    /// DFSPH's density solve ended unconverged after its most iterations.
+    Unconverged = 5,
+    /// A DFSPH solve needed more iterations than the host enqueued: not an
+    /// instability, the step is run again with all of them.
+    SolverBudget = 6,
 }
 
 impl WatchCode {
     /// Every code with the name the kernels know it by.
-    const ALL: [(WatchCode, &'static str); 5] = [
+    const ALL: [(WatchCode, &'static str); 7] = [
         (WatchCode::None, "WATCH_NONE"),
         (WatchCode::NonFinite, "WATCH_NON_FINITE"),
         (WatchCode::DensityRunaway, "WATCH_DENSITY_RUNAWAY"),
         (WatchCode::Escaped, "WATCH_ESCAPED"),
         (WatchCode::EnergyGrowth, "WATCH_ENERGY_GROWTH"),
+        (WatchCode::Unconverged, "WATCH_UNCONVERGED"),
+        (WatchCode::SolverBudget, "WATCH_SOLVER_BUDGET"),
     ];
 }
 
@@ -205,8 +233,8 @@ mod tests {
         let declaration = StepRecord::DECLARATION;
         assert!(declaration.starts_with("typedef struct {\n    float time_hi;\n    float time_lo;\n"));
         assert!(declaration.contains("    uint status;\n"));
-        assert!(declaration.ends_with("    uint escaped;\n} StepRecord;\n"));
-        // 17 four-byte fields and nothing else: the C struct has no padding either
+        assert!(declaration.ends_with("    float density_error;\n} StepRecord;\n"));
+        // four-byte fields and nothing else: the C struct has no padding either
         assert_eq!(declaration.matches(";\n").count() - 1, size_of::<StepRecord>() / 4);
     }
 

@@ -158,12 +158,12 @@ fn a_taylor_green_vortex_with_continuity_density_starts_on_its_own_pressure_fiel
     scene.fluid[0].velocity = InitialVelocity::TaylorGreen { speed: 1.0, length: 0.4 };
     scene.physics.density = DensityMethod::Continuity { diffusion: 0.1 };
     let background = 300.0;
-    scene.physics.equation_of_state = EquationOfState::Tait {
+    scene.physics.equation_of_state = Some(EquationOfState::Tait {
         speed_of_sound: 10.0,
         gamma: 7.0,
         clamp_negative: false,
         background_pressure: background,
-    };
+    });
     let sim = Simulation::new(opencl(), &scene).unwrap();
     let frame = sim.frame().unwrap();
     for (x, p) in frame.position.iter().zip(&frame.pressure) {

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::step_record::WatchCode;
 use super::{DeviceParticles, Health, Model, StepRecord, StepStatus};
-use crate::scene::{Aabb, Scene};
+use crate::scene::{Aabb, PressureSolver, Scene};
 
 /// The energy watch trips when the fluid's mechanical energy
 /// E = sum m (|v|^2 / 2 - g.x) gains, over its initial value, more than the
@@ -61,17 +61,21 @@ pub enum Cause {
     Escaped { particles: u64 },
     /// E rose to `energy` from `initial`, more than `allowed` above it.
     EnergyGrowth { energy: f64, initial: f64, allowed: f64 },
+    /// DFSPH's density solve stopped after its `iterations` with the mean
+    /// density error `error`, over its `tolerance` (kernels/dfsph.cl).
+    Unconverged { error: f64, tolerance: f64, iterations: u32 },
 }
 
 impl Cause {
     /// Which of the watch's checks tripped, in one word: `nan`,
-    /// `compression`, `escape` or `energy`.
+    /// `compression`, `escape`, `energy` or `solver`.
     pub fn check(&self) -> &'static str {
         match self {
             Cause::NonFinite { .. } => "nan",
             Cause::DensityRunaway { .. } => "compression",
             Cause::Escaped { .. } => "escape",
             Cause::EnergyGrowth { .. } => "energy",
+            Cause::Unconverged { .. } => "solver",
         }
     }
 }
@@ -90,6 +94,13 @@ impl fmt::Display for Cause {
             Cause::EnergyGrowth { energy, initial, allowed } => write!(
                 f,
                 "mechanical energy grew without a source: {energy:.4e} J, {initial:.4e} J at the start (at most {allowed:.3e} J more allowed)"
+            ),
+            Cause::Unconverged { error, tolerance, iterations } => write!(
+                f,
+                "the DFSPH density solve did not converge: a mean density error of {:.3}% after {iterations} \
+                 iterations (the tolerance is {:.3}%; raise max_iterations or lower the CFL number)",
+                100.0 * error,
+                100.0 * tolerance
             ),
         }
     }
@@ -183,6 +194,10 @@ pub struct Watch {
     domain: Aabb,
     periodic: [bool; 3],
     dimensions: usize,
+    /// DFSPH's density tolerance and most iterations (0 without DFSPH), to
+    /// report an unconverged solve by.
+    density_tolerance: f64,
+    max_iterations: u32,
 }
 
 impl Watch {
@@ -202,6 +217,14 @@ impl Watch {
             domain: scene.domain,
             periodic: model.grid.periodic,
             dimensions: model.grid.dimensions,
+            density_tolerance: match model.pressure_solver {
+                PressureSolver::Dfsph { density_tolerance, .. } => density_tolerance,
+                PressureSolver::EquationOfState => 0.0,
+            },
+            max_iterations: match model.pressure_solver {
+                PressureSolver::Dfsph { max_iterations, .. } => max_iterations,
+                PressureSolver::EquationOfState => 0,
+            },
         }
     }
 
@@ -281,6 +304,12 @@ impl Watch {
                 Some(Cause::DensityRunaway { compression: h.max_compression, bound: self.max_compression })
             }
             WatchCode::Escaped => Some(Cause::Escaped { particles: h.escaped }),
+            // the host reruns a short solve with every iteration; were one reported, it did not converge
+            WatchCode::Unconverged | WatchCode::SolverBudget => Some(Cause::Unconverged {
+                error: record.density_error as f64,
+                tolerance: self.density_tolerance,
+                iterations: self.max_iterations,
+            }),
             WatchCode::EnergyGrowth => {
                 Some(Cause::EnergyGrowth { energy: h.mechanical_energy(), initial: self.initial_energy, allowed })
             }
@@ -329,6 +358,7 @@ impl Watch {
             Cause::DensityRunaway { .. } => worst(fluid, compression, Quantity::Compression)?,
             Cause::Escaped { .. } => worst(fluid, outside, Quantity::Outside)?,
             Cause::EnergyGrowth { .. } => worst(fluid, speed, Quantity::Speed)?,
+            Cause::Unconverged { .. } => worst(fluid, compression, Quantity::Compression)?,
         };
         let at = position(i);
         Some(WorstParticle {

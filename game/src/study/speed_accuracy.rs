@@ -70,9 +70,13 @@ pub struct Configuration {
     pub variant: Variant,
 }
 
+/// DFSPH's density tolerances the study charts, each a series over resolution.
+pub const DFSPH_TOLERANCES: [f64; 2] = [1e-3, 1e-2];
+
 /// The configurations for `resolutions` (coarse to fine): each model and
-/// kernel at each resolution, and at the middle resolution the improved
-/// Wendland model with a lower neighbour cap and other CFL numbers.
+/// kernel at each resolution, DFSPH at each of [`DFSPH_TOLERANCES`], and at
+/// the middle resolution the improved Wendland model with a lower neighbour
+/// cap and other CFL numbers.
 pub fn configurations(resolutions: &[f64], caps: &[u32], cfls: &[f64]) -> Vec<Configuration> {
     let thesis = Variant {
         sound_multiple: Some(THESIS_SOUND_MULTIPLE),
@@ -96,6 +100,16 @@ pub fn configurations(resolutions: &[f64], caps: &[u32], cfls: &[f64]) -> Vec<Co
     for &(model, label, variant) in &models {
         for &resolution in resolutions {
             list.push(Configuration { model, label: label.to_string(), resolution, variant });
+        }
+    }
+    for tolerance in DFSPH_TOLERANCES {
+        for &resolution in resolutions {
+            list.push(Configuration {
+                model: ModelKind::Dfsph,
+                label: format!("DFSPH, density tolerance {}%", 100.0 * tolerance),
+                resolution,
+                variant: Variant { density_tolerance: Some(tolerance), ..Variant::default() },
+            });
         }
     }
     if let Some(&middle) = resolutions.get(resolutions.len() / 2) {
@@ -169,7 +183,12 @@ mod tests {
     #[test]
     fn each_model_at_each_resolution_and_the_variations_at_the_middle_one() {
         let list = configurations(&[12.5, 25.0, 50.0], &[30, 36], &[0.1, 0.4]);
-        assert_eq!(list.len(), 3 * 3 + 2 + 2);
+        assert_eq!(list.len(), 3 * 3 + 2 * 3 + 2 + 2);
+        let dfsph: Vec<&Configuration> = list.iter().filter(|c| c.model == ModelKind::Dfsph).collect();
+        assert_eq!(
+            dfsph.iter().filter_map(|c| c.variant.density_tolerance).collect::<Vec<_>>(),
+            [1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2]
+        );
         let middle: Vec<&Configuration> = list.iter().filter(|c| c.label.contains("cap / CFL")).collect();
         assert!(middle.iter().all(|c| c.resolution == 25.0 && c.model == ModelKind::Improved));
         assert_eq!(middle.iter().filter_map(|c| c.variant.neighbours_to_find).collect::<Vec<_>>(), vec![30, 36]);

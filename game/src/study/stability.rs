@@ -22,6 +22,8 @@ pub const DT_MULTIPLES: [f64; 8] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
 /// The speeds of sound of the rows, as multiples of sqrt(2 g H) (the
 /// thesis model's stiffness k = c0^2).
 pub const SOUND_MULTIPLES: [f64; 6] = [1.0, 2.0, 5.0, 10.0, 20.0, 40.0];
+/// DFSPH's density tolerances, the rows of its maps.
+pub const DFSPH_TOLERANCES: [f64; 3] = [1e-2, 1e-3, 1e-4];
 /// The dynamic viscosities (Pa s) of the thesis model's viscosity rows.
 pub const VISCOSITIES: [f64; 5] = [0.01, 0.1, 0.5, 2.0, 8.0];
 /// How often a row's bracket [largest stable, smallest unstable] is halved in log dt.

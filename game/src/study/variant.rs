@@ -1,7 +1,9 @@
 //! One configuration of a study: a base scene with its sound speed, time
 //! step, resolution, kernel and neighbour cap changed.
 
-use crate::scene::{EquationOfState, KernelChoice, NeighbourSearch, Scene, SceneIssue, TimeStep, Viscosity};
+use crate::scene::{
+    EquationOfState, KernelChoice, NeighbourSearch, PressureSolver, Scene, SceneIssue, TimeStep, Viscosity,
+};
 
 /// The CFL number the time-step multiples of a study refer to: dt_CFL =
 /// 0.2 h / c0 (h the smoothing length; the support radius for Mueller's
@@ -31,6 +33,8 @@ pub struct Variant {
     pub kernel: Option<KernelChoice>,
     /// A neighbour cap: the octant map's stored lists of this length.
     pub neighbours_to_find: Option<u32>,
+    /// DFSPH's density tolerance (ignored without DFSPH).
+    pub density_tolerance: Option<f64>,
 }
 
 /// The largest speed a scene's flow is expected to reach: free fall over
@@ -59,9 +63,16 @@ impl Variant {
         if let Some(multiple) = self.sound_multiple {
             let c0 = multiple * expected_speed(base);
             match &mut physics.equation_of_state {
-                EquationOfState::Linear { stiffness } => *stiffness = c0 * c0,
-                EquationOfState::Tait { speed_of_sound, .. } => *speed_of_sound = c0,
+                Some(EquationOfState::Linear { stiffness }) => *stiffness = c0 * c0,
+                Some(EquationOfState::Tait { speed_of_sound, .. }) => *speed_of_sound = c0,
+                // DFSPH's fluid has no sound
+                None => {}
             }
+        }
+        if let (Some(tolerance), PressureSolver::Dfsph { density_tolerance, .. }) =
+            (self.density_tolerance, &mut physics.pressure)
+        {
+            *density_tolerance = tolerance;
         }
         if let Some(mu) = self.dynamic_viscosity {
             match &mut physics.viscosity {
@@ -71,7 +82,7 @@ impl Variant {
                 Viscosity::None | Viscosity::Artificial { .. } => {}
             }
         }
-        let dt_cfl = REFERENCE_CFL * scene.smoothing_length() / scene.physics.equation_of_state.speed_of_sound();
+        let dt_cfl = REFERENCE_CFL * scene.acoustic_time();
         if let Some(multiple) = self.fixed_dt_multiple {
             scene.physics.time_step = TimeStep::Fixed(multiple * dt_cfl);
         } else {
@@ -109,11 +120,11 @@ mod tests {
             let expected = 20.0 * (2.0f64 * 9.81 * 1.0).sqrt();
             let h = scene.smoothing_length();
             match (scene.physics.equation_of_state, scene.physics.time_step) {
-                (EquationOfState::Linear { stiffness }, TimeStep::Fixed(dt)) if thesis => {
+                (Some(EquationOfState::Linear { stiffness }), TimeStep::Fixed(dt)) if thesis => {
                     assert!((stiffness.sqrt() / expected - 1.0).abs() < 1e-12);
                     assert!((dt / (0.5 * 0.2 * h / expected) - 1.0).abs() < 1e-12);
                 }
-                (EquationOfState::Tait { speed_of_sound, .. }, TimeStep::Adaptive { cfl, max }) if !thesis => {
+                (Some(EquationOfState::Tait { speed_of_sound, .. }), TimeStep::Adaptive { cfl, max }) if !thesis => {
                     assert!((speed_of_sound / expected - 1.0).abs() < 1e-12);
                     assert!((cfl - 0.1).abs() < 1e-12);
                     assert!((max / (0.5 * 0.2 * h / expected) - 1.0).abs() < 1e-12);
@@ -122,7 +133,7 @@ mod tests {
             }
             let fixed =
                 Variant { fixed_dt_multiple: Some(8.0), dynamic_viscosity: Some(0.05), ..v }.apply(&base).unwrap();
-            let dt_cfl = 0.2 * fixed.smoothing_length() / fixed.physics.equation_of_state.speed_of_sound();
+            let dt_cfl = 0.2 * fixed.smoothing_length() / fixed.physics.speed_of_sound();
             assert_eq!(fixed.physics.time_step, TimeStep::Fixed(8.0 * dt_cfl), "{file}: fixed, beyond a CFL of 1");
             if thesis {
                 assert_eq!(fixed.physics.viscosity, Viscosity::Laplacian { dynamic_viscosity: 0.05 });

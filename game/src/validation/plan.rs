@@ -26,6 +26,9 @@ pub enum ModelKind {
     Thesis,
     /// Wendland or cubic spline, Tait, boundary particles, adaptive step.
     Improved,
+    /// The improved model's kernel and walls with DFSPH's incompressible
+    /// solver (Bender & Koschier 2017) instead of an equation of state.
+    Dfsph,
 }
 
 impl ModelKind {
@@ -33,6 +36,7 @@ impl ModelKind {
         match self {
             ModelKind::Thesis => "thesis",
             ModelKind::Improved => "improved",
+            ModelKind::Dfsph => "dfsph",
         }
     }
 }
@@ -68,18 +72,25 @@ impl Case {
             (Case::Hydrostatic, ModelKind::Thesis) => Some("hydrostatic_tank_thesis.ron"),
             (Case::TaylorGreen, ModelKind::Improved) => Some("taylor_green.ron"),
             (Case::Spheric2, ModelKind::Improved) => Some("spheric_test2.ron"),
+            (Case::DamBreak, ModelKind::Dfsph) => Some("dam_break_2d_dfsph.ron"),
+            (Case::Hydrostatic, ModelKind::Dfsph) => Some("hydrostatic_tank_dfsph.ron"),
+            (Case::Spheric2, ModelKind::Dfsph) => Some("spheric_test2_dfsph.ron"),
+            // a vortex without walls: DFSPH holds the fluid by its walls' density
+            (Case::TaylorGreen, ModelKind::Dfsph) => None,
             (Case::TaylorGreen | Case::Spheric2, ModelKind::Thesis) => None,
         }
     }
 
     /// The models, resolutions and duration `sph validate` runs.
     pub fn plan(self) -> CasePlan {
-        use ModelKind::{Improved, Thesis};
+        use ModelKind::{Dfsph, Improved, Thesis};
         match self {
-            Case::DamBreak => CasePlan { models: &[Improved, Thesis], resolutions: &[25.0, 50.0, 100.0], until: 6.0 },
-            Case::Hydrostatic => CasePlan { models: &[Improved], resolutions: &[20.0, 40.0, 80.0], until: 2.0 },
+            Case::DamBreak => {
+                CasePlan { models: &[Improved, Thesis, Dfsph], resolutions: &[25.0, 50.0, 100.0], until: 6.0 }
+            }
+            Case::Hydrostatic => CasePlan { models: &[Improved, Dfsph], resolutions: &[20.0, 40.0, 80.0], until: 2.0 },
             Case::TaylorGreen => CasePlan { models: &[Improved], resolutions: &[25.0, 50.0, 100.0], until: 1.0 },
-            Case::Spheric2 => CasePlan { models: &[Improved], resolutions: &[0.02, 0.01], until: 6.0 },
+            Case::Spheric2 => CasePlan { models: &[Improved, Dfsph], resolutions: &[0.02, 0.01], until: 6.0 },
         }
     }
 

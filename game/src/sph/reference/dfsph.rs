@@ -1,0 +1,106 @@
+//! The CPU reference of DFSPH's solver kernels (kernels/dfsph.cl; Bender &
+//! Koschier 2017), in f64: the factor, one iteration's stiffness and the
+//! velocity change it makes.
+
+use super::{Particles, dot, length, sub};
+use crate::sph::Model;
+
+/// `compute_dfsph_factor`: the summed density and the factor alpha of each
+/// particle (rest density and 0 for boundary particles).
+pub fn factor(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f64>, Vec<f64>) {
+    let k = &model.kernel;
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return (model.rest_density, 0.0);
+            }
+            let mut rho = p.mass[i] * k.w(0.0);
+            let mut gradient = [0.0; 3];
+            let mut squares = 0.0;
+            for &j in &neighbours[i] {
+                let d = model.grid.displacement(p.position[i], p.position[j]);
+                let grad = k.gradient(d);
+                rho += p.mass[j] * k.w(length(d));
+                for a in 0..3 {
+                    gradient[a] += p.mass[j] * grad[a];
+                }
+                if !p.boundary[j] {
+                    squares += p.mass[i] * p.mass[j] * dot(grad, grad);
+                }
+            }
+            let denominator = dot(gradient, gradient) + squares;
+            (rho, if denominator > 0.0 { rho / denominator } else { 0.0 })
+        })
+        .unzip()
+}
+
+/// D rho_i / Dt = sum_j m_j (v_i - v_j) . grad W_ij (boundary particles at rest).
+pub fn density_change_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return 0.0;
+            }
+            neighbours[i]
+                .iter()
+                .map(|&j| {
+                    let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
+                    let v_j = if p.boundary[j] { [0.0; 3] } else { p.velocity[j] };
+                    p.mass[j] * dot(sub(p.velocity[i], v_j), grad)
+                })
+                .sum()
+        })
+        .collect()
+}
+
+/// `dfsph_stiffness`: each particle's error (the density solve's predicted
+/// excess, or the divergence solve's compression over one step) and the
+/// stiffness e alpha / dt^2 that removes it, for the velocities in `p`.
+pub fn stiffness(
+    model: &Model,
+    p: &Particles,
+    neighbours: &[Vec<usize>],
+    (density, alpha): (&[f64], &[f64]),
+    dt: f64,
+    divergence: bool,
+) -> (Vec<f64>, Vec<f64>) {
+    let rate = density_change_rate(model, p, neighbours);
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return (0.0, 0.0);
+            }
+            let source = if divergence { 0.0 } else { density[i] - model.rest_density };
+            let error = (source + dt * rate[i]).max(0.0);
+            (error, error * alpha[i] / (dt * dt))
+        })
+        .unzip()
+}
+
+/// `dfsph_velocity`: the velocities after the stiffness `kappa` acted for dt.
+pub fn velocity(
+    model: &Model,
+    p: &Particles,
+    neighbours: &[Vec<usize>],
+    density: &[f64],
+    kappa: &[f64],
+    dt: f64,
+) -> Vec<[f64; 3]> {
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return [0.0; 3];
+            }
+            let k_i = kappa[i] / density[i];
+            let mut v = p.velocity[i];
+            for &j in &neighbours[i] {
+                let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
+                let s = if p.boundary[j] { k_i } else { k_i + kappa[j] / density[j] };
+                for a in 0..3 {
+                    v[a] -= dt * p.mass[j] * s * grad[a];
+                }
+            }
+            v
+        })
+        .collect()
+}
