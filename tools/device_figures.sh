@@ -11,6 +11,10 @@
 #   with `--features salva`; their wall time is in the logs).
 # PART `validate`: sph validate all.
 # PART `convergence`: sph validate convergence (every case over its ladder).
+# PART `dfsph`: wall seconds per simulated second of the 3D dam break at 1M
+#   fluid particles (0.5 s), weakly compressible and DFSPH; the 2D dam break
+#   of both (and the thesis model) at a/dp 25, 50 and 100 to T = 6 with
+#   their front errors; the DFSPH bench with its iterations per step.
 # PART `baseline`: the bench commands an older binary (before `--searches`)
 #   understands, to compare within one lease, on that binary's scene files
 #   (the folder in BASE_SCENES, default data/scenes).
@@ -60,6 +64,15 @@ validate)
 convergence)
     step convergence validate convergence --device "$device" --out "$out/validate"
     ;;
+dfsph)
+    for scene in dam_break_3d dam_break_3d_dfsph; do
+        step "run_$scene" run "data/scenes/$scene.ron" --device "$device" --spacing 0.0063 --until 0.5 --every 0.25 \
+            --overwrite --out "$out/$scene"
+    done
+    step validate_dam_break validate dam-break --device "$device" --out "$out/validate_dfsph"
+    step bench_dfsph bench --device "$device" --scene data/scenes/dam_break_3d_dfsph.ron --sizes 130000,1000000 \
+        --steps 20 --warmup 5 --searches cell-list,octant-map --csv "$out/bench_dfsph.csv"
+    ;;
 baseline)
     scenes=${BASE_SCENES:-data/scenes}
     base_spheric=(--scene "$scenes/spheric_test2.ron" --sizes 675400,3126000 --steps 20 --warmup 5)
@@ -69,7 +82,7 @@ baseline)
     step base_run_2d run "$scenes/dam_break_2d.ron" --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph or baseline" >&2
     exit 1
     ;;
 esac

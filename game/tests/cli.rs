@@ -494,3 +494,47 @@ fn the_shipped_data_is_found_from_another_folder() {
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
     assert!(out.join("hydrostatic/errors.csv").exists());
 }
+
+#[test]
+fn a_dfsph_run_counts_its_iterations_and_an_unconverged_solve_is_reported() {
+    let (dir, mut command) = run_into(
+        "dfsph",
+        &["data/scenes/dam_break_2d_dfsph.ron", "--spacing", "0.05", "--until", "0.3", "--every", "0.3"],
+    );
+    let out = command.output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let solver = &summary["pressure_solver"];
+    assert_eq!(solver["steps"], summary["steps"], "{summary}");
+    assert!(solver["density_iterations_mean"].as_f64().unwrap() >= 1.0, "{summary}");
+    assert!(solver["density_iterations_max"].as_u64().unwrap() >= 2, "{summary}");
+    assert!(solver["divergence_iterations_mean"].as_f64().is_some(), "{summary}");
+
+    // one iteration a solve and a fixed step: the block's impact on the floor stops the run
+    let scene = out_dir("dfsph-one-iteration-scene");
+    std::fs::create_dir_all(&scene).unwrap();
+    let file = scene.join("falling_block.ron");
+    std::fs::write(
+        &file,
+        r#"Scene(
+            name: "falling_block", dimensions: 2,
+            domain: (min: (0.0, 0.0, 0.0), max: (0.5, 0.7, 0.0)), spacing: 0.025,
+            fluid: [(min: (0.1, 0.2, 0.0), max: (0.4, 0.5, 0.0))],
+            physics: (smoothing_length: Spacings(1.5), kernel: Wendland,
+                      pressure: Dfsph(max_iterations: 1), viscosity: Morris(dynamic_viscosity: 0.5),
+                      walls: BoundaryParticles(layers: 3), time_step: Fixed(0.004)),
+        )"#,
+    )
+    .unwrap();
+    let (dir, mut command) = run_into("dfsph-unconverged", &[file.to_str().unwrap(), "--until", "1.0"]);
+    let out = command.output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert!(text.contains("the DFSPH density solve did not converge"), "{text}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "unstable", "{summary}");
+    assert_eq!(summary["check"], "solver", "{summary}");
+    assert!(summary["time"].as_f64().unwrap() > 0.1, "it failed at the impact, not before: {summary}");
+}

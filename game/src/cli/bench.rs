@@ -11,7 +11,7 @@ use crate::output::OutputError;
 use crate::plot::{Axes, ChartText, Series, line_chart};
 use crate::scene::load_scene_at;
 use crate::scene::{CellOrder, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
-use crate::sph::{Simulation, Stage, StageTimings, Tuning};
+use crate::sph::{Simulation, SolverStats, Stage, StageTimings, Tuning};
 
 /// A neighbour search (and, for the cell list, how the passes are made) to time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -120,6 +120,8 @@ struct Row {
     wall_ms: f64,
     bytes: u64,
     overflow: u32,
+    /// DFSPH's iterations over the timed steps.
+    solver: Option<SolverStats>,
 }
 
 impl Row {
@@ -188,6 +190,15 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, GameError> {
             if row.overflow > 0 {
                 let cap = scene.physics.neighbour_list_length().unwrap_or(0);
                 println!("          ({} particles hit neighbours_to_find = {cap})", row.overflow);
+            }
+            if let Some(s) = &row.solver {
+                println!(
+                    "          (DFSPH iterations per step: density solve {:.1} mean, {} most; divergence solve {:.1} mean, {} most)",
+                    s.density_iterations_mean,
+                    s.density_iterations_max,
+                    s.divergence_iterations_mean,
+                    s.divergence_iterations_max
+                );
             }
             rows.push(row);
         }
@@ -264,6 +275,7 @@ fn time(
         wall_ms,
         bytes: sim.device_bytes(),
         overflow: sim.pipeline().overflow()?,
+        solver: sim.solver_stats().copied(),
     })
 }
 
