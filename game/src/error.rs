@@ -35,7 +35,7 @@ pub enum GameError {
     Peer(#[from] crate::peer::PeerError),
     #[error(transparent)]
     Watch(#[from] engine::watch::WatchError),
-    #[error("{0} (without a display, use `sph run SCENE --headless`)")]
+    #[error("{0} (without a display, use `sph run SCENE`, which needs none)")]
     App(#[from] AppError),
     #[error("{}: {source}", .path.display())]
     Checkpoint {

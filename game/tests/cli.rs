@@ -79,7 +79,7 @@ fn check_prints_compiler_style_errors_and_exits_1() {
 #[test]
 fn run_writes_frames_summary_and_preview() {
     let (dir, mut command) =
-        run_into("run", &["data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "6", "--spacing", "0.05"]);
+        run_into("run", &["data/scenes/hydrostatic_tank.ron", "--steps", "6", "--spacing", "0.05"]);
     let out = command.output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("frame_00000.csv")).unwrap();
@@ -115,8 +115,7 @@ fn run_writes_frames_summary_and_preview() {
 
 #[test]
 fn vtk_frames_open_as_legacy_poly_data() {
-    let (dir, mut command) =
-        run_into("vtk", &["data/scenes/taylor_green.ron", "--headless", "--steps", "2", "--format", "vtk"]);
+    let (dir, mut command) = run_into("vtk", &["data/scenes/taylor_green.ron", "--steps", "2", "--format", "vtk"]);
     let out = command.output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let vtk = std::fs::read_to_string(dir.join("frame_00000.vtk")).unwrap();
@@ -125,7 +124,7 @@ fn vtk_frames_open_as_legacy_poly_data() {
 
 #[test]
 fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
-    let out = sph().args(["run", "tests/fixtures/bad_scenes/fluid_outside_box.ron", "--headless"]).output().unwrap();
+    let out = sph().args(["run", "tests/fixtures/bad_scenes/fluid_outside_box.ron"]).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stderr);
     assert!(text.contains("fluid_outside_box.ron:8:5: fluid:"), "{text}");
@@ -133,8 +132,7 @@ fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
 
 #[test]
 fn a_time_step_far_too_long_is_reported_unstable_with_exit_3() {
-    let (dir, mut command) =
-        run_into("unstable", &["data/scenes/dam_break_2d.ron", "--headless", "--dt", "0.004", "--until", "0.5"]);
+    let (dir, mut command) = run_into("unstable", &["data/scenes/dam_break_2d.ron", "--dt", "0.004", "--until", "0.5"]);
     let out = command.output().unwrap();
     assert_eq!(out.status.code(), Some(3));
     let text = String::from_utf8_lossy(&out.stderr);
@@ -178,7 +176,7 @@ fn convergence_runs_its_own_ladders_and_says_so() {
 
 #[test]
 fn cfl_needs_an_adaptive_scene() {
-    let out = sph().args(["run", "data/scenes/thesis_default.ron", "--headless", "--cfl", "0.3"]).output().unwrap();
+    let out = sph().args(["run", "data/scenes/thesis_default.ron", "--cfl", "0.3"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--cfl needs a scene with an adaptive time step"));
 }
@@ -186,10 +184,8 @@ fn cfl_needs_an_adaptive_scene() {
 #[test]
 fn run_without_egl_draws_the_cpu_preview_and_says_so() {
     // glvnd's EGL with no vendor library finds no device.
-    let (dir, mut command) = run_into(
-        "run_no_egl",
-        &["data/scenes/hydrostatic_tank.ron", "--headless", "--steps", "2", "--spacing", "0.05"],
-    );
+    let (dir, mut command) =
+        run_into("run_no_egl", &["data/scenes/hydrostatic_tank.ron", "--steps", "2", "--spacing", "0.05"]);
     let out = command.env("__EGL_VENDOR_LIBRARY_FILENAMES", dir.join("no_such_vendor.json")).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
@@ -208,7 +204,7 @@ fn app_without_a_display_fails_with_a_message_not_a_panic() {
         .expect("sph runs");
     let text = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{text}");
-    assert!(text.contains("no window system") && text.contains("--headless"), "{text}");
+    assert!(text.contains("no window system") && text.contains("use `sph run SCENE`"), "{text}");
     assert!(!text.contains("panicked"), "{text}");
 }
 
@@ -406,6 +402,8 @@ fn check_states_what_a_scene_needs_of_a_device_without_one() {
     let out = sph().args(["check", "data/scenes/dam_break_2d.ron"]).output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("ok (scene): at most 1250 fluid") && text.contains("MiB of device memory"), "{text}");
+    // the adaptive step's acoustic limit, 0.2 h / c0 with h = 0.03 m and c0 = 44.3 m/s
+    assert!(text.contains("time step 1.354e-4 s (adaptive, at most), about 7383 steps per simulated second"), "{text}");
     // the 3D dam break at 1 mm: a quarter of a billion particles, over 8 GiB
     let dir = out_dir("check-memory");
     std::fs::create_dir_all(&dir).unwrap();
@@ -537,4 +535,27 @@ fn a_dfsph_run_counts_its_iterations_and_an_unconverged_solve_is_reported() {
     assert_eq!(summary["outcome"], "unstable", "{summary}");
     assert_eq!(summary["check"], "solver", "{summary}");
     assert!(summary["time"].as_f64().unwrap() > 0.1, "it failed at the impact, not before: {summary}");
+}
+
+#[test]
+fn quiet_prints_only_a_failure_and_verbose_adds_the_kernel_options() {
+    let (dir, mut command) =
+        run_into("quiet", &["-q", "data/scenes/hydrostatic_tank.ron", "--steps", "3", "--spacing", "0.05"]);
+    let out = command.output().unwrap();
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "", "-q prints nothing for a run that went well");
+    assert!(dir.join("summary.json").exists());
+    let (_, mut command) =
+        run_into("verbose", &["-v", "data/scenes/hydrostatic_tank.ron", "--steps", "3", "--spacing", "0.05"]);
+    let text = String::from_utf8_lossy(&command.output().unwrap().stderr).into_owned();
+    assert!(text.contains("kernel options: -D ") && text.contains("EOS_TAIT"), "{text}");
+    assert!(text.contains("3 steps, "), "-v keeps the results: {text}");
+    let (_, mut command) = run_into("quiet-unstable", &["data/scenes/dam_break_2d.ron", "-q", "--dt", "0.004"]);
+    let out = command.output().unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(text.lines().count(), 1, "-q prints the failure alone: {text}");
+    assert!(text.starts_with("unstable at step "), "{text}");
+    let out = sph().args(["-q", "-v", "devices"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "-q and -v conflict");
 }

@@ -49,7 +49,8 @@ pub fn check_file(file: &Path, actors: &mut World) -> Result<(&'static str, Stri
 const DEVICE_SIZES_GIB: [f64; 2] = [80.0, 8.0];
 
 /// What a scene needs on the device (`sph run` refuses it on a device with
-/// less than 90% of that free), against the stated device sizes.
+/// less than 90% of that free), against the stated device sizes, and the
+/// time step it is expected to take (as DualSPHysics's GenCase reports).
 fn memory(scene: &scene::Scene) -> String {
     let estimate = MemoryEstimate::of(scene);
     let gib = estimate.bytes as f64 / (1u64 << 30) as f64;
@@ -57,12 +58,19 @@ fn memory(scene: &scene::Scene) -> String {
         .iter()
         .map(|&size| format!("{} a {size:.0} GiB device", if gib <= 0.9 * size { "fits" } else { "does not fit" }))
         .collect();
+    let dt = scene.expected_time_step();
     format!(
-        "at most {} fluid + {} boundary particles, {:.1} MiB of device memory; {}",
+        "at most {} fluid + {} boundary particles, {:.1} MiB of device memory; {}; time step {dt:.3e} s ({}), \
+         about {:.0} steps per simulated second",
         estimate.counts.fluid,
         estimate.counts.boundary,
         estimate.bytes as f64 / (1u64 << 20) as f64,
-        fits.join(", ")
+        fits.join(", "),
+        match scene.physics.time_step {
+            scene::TimeStep::Fixed(_) => "fixed",
+            scene::TimeStep::Adaptive { .. } => "adaptive, at most",
+        },
+        scene.expected_steps(1.0)
     )
 }
 

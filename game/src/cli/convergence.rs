@@ -3,6 +3,7 @@
 //! chart of each quantity's error (or change, `Judged::SelfConvergence`)
 //! against the spacing with its observed order, and `convergence.csv`.
 
+use super::verbosity::say;
 use std::fmt::Write as _;
 
 use engine::compute::OpenCLSystem;
@@ -109,7 +110,7 @@ pub fn convergence(cl: &OpenCLSystem, args: &ValidateArgs) -> Result<bool, GameE
         print!("{table}");
         table.clear();
     }
-    eprintln!("wrote {}", dir.display());
+    say!("wrote {}", dir.display());
     Ok(all_stable)
 }
 

@@ -12,6 +12,7 @@ mod resume;
 mod run;
 mod study;
 mod validate;
+pub mod verbosity;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -40,6 +41,12 @@ use crate::error::GameError;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Print only errors and the reason a run failed (no progress, notes or results).
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Also print what the step was built with (the model's kernel options).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
 }
 
 #[derive(Debug, Subcommand)]
@@ -87,6 +94,7 @@ fn percent(x: f64) -> String {
 }
 
 pub fn run_cli(cli: Cli) -> Result<ExitCode, GameError> {
+    verbosity::Verbosity::from_flags(cli.quiet, cli.verbose).set();
     match cli.command {
         None => Err(GameError::Usage("no command given (see `sph --help`)".into())),
         Some(Command::App(args)) => app::app(&args),

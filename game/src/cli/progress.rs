@@ -70,6 +70,11 @@ impl TermLike for LogLines {
 pub fn progress_bar(stop: Stop) -> ProgressBar {
     let (len, unit) = stop.progress_units();
     let bar = ProgressBar::new(len);
+    if !super::verbosity::shows(super::verbosity::Verbosity::Normal) {
+        // -q: no progress at all
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+        return bar;
+    }
     let template = if std::io::stderr().is_terminal() {
         format!("{{msg}} {{bar:40}} {{pos}}/{{len}} {unit} [{{elapsed_precise}}, eta {{eta}}]")
     } else {

@@ -3,6 +3,7 @@
 //! the simulation the frames written and the probe rows recorded so far,
 //! and the run taken up again from it.
 
+use super::verbosity::say;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
@@ -86,7 +87,7 @@ pub fn resume(
     frames.index = FrameIndex::load(dir, frames.written);
     probes.series = series;
     let sim = Simulation::resume(cl, scene, &saved)?;
-    eprintln!("resumed from {} at step {} (t = {:.6} s)", path.display(), sim.steps(), sim.time());
+    say!("resumed from {} at step {} (t = {:.6} s)", path.display(), sim.steps(), sim.time());
     Ok(sim)
 }
 

@@ -1,3 +1,4 @@
+use super::verbosity::{detail, say};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -26,9 +27,6 @@ use super::resume::{self, CheckpointWriter, Shared};
 pub struct RunArgs {
     /// The scene file (data/scenes/*.ron).
     pub scene: PathBuf,
-    /// Run without a window (`run` never opens one; `sph app` does).
-    #[arg(long)]
-    pub headless: bool,
     /// OpenCL device: a substring of "platform / device" (see `sph devices`).
     #[arg(long)]
     pub device: Option<String>,
@@ -92,7 +90,7 @@ fn with_time_step(mut scene: Scene, path: &Path, dt: Option<f64>, cfl: Option<f6
     Ok(scene)
 }
 
-/// `sph run SCENE --headless ...`.
+/// `sph run SCENE ...` (never a window: `sph app` opens one).
 pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     let scene = load_scene_at(&args.scene, args.spacing)?;
     let scene = with_time_step(scene, &args.scene, args.dt, args.cfl)?;
@@ -142,7 +140,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     }
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     if let Some(notice) = cl.notice() {
-        eprintln!("note: {notice}");
+        say!("note: {notice}");
     }
     // the fluid lives in a WaterModel, as the app's water actor holds it
     let context = GameContext { cl: Some(cl.clone()) };
@@ -150,7 +148,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     let mut model = WaterModel::with_scene(&context, settings, scene.clone(), &args.scene)?;
     let sim = model.simulation_mut().ok_or_else(|| GameError::Usage("the model was built without a device".into()))?;
     sim.pipeline_mut().enable_timings();
-    eprintln!(
+    detail!("kernel options: {}", sim.model().defines().options());
+    say!(
         "{}: {} fluid + {} boundary particles on {}",
         scene.name,
         sim.fluid_count(),
@@ -214,7 +213,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     if !matches!(end, End::Unstable(_)) {
         write_preview_png(&args.out.join("preview.png"), &sim.frame()?, &scene)?;
     }
-    eprintln!(
+    say!(
         "{} steps, {:.3} s simulated in {:.1} s ({:.3e} particle-steps/s); wrote {frames} frames to {}",
         summary.steps,
         summary.simulated_seconds,
@@ -224,7 +223,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     );
     let percent = |x: f64| format!("{:.2}%", 100.0 * x);
     match (summary.max_rarefaction, summary.mean_density_error) {
-        (Some(rarefaction), Some(mean)) => eprintln!(
+        (Some(rarefaction), Some(mean)) => say!(
             "density against rest: max compression {} (rho/rho0 - 1), max rarefaction {} (1 - rho/rho0, at free \
              surfaces), mean |rho/rho0 - 1| {}; {} particles escaped",
             percent(summary.max_compression),
@@ -232,7 +231,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
             percent(mean),
             summary.escaped_particles
         ),
-        _ => eprintln!(
+        _ => say!(
             "density against rest at the last state that passed the watch: max compression {}",
             percent(summary.max_compression)
         ),
@@ -245,7 +244,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
         );
     }
     if sim.retries() > 0 {
-        eprintln!("recovered: {} retries of a failed step with a halved time step", sim.retries());
+        say!("recovered: {} retries of a failed step with a halved time step", sim.retries());
     }
     match end {
         End::Finished => Ok(ExitCode::from(exit::DONE)),
@@ -332,7 +331,7 @@ fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), Ga
         match save_snapshot(partial, &view, frame.time, scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
             Ok(_) => Ok(()),
             Err(e @ (RenderError::NoEglDevice(_) | RenderError::NoContext(_) | RenderError::Incompatible(_))) => {
-                eprintln!("note: preview.png drawn on the CPU: {e}");
+                say!("note: preview.png drawn on the CPU: {e}");
                 Ok(write_preview(partial, frame, &scene.domain, scene.reference_speed())?)
             }
             Err(e) => Err(e.into()),

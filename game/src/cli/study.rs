@@ -1,6 +1,7 @@
 //! `sph study stability` and `sph study speed-accuracy`: sweeps over many
 //! runs, written as CSV and PNG charts, with a table on stdout.
 
+use super::verbosity::say;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -120,12 +121,12 @@ pub struct SpeedAccuracyArgs {
 fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, GameError> {
     let cl = OpenCLSystem::new(options.device.as_deref())?;
     if let Some(notice) = cl.notice() {
-        eprintln!("note: {notice}");
+        say!("note: {notice}");
     }
     if let Some(notice) = font_notice() {
-        eprintln!("note: {notice}");
+        say!("note: {notice}");
     }
-    eprintln!("device: {}", cl.device().label());
+    say!("device: {}", cl.device().label());
     std::fs::create_dir_all(out).map_err(OutputError::at(out))?;
     Ok(cl)
 }
@@ -356,7 +357,7 @@ fn stability(args: &StabilityArgs) -> Result<ExitCode, GameError> {
     }
     write(&args.out.join("stability.csv"), &csv)?;
     let rechecked = recheck_alarms(&cl, &maps, &stopped, args)?;
-    eprintln!("{} runs; wrote {}", runs + rechecked, args.out.display());
+    say!("{} runs; wrote {}", runs + rechecked, args.out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -513,7 +514,7 @@ fn speed_accuracy(args: &SpeedAccuracyArgs) -> Result<ExitCode, GameError> {
         pareto_chart(&args.out.join(format!("{}.png", case.name())), &text, &errors, &series, true)?;
     }
     write(&args.out.join("speed_accuracy.csv"), &csv)?;
-    eprintln!("wrote {}", args.out.display());
+    say!("wrote {}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }
 

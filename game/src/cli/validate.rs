@@ -1,6 +1,7 @@
 //! `sph validate CASE`: runs a validation case at several resolutions and
 //! models, writes CSV and PNG plots into its folder and prints the errors.
 
+use super::verbosity::say;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -92,9 +93,9 @@ pub fn validate(args: &ValidateArgs) -> Result<ExitCode, GameError> {
     }
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     if let Some(notice) = cl.notice() {
-        eprintln!("note: {notice}");
+        say!("note: {notice}");
     }
-    eprintln!("device: {}", cl.device().label());
+    say!("device: {}", cl.device().label());
     if args.case == CaseName::Convergence {
         let converged = super::convergence::convergence(&cl, args)?;
         return Ok(super::exit::finished(converged));
@@ -166,7 +167,7 @@ fn validate_case(cl: &OpenCLSystem, case: Case, args: &ValidateArgs) -> Result<b
     }
     report.write(&dir)?;
     print!("{}", report.table);
-    eprintln!("wrote {}", dir.display());
+    say!("wrote {}", dir.display());
     Ok(report.stable)
 }
 

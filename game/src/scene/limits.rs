@@ -92,15 +92,21 @@ impl Scene {
         TIME_FLOOR * self.acoustic_time()
     }
 
-    /// The steps a run to `until` seconds is expected to take: at the fixed
-    /// step, or at the adaptive one's acoustic limit (its CFL number times
-    /// h / c0, its `max` if shorter).
-    pub fn expected_steps(&self, until: f64) -> f64 {
-        let dt = match self.physics.time_step {
+    /// The time step a run is expected to take (s): the fixed step, or the
+    /// adaptive one's limit at the scene's fastest signal (its CFL number
+    /// times h over the speed of sound, or DFSPH's fastest flow), its `max`
+    /// if shorter.
+    pub fn expected_time_step(&self) -> f64 {
+        match self.physics.time_step {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Adaptive { cfl, max } => (cfl * self.acoustic_time()).min(max),
-        };
-        until / dt
+        }
+    }
+
+    /// The steps a run to `until` seconds is expected to take at the
+    /// [`Scene::expected_time_step`].
+    pub fn expected_steps(&self, until: f64) -> f64 {
+        until / self.expected_time_step()
     }
 
     /// Every bound of this module (after the fields' own checks).
