@@ -38,6 +38,9 @@ pub struct ViewerKeys {
     pub scenes: Vec<Key>,
 }
 
+/// The most scene keys: one per shipped scene (13) and a few to spare.
+pub const MAX_SCENE_KEYS: usize = 16;
+
 impl Default for ViewerKeys {
     fn default() -> Self {
         use Key::*;
@@ -46,16 +49,21 @@ impl Default for ViewerKeys {
             color_field: C,
             info: F,
             walls: B,
-            scenes: vec![Digit1, Digit2, Digit3, Digit4, Digit5, Digit6, Digit7, Digit8, Digit9],
+            scenes: vec![
+                Digit1, Digit2, Digit3, Digit4, Digit5, Digit6, Digit7, Digit8, Digit9, Digit0, F1, F2, F3, F4,
+            ],
         }
     }
 }
 
 impl ViewerKeys {
-    /// Validates the keys (at most nine scene keys) and makes the component.
+    /// Validates the keys (at most [`MAX_SCENE_KEYS`] scene keys) and makes the component.
     pub fn build(self) -> Result<Self, ComponentError> {
-        if self.scenes.len() > 9 {
-            return Err(ComponentError::new("scenes", format!("at most 9 keys (got {})", self.scenes.len())));
+        if self.scenes.len() > MAX_SCENE_KEYS {
+            return Err(ComponentError::new(
+                "scenes",
+                format!("at most {MAX_SCENE_KEYS} keys (got {})", self.scenes.len()),
+            ));
         }
         Ok(self)
     }
@@ -103,7 +111,8 @@ mod tests {
         assert_eq!(keys.command(Key::C), Some(ViewerCommand::CycleColorField));
         assert_eq!(keys.command(Key::F), Some(ViewerCommand::ToggleInfo));
         assert_eq!(keys.command(Key::B), Some(ViewerCommand::ToggleBoundary));
-        assert_eq!(keys.command(Key::Digit0), None);
+        assert_eq!(keys.command(Key::Digit0), Some(ViewerCommand::SwitchScene(9)));
+        assert_eq!(keys.command(Key::F4), Some(ViewerCommand::SwitchScene(13)));
         assert_eq!(keys.command(Key::W), None, "camera keys are the camera's");
         let moved = ViewerKeys { info: Key::I, scenes: vec![Key::F1], ..ViewerKeys::default() };
         assert_eq!((moved.command(Key::I), moved.command(Key::F)), (Some(ViewerCommand::ToggleInfo), None));
