@@ -59,9 +59,13 @@ inline int solving(__global const StepRecord* record) {
 // Koschier's (2015, eq. 8; 2017, eq. 11) factor
 //   alpha_i = rho_i / (|sum_j m_j grad W_ij + sum_b Psi_b grad W_ib|^2 + m_i sum_j m_j |grad W_ij|^2),
 // the Jacobi step of kappa: the stiffness kappa_i changes the density at i
-// by -dt^2 kappa_i / alpha_i (alpha_i = 0 for a particle without
-// neighbours, which no stiffness can compress). The pressure of the state is that of the last density
-// solve, p_i = kappa_i rho_i.
+// by -dt^2 kappa_i / alpha_i. alpha_i = 0 where the denominator is under a
+// hundredth of a bulk particle's (DFSPH_DENOMINATOR_FLOOR, sph::Model): a
+// particle with few neighbours, or one inside a wall, where the boundary
+// gradients cancel and a stiffness would fling it (SPHERIC test 2's
+// obstacle sent one off at 3,500 m/s); the walls' faces in integrate hold
+// it instead. The pressure of the state is that of the last density solve,
+// p_i = kappa_i rho_i.
 __kernel void compute_dfsph_factor(__global const float4* position, __global float* density,
                                    __global float* pressure, __global float* factor,
                                    __global const uint* particle_id, __global const float* carried_stiffness,
@@ -85,7 +89,7 @@ __kernel void compute_dfsph_factor(__global const float4* position, __global flo
     END_FOR_EACH_NEIGHBOUR
     float denominator = dot(sum_grad, sum_grad) + sum_square;
     density[i] = rho;
-    factor[i] = denominator > 0.0f ? rho / denominator : 0.0f;
+    factor[i] = denominator > DFSPH_DENOMINATOR_FLOOR ? rho / denominator : 0.0f;
     pressure[i] = carried_stiffness[2 * particle_id[i]] * rho;
 }
 

@@ -103,18 +103,33 @@ impl Model {
         if !self.dfsph() {
             return 1.0;
         }
+        let sum: f64 = self.lattice_offsets().map(|d| self.kernel.w(super::reference::length(d))).sum();
+        1.0 / (sum * self.spacing.powi(self.grid.dimensions as i32))
+    }
+
+    /// The displacements of the initial lattice's points within reach of
+    /// the support from a point of it (itself included): a cube of them,
+    /// which the kernel clips.
+    fn lattice_offsets(&self) -> impl Iterator<Item = [f64; 3]> + '_ {
         let dp = self.spacing;
         let reach = (self.kernel.support_radius / dp).ceil() as i64;
         let z = if self.grid.dimensions == 3 { reach } else { 0 };
-        let mut sum = 0.0;
-        for i in -reach..=reach {
-            for j in -reach..=reach {
-                for k in -z..=z {
-                    sum += self.kernel.w(dp * ((i * i + j * j + k * k) as f64).sqrt());
-                }
-            }
-        }
-        1.0 / (sum * dp.powi(self.grid.dimensions as i32))
+        (-reach..=reach).flat_map(move |i| {
+            (-reach..=reach).flat_map(move |j| (-z..=z).map(move |k| [i as f64 * dp, j as f64 * dp, k as f64 * dp]))
+        })
+    }
+
+    /// The least denominator of DFSPH's factor alpha (kernels/dfsph.cl):
+    /// a hundredth of a bulk lattice particle's m^2 sum_j |grad W_ij|^2.
+    /// Below it a particle has too few neighbours, or sits among boundary
+    /// particles on all sides (their gradients cancel), for a stiffness to
+    /// move it without flinging it: it gets alpha = 0, and the walls'
+    /// faces (integrate) hold it.
+    pub fn dfsph_denominator_floor(&self) -> f64 {
+        let mass = self.rest_density * self.spacing.powi(self.grid.dimensions as i32) * self.volume_scale();
+        let squares: f64 =
+            self.lattice_offsets().map(|d| self.kernel.gradient(d)).map(|g| g.iter().map(|x| x * x).sum::<f64>()).sum();
+        0.01 * mass * mass * squares
     }
 
     /// Tait's B = c0^2 rho0 / gamma.
@@ -296,7 +311,8 @@ impl Model {
         d.set("PRESSURE_DFSPH", self.dfsph() as u32);
         if let PressureSolver::Dfsph { density_tolerance, divergence_tolerance, max_iterations } = self.pressure_solver
         {
-            d.set_float("DENSITY_TOLERANCE", density_tolerance)
+            d.set_float("DFSPH_DENOMINATOR_FLOOR", self.dfsph_denominator_floor())
+                .set_float("DENSITY_TOLERANCE", density_tolerance)
                 .set_float("DIVERGENCE_TOLERANCE", divergence_tolerance)
                 .set("MAX_ITERATIONS", max_iterations);
         }

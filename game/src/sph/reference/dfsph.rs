@@ -29,7 +29,7 @@ pub fn factor(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f
                 }
             }
             let denominator = dot(gradient, gradient) + squares;
-            (rho, if denominator > 0.0 { rho / denominator } else { 0.0 })
+            (rho, if denominator > model.dfsph_denominator_floor() { rho / denominator } else { 0.0 })
         })
         .unzip()
 }
