@@ -36,6 +36,11 @@ impl Headless {
 
     /// As `sph app --spacing`.
     fn with_spacing(spacing: Option<f64>) -> Self {
+        Self::with_options(spacing, None)
+    }
+
+    /// As `sph app --spacing --substeps`.
+    fn with_options(spacing: Option<f64>, substeps: Option<u32>) -> Self {
         let setup = AppSetup {
             actors_dir: data("actors"),
             scene: None,
@@ -45,6 +50,7 @@ impl Headless {
             capture: None,
             watch: None,
             spacing,
+            substeps,
         };
         let app = WaterGame::load(setup).expect("the shipped actors load on PoCL");
         let gl = OpenGLSystem::headless(SIZE.0, SIZE.1).expect("a headless EGL context (Mesa)");
@@ -123,6 +129,22 @@ fn a_coarser_spacing_holds_for_the_scene_shown_and_the_scenes_switched_to() {
     coarse.frame();
     coarse.frame();
     assert_eq!(fluid(&coarse).0, 2.0 * spacing);
+}
+
+#[test]
+fn substeps_from_the_command_line_set_the_steps_of_a_frame() {
+    let steps = |app: &Headless| {
+        let water = app.app.game().actors().water;
+        let model = app.app.world().get::<game::components::WaterModel>(water).expect("a model");
+        model.simulation().expect("a simulation on PoCL").steps()
+    };
+    for substeps in [1, 7] {
+        let mut app = Headless::with_options(None, Some(substeps));
+        let before = steps(&app);
+        app.frame();
+        app.frame();
+        assert_eq!(steps(&app) - before, 2 * substeps as u64, "--substeps {substeps}");
+    }
 }
 
 #[test]

@@ -54,6 +54,7 @@ impl Workspace {
             capture: None,
             watch: Some(Duration::ZERO),
             spacing: None,
+            substeps: None,
         };
         WaterGame::load(setup).expect("the copied actors load on PoCL")
     }

@@ -18,7 +18,8 @@ use engine::render::OpenGLSystem;
 use super::live_edit::{ACTOR_FILES, LiveEdit};
 use super::{Capture, SceneList, WaterView};
 use crate::components::{
-    GameActorFactory, GameContext, ViewerCommand, ViewerKeys, WaterLogic, WaterModel, WaterRender, step_fluid,
+    GameActorFactory, GameContext, ViewerCommand, ViewerKeys, WaterLogic, WaterLogicDef, WaterModel, WaterRender,
+    step_fluid,
 };
 use crate::error::GameError;
 use crate::events::{ColorFieldChanged, DataRejected, SceneLoaded, SimulationUnstable, WallsShown};
@@ -42,6 +43,10 @@ pub struct AppSetup {
     pub watch: Option<Duration>,
     /// A particle spacing every scene shown is set to (`sph app --spacing`).
     pub spacing: Option<f64>,
+    /// SPH steps per drawn frame in place of the water actor's
+    /// `substeps_per_frame` (`sph app --substeps`; a live edit of the actor
+    /// file takes over again).
+    pub substeps: Option<u32>,
 }
 
 /// The actors the app is made of.
@@ -94,6 +99,10 @@ impl WaterGame {
             if setup.spacing.is_some() {
                 model.set_spacing(setup.spacing)?;
             }
+        }
+        if let (Some(substeps), Some(logic)) = (setup.substeps, world.get_mut::<WaterLogic>(water)) {
+            let settings = WaterLogicDef { substeps_per_frame: substeps, ..logic.settings().clone() };
+            logic.apply_settings(settings);
         }
         let keys = world.get::<ControlKeys>(controls).copied().unwrap_or_default();
         let live_edit = match setup.watch {

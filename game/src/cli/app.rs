@@ -32,6 +32,10 @@ pub struct AppArgs {
     /// step scale with it.
     #[arg(long)]
     pub spacing: Option<f64>,
+    /// SPH steps per drawn frame (the water actor's `substeps_per_frame`
+    /// otherwise): fewer keep a slow device's frames coming.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub substeps: Option<u32>,
     /// Do not wait for the vertical blank (run as fast as possible).
     #[arg(long)]
     pub no_vsync: bool,
@@ -52,6 +56,7 @@ pub fn app(args: &AppArgs) -> Result<ExitCode, GameError> {
         capture: args.capture.clone().map(|dir| Capture { dir, every: args.capture_every }),
         watch: args.watch.then_some(QUIET),
         spacing: args.spacing,
+        substeps: args.substeps,
     };
     let app = WaterGame::load(setup)?;
     let window = WindowSettings { title: "sph".into(), width: args.width, height: args.height, vsync: !args.no_vsync };
