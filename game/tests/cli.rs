@@ -559,3 +559,28 @@ fn quiet_prints_only_a_failure_and_verbose_adds_the_kernel_options() {
     let out = sph().args(["-q", "-v", "devices"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2), "-q and -v conflict");
 }
+
+#[test]
+fn walls_are_written_once_in_the_frames_format() {
+    let (dir, mut command) = run_into(
+        "walls",
+        &["data/scenes/spheric_test2.ron", "--spacing", "0.1", "--steps", "2", "--walls", "--format", "csv"],
+    );
+    let out = command.output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(dir.join("walls.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("id,x,y,z,vx,vy,vz,density,pressure,mass"));
+    let points: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect::<Vec<f64>>()).collect();
+    assert!(points.len() > 1000, "{} boundary particles", points.len());
+    // the tank's walls lie outside the domain 3.22 x 1.0 x 1.0 m; the box's particles inside it
+    let outside =
+        |p: &Vec<f64>| !(0.0..=3.22).contains(&p[1]) || !(0.0..=1.0).contains(&p[2]) || !(0.0..=1.0).contains(&p[3]);
+    let inside = points.iter().filter(|p| !outside(p)).count();
+    assert!(inside > 0 && inside < points.len(), "{inside} of {} inside the domain (the obstacle)", points.len());
+    assert!(points.iter().all(|p| p[9] > 0.0 && p[7] == 1000.0), "every point has its mass and rest density");
+    // a second run into the same folder counts walls.csv as an output
+    let again =
+        sph().args(["run", "data/scenes/spheric_test2.ron", "--steps", "1", "--out"]).arg(&dir).output().unwrap();
+    assert_eq!(again.status.code(), Some(2), "{}", String::from_utf8_lossy(&again.stderr));
+}

@@ -62,6 +62,10 @@ pub struct RunArgs {
     /// Run even when the run is expected to take more than 10^8 steps.
     #[arg(long)]
     pub force: bool,
+    /// Also write the boundary particles (walls and obstacles) once, as
+    /// `walls.csv` / `.vtp` / `.vtk` in the frames' format.
+    #[arg(long)]
+    pub walls: bool,
     /// Write `checkpoint.bin` into `--out` every this many simulated seconds.
     #[arg(long)]
     pub checkpoint_every: Option<f64>,
@@ -162,6 +166,11 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
         (_, Some(t)) => Stop::Time(t),
         (None, None) => unreachable!("a default stop time is set above"),
     };
+    if args.walls {
+        let walls = sim.boundary_frame()?;
+        let path = args.format.write_named(&args.out, "walls", &walls)?;
+        say!("wrote {} ({} boundary particles)", path.display(), walls.position.len());
+    }
     let progress = progress_bar(stop);
     interrupt::stop_on_signals();
     let started = Instant::now();
@@ -265,8 +274,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
 
 /// The files a run writes into its folder (frames, probes, summary, preview).
 fn is_run_output(name: &str) -> bool {
-    let frame = name.starts_with("frame_") && [".csv", ".vtp", ".vtk"].iter().any(|ext| name.ends_with(ext));
-    frame
+    let points = |stem: &str| name.starts_with(stem) && [".csv", ".vtp", ".vtk"].iter().any(|ext| name.ends_with(ext));
+    points("frame_")
+        || points("walls.")
         || matches!(name, "summary.json" | "probes.csv" | "preview.png" | "checkpoint.bin" | INDEX_CSV | INDEX_PVD)
         || name.contains(".partial")
 }

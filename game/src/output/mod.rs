@@ -52,12 +52,17 @@ pub enum FrameFormat {
 impl FrameFormat {
     /// Writes `frame` as `frame_NNNNN.csv` / `.vtp` / `.vtk` in `dir`.
     pub fn write(self, dir: &Path, index: usize, frame: &Frame) -> Result<PathBuf, OutputError> {
+        self.write_named(dir, &format!("frame_{index:05}"), frame)
+    }
+
+    /// Writes `frame` as `NAME.csv` / `.vtp` / `.vtk` in `dir`.
+    pub fn write_named(self, dir: &Path, name: &str, frame: &Frame) -> Result<PathBuf, OutputError> {
         let (ext, write): (&str, FrameWriter) = match self {
             FrameFormat::Csv => ("csv", write_csv),
             FrameFormat::Vtp => ("vtp", write_vtp),
             FrameFormat::Vtk => ("vtk", write_vtk),
         };
-        let path = dir.join(format!("frame_{index:05}.{ext}"));
+        let path = dir.join(format!("{name}.{ext}"));
         write(&path, frame)?;
         Ok(path)
     }

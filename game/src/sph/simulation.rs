@@ -538,6 +538,24 @@ impl Simulation {
         }
         Ok(frame)
     }
+
+    /// The boundary particles (walls and obstacles) as a frame, in the order
+    /// the device stores them: at rest, at rest density and without
+    /// pressure of their own, each with the mass its neighbours see
+    /// (Akinci's weight with summation density).
+    pub fn boundary_frame(&self) -> Result<Frame, SimulationError> {
+        let stored = self.pipeline.read(|b| &b.boundary_position)?;
+        let n = self.pipeline.boundary_count();
+        let points = &stored[..n.min(stored.len())];
+        Ok(Frame {
+            time: self.time,
+            position: points.iter().map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect(),
+            velocity: vec![[0.0; 3]; points.len()],
+            density: vec![self.model.rest_density; points.len()],
+            pressure: vec![0.0; points.len()],
+            mass: points.iter().map(|&p| mass_of(p.into()) as f64).collect(),
+        })
+    }
 }
 
 /// One step: move, find the neighbours of the moved state, its forces and
