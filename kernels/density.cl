@@ -47,8 +47,8 @@ __kernel void compute_boundary_volume(__global float4* boundary_position, __glob
 
 #if DENSITY_CONTINUITY
 // The continuity equation (Monaghan 1992), d rho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij
-// + sum_b w_b v_i . grad W_ib (boundary particles at rest, whose w_b W_ib is
-// their share of rho_i), plus Molteni & Colagrossi's (2009) diffusion over
+// + sum_b w_b (v_i - v_b) . grad W_ib (v_b a moving obstacle's velocity;
+// a boundary particle's w_b W_ib is its share of rho_i), plus Molteni & Colagrossi's (2009) diffusion over
 // fluid neighbours
 //     delta h c0 sum_j 2 (rho_ji - rho_ji^H) (x_j - x_i) . grad W_ij / (r^2 + 0.01 h^2) m_j / rho_j
 // where rho_ji^H = rho0 g . (x_j - x_i) / c0^2 is the hydrostatic part of the
@@ -103,7 +103,7 @@ __kernel void compute_density_rate(__global const float4* position, __global con
         rate += rate_term(mass_of(p_j), v_i - velocity[j].xyz, grad) + diffusion_term(mass_of(p_j), rho_i, density[j], d, grad);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
-        rate += rate_term(mass_of(p_b), v_i, kernel_grad(d, r));
+        rate += rate_term(mass_of(p_b), v_i - WALL_VELOCITY(b), kernel_grad(d, r));
     END_FOR_EACH_NEIGHBOUR
     float rho = advanced_density(rho_i, rate, record, advance);
     new_density[i] = rho;
@@ -145,9 +145,10 @@ __kernel void compute_interaction(__global const float4* position, __global cons
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
         float3 grad = kernel_grad(d, r);
         float4 wall = boundary_wall[b];
-        rate += rate_term(mass_of(p_b), v_i, grad);
-        a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_i, d, wall.xyz) * grad;
-        a += wall_viscosity_term(mass_of(p_b), rho_i, v_i, d, r, grad, wall);
+        float3 v_ib = v_i - WALL_VELOCITY(b);
+        rate += rate_term(mass_of(p_b), v_ib, grad);
+        a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_ib, d, wall.xyz) * grad;
+        a += wall_viscosity_term(mass_of(p_b), rho_i, v_ib, d, r, grad, wall);
     END_FOR_EACH_NEIGHBOUR
     float rho = advanced_density(rho_i, rate, record, advance);
     new_density[i] = rho;

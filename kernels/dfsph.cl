@@ -46,13 +46,13 @@ inline int solving(__global const StepRecord* record) {
 
 // The density change rate the velocities make at particle i (the
 // continuity equation, Monaghan 1992): D rho_i / Dt = sum_j m_j (v_i - v_j)
-// . grad W_ij + sum_b Psi_b v_i . grad W_ib.
+// . grad W_ij + sum_b Psi_b (v_i - v_b) . grad W_ib.
 #define DENSITY_RATE(i, p_i, v_i, rate)                                                                       \
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)                                                            \
         rate += mass_of(p_j) * dot(v_i - velocity[j].xyz, kernel_grad(d, r));                                 \
     END_FOR_EACH_NEIGHBOUR                                                                                    \
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)                                                         \
-        rate += mass_of(p_b) * dot(v_i, kernel_grad(d, r));                                                   \
+        rate += mass_of(p_b) * dot(v_i - WALL_VELOCITY(b), kernel_grad(d, r));                                \
     END_FOR_EACH_NEIGHBOUR
 
 // rho_i = m_i W(0) + sum_j m_j W_ij + sum_b Psi_b W_ib, and Bender &

@@ -1,7 +1,8 @@
 // Accelerations of the fluid particles: gravity, and over the neighbours
 // the pressure (pressure_term.cl), the viscosity (viscosity_term.cl) and the
 // walls' pressure and viscosity (wall_pressure_term, wall_viscosity_term),
-// each term in its own file. With DFSPH the pressure is its solver's
+// each term in its own file; the wall terms take the velocity relative to
+// the wall (a moving obstacle's, motion.cl). With DFSPH the pressure is its solver's
 // (dfsph.cl), and this pass finds the other accelerations only.
 __kernel void compute_acceleration(__global const float4* position, __global const float4* velocity,
                                    __global const float* density, __global const float* pressure,
@@ -24,10 +25,11 @@ __kernel void compute_acceleration(__global const float4* position, __global con
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
         float3 grad = kernel_grad(d, r);
         float4 wall = boundary_wall[b];
+        float3 v_ib = v_i - WALL_VELOCITY(b);
 #if !PRESSURE_DFSPH
-        a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_i, d, wall.xyz) * grad;
+        a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_ib, d, wall.xyz) * grad;
 #endif
-        a += wall_viscosity_term(mass_of(p_b), rho_i, v_i, d, r, grad, wall);
+        a += wall_viscosity_term(mass_of(p_b), rho_i, v_ib, d, r, grad, wall);
     END_FOR_EACH_NEIGHBOUR
     acceleration[i] = (float4)(a, 0.0f);
 }

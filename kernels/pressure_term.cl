@@ -15,7 +15,7 @@ inline float pressure_term(float m_j, float p_i, float rho_i, float p_j, float r
 }
 
 // From boundary particle b (weight w_b) at d = x_i - x_b, for fluid
-// particle i with velocity v_i.
+// particle i with velocity v_i relative to the wall (its obstacle may move).
 //   Summation density: Akinci et al.'s (2012) term -w_b p_i / rho_i^2 grad W,
 //   w_b = Psi_b (density.cl).
 //   Continuity density: the boundary particle enters the same sum as the

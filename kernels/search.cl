@@ -9,7 +9,8 @@
 // r = |d| < SUPPORT_RADIUS, d = x_i - x_j by the minimum image, p_j its
 // position (w: mass), boundary_wall[b] the boundary particle's wall site
 // (xyz: the wall's unit normal into the fluid, w: its depth below the wall's
-// surface). `continue` in the body skips to the next neighbour.
+// surface), WALL_VELOCITY(b) its velocity. `continue` in the body skips to
+// the next neighbour.
 // The kernel takes NEIGHBOUR_SEARCH_ARGS and `position`, `particle_count`.
 //
 // NEIGHBOUR_SEARCH_OCTANT_MAP (the thesis): the lists neighbour_map stored,
@@ -22,8 +23,17 @@
 
 #define NEIGHBOUR_SEARCH_ARGS                                                                                 \
     __global const float4 *boundary_position, __global const float4 *boundary_wall,                          \
-        __global const uint *cell_start, __global const uint *boundary_cell_start,                           \
-        __global const uint *neighbours, __global const uint2 *neighbour_count
+        __global const float4 *boundary_velocity, __global const uint *cell_start,                           \
+        __global const uint *boundary_cell_start, __global const uint *neighbours,                           \
+        __global const uint2 *neighbour_count
+
+// The velocity of boundary particle b: its obstacle's, when it moves
+// (motion.cl); walls at rest are read as nothing at all.
+#if MOVING_BODIES
+#define WALL_VELOCITY(b) (boundary_velocity[b].xyz)
+#else
+#define WALL_VELOCITY(b) ((float3)(0.0f))
+#endif
 
 // Where the k-th neighbour of particle i is stored in the octant map:
 // interleaved (k-major) on GPUs, so the work-items of a group read

@@ -38,7 +38,8 @@ inline float3 viscosity_term(float3 d, float r, float3 grad, float3 v_ij, float 
 // with rho_b = rho_i and m_b = rho_i V_b (V_b = w_b / rho0) the fluid's
 // Morris term becomes
 //   a_v = sum_b 2 mu V_b (d . grad W_ib) / (rho_i (r^2 + 0.01 h^2)) beta v_i
-// with the fluid's physical dynamic viscosity mu (Laplacian or Morris).
+// with the fluid's physical dynamic viscosity mu (Laplacian or Morris); v_i
+// is relative to the wall (a moving obstacle drags the fluid along).
 inline float3 wall_viscosity_term(float w_b, float rho_i, float3 v_i, float3 d, float r, float3 grad, float4 wall) {
 #if WALL_NO_SLIP
     float d_i = fmax(dot(d, wall.xyz) - wall.w, 0.0f);

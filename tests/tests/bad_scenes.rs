@@ -163,3 +163,19 @@ fn dfsph_settings_and_the_model_it_needs() {
         assert!(message.starts_with(start), "{name}: {message}");
     }
 }
+
+#[test]
+fn motions_that_cannot_be_run() {
+    for (name, at, start) in [
+        ("motion_negative_period", (12, 69), "obstacles.period: must be a positive number"),
+        ("motion_leaves_domain", (12, 10), "obstacles.motion: the moving obstacle sweeps"),
+        ("motion_stop_before_start", (12, 64), "obstacles.stop: must be a time after start"),
+        ("motion_reflecting_walls", (12, 10), "obstacles.motion: a moving obstacle needs walls: BoundaryParticles"),
+        ("motion_intersects_fluid", (12, 10), "obstacles.motion: a moving obstacle must not overlap a fluid block"),
+        ("motion_misspelt", (12, 18), "Unexpected variant named `Sinusodial`"),
+    ] {
+        let (line, col, message) = refused(name);
+        assert_eq!((line, col), at, "{name}: {message}");
+        assert!(message.starts_with(start), "{name}: {message}");
+    }
+}

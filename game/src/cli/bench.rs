@@ -371,5 +371,6 @@ fn short(stage: Stage) -> &'static str {
         Stage::DfsphFactor => "factor",
         Stage::DivergenceSolve => "div_solve",
         Stage::DensitySolve => "rho_solve",
+        Stage::Bodies => "bodies",
     }
 }

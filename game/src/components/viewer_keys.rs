@@ -38,7 +38,7 @@ pub struct ViewerKeys {
     pub scenes: Vec<Key>,
 }
 
-/// The most scene keys: one per shipped scene (13) and a few to spare.
+/// The most scene keys: one per shipped scene (14) and a few to spare.
 pub const MAX_SCENE_KEYS: usize = 16;
 
 impl Default for ViewerKeys {

@@ -114,8 +114,10 @@ impl WaterRender {
         let mut points = std::mem::take(&mut self.points);
         simulation.packed_view(WaterParticles::view_field(self.settings.color_field), &mut points)?;
         let fluid = WaterParticles::packed(points, &scene, &self.settings);
-        if self.scene_generation != Some(generation) {
-            layers.set_scene(facade, &scene, simulation.boundary_positions(), fluid.radius)?;
+        let moved = if self.settings.show_boundary { simulation.moving_boundary_positions()? } else { None };
+        if self.scene_generation != Some(generation) || moved.is_some() {
+            let boundary = moved.as_deref().unwrap_or(simulation.boundary_positions());
+            layers.set_scene(facade, &scene, boundary, fluid.radius)?;
             self.scene_generation = Some(generation);
         }
         layers.set_fluid(facade, &fluid)?;

@@ -32,8 +32,9 @@ pub fn scene_outline(scene: &Scene) -> Vec<Segment> {
     };
     let (min, max) = corners(&scene.domain);
     let mut segments = box_edges(min, max, DOMAIN_COLOR);
-    for obstacle in &scene.obstacles {
-        let (a, b) = corners(obstacle);
+    // a moving obstacle is drawn by its boundary particles where it is (B), not here at rest
+    for obstacle in scene.obstacles.iter().filter(|o| !o.moves()) {
+        let (a, b) = corners(&obstacle.aabb());
         segments.extend(box_edges(a, b, OBSTACLE_COLOR));
     }
     let size = max - min;

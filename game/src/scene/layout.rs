@@ -37,6 +37,9 @@ pub struct Layout {
     pub volumes: Vec<f64>,
     /// The wall site of each boundary particle (the default for fluid).
     pub walls: Vec<WallSite>,
+    /// The moving body each particle belongs to: k + 1 for the shell of
+    /// obstacle k when it moves, 0 for fluid and everything at rest.
+    pub bodies: Vec<u32>,
     pub fluid_count: usize,
 }
 
@@ -62,14 +65,16 @@ impl Layout {
             layout.velocities.push(initial_velocity(block.velocity, p));
             layout.volumes.push(cell);
             layout.walls.push(WallSite::default());
+            layout.bodies.push(0);
         });
         layout.fluid_count = layout.positions.len();
         if let Walls::BoundaryParticles { layers, .. } = scene.physics.walls {
-            for_each_boundary(scene, layers, |p, volume, site| {
+            for_each_boundary(scene, layers, |p, volume, site, body| {
                 layout.positions.push(p);
                 layout.velocities.push([0.0; 3]);
                 layout.volumes.push(volume);
                 layout.walls.push(site);
+                layout.bodies.push(body);
             });
         }
         layout
@@ -101,7 +106,7 @@ pub fn count_boundary(scene: &Scene) -> usize {
     let all: usize = axes.iter().map(Vec::len).product();
     let interior: usize = axes.iter().map(|axis| axis.iter().filter(|c| !c.wall).count()).product();
     let mut obstacle_shells = 0;
-    for_each_obstacle_shell(scene, layers, |_, _| obstacle_shells += 1);
+    for_each_obstacle_shell(scene, layers, |_, _, _| obstacle_shells += 1);
     all - interior + obstacle_shells
 }
 
@@ -203,8 +208,9 @@ fn wall_axes(scene: &Scene, layers: u32) -> Vec<Vec<WallCoordinate>> {
     axes
 }
 
-/// Every boundary particle with the volume of its lattice cell and its wall site.
-fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, f64, WallSite)) {
+/// Every boundary particle with the volume of its lattice cell, its wall
+/// site and its moving body (see [`Layout::bodies`]).
+fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, f64, WallSite, u32)) {
     let axes = wall_axes(scene, layers);
     let d = &scene.domain;
     for z in &axes[2] {
@@ -224,24 +230,26 @@ fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, f64, Wa
                         }
                     });
                     let depth = faces.iter().map(|(_, depth)| depth * depth).sum::<f64>().sqrt();
-                    f(p, x.width * y.width * z.width, WallSite { normal: unit(faces.map(|(n, _)| n)), depth });
+                    f(p, x.width * y.width * z.width, WallSite { normal: unit(faces.map(|(n, _)| n)), depth }, 0);
                 }
             }
         }
     }
     let cell = scene.spacing.powi(scene.dimensions as i32);
-    for_each_obstacle_shell(scene, layers, |p, site| f(p, cell, site));
+    for_each_obstacle_shell(scene, layers, |p, site, body| f(p, cell, site, body));
 }
 
 /// The particles of each obstacle's shell, `layers` deep, with their wall
-/// sites: the nearest free faces give the normal, outwards (a face on a
-/// wall of the domain is not free, as in kernels/integrate.cl).
-fn for_each_obstacle_shell(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, WallSite)) {
+/// sites (the nearest free faces give the normal, outwards; a face on a
+/// wall of the domain is not free, as in kernels/integrate.cl) and their
+/// body (k + 1 for a moving obstacle k, else 0).
+fn for_each_obstacle_shell(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, WallSite, u32)) {
     let dp = scene.spacing;
     let shell = layers as f64 * dp;
     let dims = scene.dimensions as usize;
     let d = &scene.domain;
-    for o in &scene.obstacles {
+    for (k, o) in scene.obstacles.iter().enumerate() {
+        let body = if o.moves() { k as u32 + 1 } else { 0 };
         // (axis, outward sign) of each free face
         let free: Vec<(usize, f64)> = (0..dims)
             .flat_map(|a| [(o.min[a] > d.min[a]).then_some((a, -1.0)), (o.max[a] < d.max[a]).then_some((a, 1.0))])
@@ -262,7 +270,7 @@ fn for_each_obstacle_shell(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, W
                         normal[face.0] += face.1;
                     }
                     let depth = if depth.is_finite() { depth } else { 0.0 };
-                    f(p, WallSite { normal: unit(normal), depth });
+                    f(p, WallSite { normal: unit(normal), depth }, body);
                 }
             }
         }

@@ -26,9 +26,9 @@ pub struct Scene {
     pub spacing: f64,
     /// Blocks filled with fluid particles on a cubic lattice of `spacing`.
     pub fluid: Vec<FluidBlock>,
-    /// Solid boxes inside the domain.
+    /// Solid boxes inside the domain, each still or moving.
     #[serde(default)]
-    pub obstacles: Vec<Aabb>,
+    pub obstacles: Vec<Obstacle>,
     pub physics: Physics,
     /// Measurements taken while the scene runs (`probes.csv` of `sph run`).
     #[serde(default)]
@@ -52,6 +52,125 @@ impl Aabb {
     pub fn contains_box_in(&self, other: &Aabb, dimensions: usize) -> bool {
         (0..dimensions).all(|a| other.min[a] >= self.min[a] && other.max[a] <= self.max[a])
     }
+}
+
+/// A solid box of boundary particles (or, with reflecting walls, a box the
+/// fluid is reflected from), at rest or moving as `motion` says.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Its corners at t = 0.
+    pub min: Vec3,
+    pub max: Vec3,
+    #[serde(default)]
+    pub motion: Option<Motion>,
+}
+
+impl Obstacle {
+    /// Where the box is at t = 0.
+    pub fn aabb(&self) -> Aabb {
+        Aabb { min: self.min, max: self.max }
+    }
+
+    pub fn moves(&self) -> bool {
+        self.motion.is_some()
+    }
+}
+
+/// A prescribed rigid motion of an obstacle (a translation; the box keeps
+/// its orientation). Twin of `body_displacement` in kernels/motion.cl.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum Motion {
+    /// At rest until `start`, at `velocity` (m/s) from `start` to `stop`
+    /// (s), at rest after: x(t) = x0 + velocity (clamp(t, start, stop) - start).
+    Linear {
+        velocity: Vec3,
+        #[serde(default)]
+        start: f64,
+        stop: f64,
+    },
+    /// From `start` (s) on, x(t) = x0 + axis A (sin(2 pi (t - start) / T +
+    /// phase) - sin(phase)) along the unit vector of `axis`, with amplitude
+    /// A (m), period T (s) and phase (radians): a piston paddle or a shaken
+    /// box, continuous at `start`.
+    Sinusoidal {
+        axis: Vec3,
+        amplitude: f64,
+        period: f64,
+        #[serde(default)]
+        phase: f64,
+        #[serde(default)]
+        start: f64,
+    },
+}
+
+impl Motion {
+    /// The displacement from the place at t = 0, at time `t` (m).
+    pub fn displacement(&self, t: f64) -> Vec3 {
+        match *self {
+            Motion::Linear { velocity, start, stop } => {
+                let moved = t.clamp(start, stop.max(start)) - start;
+                velocity.map(|v| v * moved)
+            }
+            Motion::Sinusoidal { axis, amplitude, period, phase, start } => {
+                if t <= start {
+                    return [0.0; 3];
+                }
+                let angle = 2.0 * std::f64::consts::PI * (t - start) / period + phase;
+                let along = amplitude * (angle.sin() - phase.sin());
+                unit_vector(axis).map(|a| a * along)
+            }
+        }
+    }
+
+    /// The velocity at time `t` (m/s).
+    pub fn velocity(&self, t: f64) -> Vec3 {
+        match *self {
+            Motion::Linear { velocity, start, stop } => {
+                if t >= start && t < stop {
+                    velocity
+                } else {
+                    [0.0; 3]
+                }
+            }
+            Motion::Sinusoidal { axis, amplitude, period, phase, start } => {
+                if t < start {
+                    return [0.0; 3];
+                }
+                let omega = 2.0 * std::f64::consts::PI / period;
+                let along = amplitude * omega * (omega * (t - start) + phase).cos();
+                unit_vector(axis).map(|a| a * along)
+            }
+        }
+    }
+
+    /// The extreme displacements along each axis over the whole motion
+    /// (low, high), to check the box stays in the domain.
+    pub fn reach(&self) -> (Vec3, Vec3) {
+        let ends = match *self {
+            Motion::Linear { velocity, start, stop } => {
+                let far = velocity.map(|v| v * (stop - start).max(0.0));
+                [[0.0; 3], far]
+            }
+            Motion::Sinusoidal { axis, amplitude, phase, .. } => {
+                let dir = unit_vector(axis);
+                // a phase of -pi/2 written to a few digits reaches back a rounding's width: none
+                let clean = |x: f64| if x.abs() < 1e-6 { 0.0 } else { x };
+                let (lo, hi) = (clean(-1.0 - phase.sin()), clean(1.0 - phase.sin()));
+                [dir.map(|a| a * amplitude * lo), dir.map(|a| a * amplitude * hi)]
+            }
+        };
+        let low = std::array::from_fn(|a| ends[0][a].min(ends[1][a]).min(0.0));
+        let high = std::array::from_fn(|a| ends[0][a].max(ends[1][a]).max(0.0));
+        (low, high)
+    }
+}
+
+/// `v` over its length (zero stays zero).
+fn unit_vector(v: Vec3) -> Vec3 {
+    let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if length > 0.0 { v.map(|x| x / length) } else { v }
 }
 
 /// Which axes wrap around.

@@ -31,6 +31,11 @@ fn non_negative(path: &[&'static str], value: f64) -> Result<(), SceneIssue> {
     }
 }
 
+/// A point for a message, to the millimetre.
+fn point(p: Vec3) -> String {
+    format!("({:.3}, {:.3}, {:.3})", p[0], p[1], p[2])
+}
+
 /// Checks min < max on the scene's axes (x and y in 2D, where z is ignored).
 fn check_box(path: &[&'static str], min: Vec3, max: Vec3, dimensions: usize) -> Result<(), SceneIssue> {
     for a in 0..dimensions {
@@ -50,6 +55,86 @@ pub const MAX_GRID_CELLS: u64 = 1 << 27;
 pub const MAX_PARTICLES: u64 = 1 << 28;
 
 impl Scene {
+    /// A moving obstacle's motion: its numbers, its reach inside the domain
+    /// over the whole motion, no fluid in its box at t = 0, and walls of
+    /// boundary particles (the box is made of them).
+    fn validate_motion(&self, obstacle: &Obstacle, motion: &Motion, dims: usize) -> Result<(), SceneIssue> {
+        let finite = |path: &'static str, v: Vec3| {
+            if v.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(issue(&["obstacles", path], format!("must be finite, found {v:?}")))
+            }
+        };
+        match *motion {
+            Motion::Linear { velocity, start, stop } => {
+                finite("velocity", velocity)?;
+                non_negative(&["obstacles", "start"], start)?;
+                if !(stop.is_finite() && stop > start) {
+                    return Err(issue(
+                        &["obstacles", "stop"],
+                        format!("must be a time after start ({start} s), found {stop}"),
+                    ));
+                }
+            }
+            Motion::Sinusoidal { axis, amplitude, period, phase, start } => {
+                finite("axis", axis)?;
+                if axis.iter().all(|&a| a == 0.0) {
+                    return Err(issue(&["obstacles", "axis"], "must not be the zero vector"));
+                }
+                non_negative(&["obstacles", "amplitude"], amplitude)?;
+                positive(&["obstacles", "period"], period)?;
+                if !phase.is_finite() {
+                    return Err(issue(&["obstacles", "phase"], format!("must be finite, found {phase}")));
+                }
+                non_negative(&["obstacles", "start"], start)?;
+            }
+        }
+        let (low, high) = motion.reach();
+        let periodic = self.periodic.axes();
+        // along a periodic axis the body comes round again; it must span that axis
+        for (a, axis) in ["x", "y", "z"].into_iter().enumerate().take(dims) {
+            let spans = obstacle.min[a] <= self.domain.min[a] && obstacle.max[a] >= self.domain.max[a];
+            if periodic[a] && (low[a] != 0.0 || high[a] != 0.0) && !spans {
+                return Err(issue(
+                    &["obstacles", "motion"],
+                    format!("an obstacle moving along the periodic {axis} axis must span it (a plate)"),
+                ));
+            }
+        }
+        let reached = Aabb {
+            min: std::array::from_fn(|a| obstacle.min[a] + if periodic[a] { 0.0 } else { low[a] }),
+            max: std::array::from_fn(|a| obstacle.max[a] + if periodic[a] { 0.0 } else { high[a] }),
+        };
+        if !self.domain.contains_box_in(&reached, dims) {
+            return Err(issue(
+                &["obstacles", "motion"],
+                format!(
+                    "the moving obstacle sweeps {}..{}, which leaves the domain {}..{}",
+                    point(reached.min),
+                    point(reached.max),
+                    point(self.domain.min),
+                    point(self.domain.max)
+                ),
+            ));
+        }
+        let overlaps = |b: &FluidBlock| (0..dims).all(|a| b.min[a] < obstacle.max[a] && b.max[a] > obstacle.min[a]);
+        if self.fluid.iter().any(overlaps) {
+            return Err(issue(
+                &["obstacles", "motion"],
+                "a moving obstacle must not overlap a fluid block at t = 0 (a still one carves it; a moving one \
+                 would sweep the carved hole along)",
+            ));
+        }
+        if let Walls::Reflect { .. } = self.physics.walls {
+            return Err(issue(
+                &["obstacles", "motion"],
+                "a moving obstacle needs walls: BoundaryParticles(...): its boundary particles carry its velocity",
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks everything that can be checked without a device.
     pub fn validate(&self) -> Result<(), SceneIssue> {
         if self.name.trim().is_empty() {
@@ -90,8 +175,11 @@ impl Scene {
         }
         for obstacle in &self.obstacles {
             check_box(&["obstacles"], obstacle.min, obstacle.max, dims)?;
-            if !self.domain.contains_box_in(obstacle, dims) {
+            if !self.domain.contains_box_in(&obstacle.aabb(), dims) {
                 return Err(issue(&["obstacles"], "obstacle lies (partly) outside the domain"));
+            }
+            if let Some(motion) = &obstacle.motion {
+                self.validate_motion(obstacle, motion, dims)?;
             }
         }
         self.physics.validate(self.spacing, dims)?;

@@ -87,6 +87,8 @@ pub struct BufferPlan {
     pub fused: bool,
     /// DFSPH's factor, stiffness and carried stiffness.
     pub dfsph: bool,
+    /// Moving obstacles: the boundary set's rest state, bodies, sort and velocities.
+    pub moving: bool,
 }
 
 impl BufferPlan {
@@ -102,6 +104,7 @@ impl BufferPlan {
             snapshot: model.keeps_snapshot(),
             fused: model.fused(),
             dfsph: model.dfsph(),
+            moving: model.moving_bodies,
         }
     }
 
@@ -119,6 +122,10 @@ impl BufferPlan {
         let fused = if self.fused { n * if self.snapshot { 3 } else { 2 } } else { 2 } * 4;
         // the factor, the stiffness and its total, two carried per particle id, the groups' errors
         let dfsph = if self.dfsph { 5 * n + self.health_groups as u64 } else { 5 } * 4;
+        // rest positions, rest wall sites, velocities; bodies, keys, indices; the motions and rest boxes
+        let nb = if self.moving { self.counts.boundary.max(1) as u64 } else { 1 };
+        let no = (2 * self.counts.obstacles).max(2) as u64;
+        let moving = nb * (3 * f4 + 3 * 4) + 2 * no * f4;
         n * per_fluid
             + 2 * self.counts.boundary.max(1) as u64 * f4
             + 2 * 4 * self.cell_table as u64
@@ -131,6 +138,7 @@ impl BufferPlan {
             + shift
             + fused
             + dfsph
+            + moving
     }
 }
 
@@ -181,12 +189,26 @@ pub struct Buffers {
     pub stiffness_total: Buffer<f32>,
     pub carried_stiffness: Buffer<f32>,
     pub solver_partial: Buffer<f32>,
+    /// Moving obstacles (kernels/motion.cl; one entry each otherwise): the
+    /// boundary set at rest in its first sorted order (position and weight,
+    /// wall site, body), its current velocities in the current order, the
+    /// per-step sort's keys and indices, two float4 of motion per obstacle
+    /// and the obstacles' boxes at rest.
+    pub boundary_rest: Buffer<Float4>,
+    pub boundary_rest_wall: Buffer<Float4>,
+    pub boundary_body: Buffer<u32>,
+    pub boundary_velocity: Buffer<Float4>,
+    pub boundary_cell: Buffer<u32>,
+    pub boundary_index: Buffer<u32>,
+    pub motion: Buffer<Float4>,
+    pub obstacles_rest: Buffer<Float4>,
 }
 
 impl Buffers {
     /// Allocates everything `plan` sizes (the snapshot separately, [`Buffers::new_snapshot`]).
     pub fn new(queue: &Queue, plan: BufferPlan, obstacles: &[Float4]) -> Result<Self, ComputeError> {
         let n = plan.counts.fluid;
+        let moving_boundary = if plan.moving { plan.counts.boundary } else { 1 };
         let obstacle_buffer = buffer(queue, obstacles.len().max(2))?;
         if !obstacles.is_empty() {
             obstacle_buffer.write(obstacles).enq().map_err(|e| ComputeError::ocl("uploading obstacles", e))?;
@@ -218,6 +240,14 @@ impl Buffers {
             stiffness_total: buffer(queue, if plan.dfsph { n } else { 1 })?,
             carried_stiffness: filled(queue, if plan.dfsph { 2 * n } else { 1 })?,
             solver_partial: buffer(queue, if plan.dfsph { plan.health_groups } else { 1 })?,
+            boundary_rest: buffer(queue, moving_boundary)?,
+            boundary_rest_wall: buffer(queue, moving_boundary)?,
+            boundary_body: buffer(queue, moving_boundary)?,
+            boundary_velocity: zero_vectors(queue, moving_boundary)?,
+            boundary_cell: buffer(queue, moving_boundary)?,
+            boundary_index: buffer(queue, moving_boundary)?,
+            motion: buffer(queue, if plan.moving { 2 * plan.counts.obstacles } else { 1 })?,
+            obstacles_rest: buffer(queue, if plan.moving { 2 * plan.counts.obstacles } else { 1 })?,
         })
     }
 
@@ -266,6 +296,14 @@ impl Buffers {
             "stiffness_total" => Binding::Floats(&self.stiffness_total),
             "carried_stiffness" => Binding::Floats(&self.carried_stiffness),
             "solver_partial" => Binding::Floats(&self.solver_partial),
+            "boundary_rest" => Binding::Float4s(&self.boundary_rest),
+            "boundary_rest_wall" => Binding::Float4s(&self.boundary_rest_wall),
+            "boundary_body" => Binding::Uints(&self.boundary_body),
+            "boundary_velocity" => Binding::Float4s(&self.boundary_velocity),
+            "boundary_cell" => Binding::Uints(&self.boundary_cell),
+            "boundary_index" => Binding::Uints(&self.boundary_index),
+            "motion" => Binding::Float4s(&self.motion),
+            "obstacles_rest" => Binding::Float4s(&self.obstacles_rest),
             "particle_count" => Binding::Uint(self.plan.counts.fluid as u32),
             "boundary_count" => Binding::Uint(self.plan.counts.boundary as u32),
             "obstacle_count" => Binding::Uint(self.plan.counts.obstacles as u32),
@@ -308,12 +346,30 @@ impl Buffers {
             + bytes(&self.stiffness_total)
             + bytes(&self.carried_stiffness)
             + bytes(&self.solver_partial)
+            + bytes(&self.boundary_rest)
+            + bytes(&self.boundary_rest_wall)
+            + bytes(&self.boundary_body)
+            + bytes(&self.boundary_velocity)
+            + bytes(&self.boundary_cell)
+            + bytes(&self.boundary_index)
+            + bytes(&self.motion)
+            + bytes(&self.obstacles_rest)
             + snapshot.map_or(0, |s| state(&s.state) + bytes(&s.record) + s.density_rate.as_ref().map_or(0, bytes))
     }
 }
 
 fn bytes<T: OclPrm>(buffer: &Buffer<T>) -> u64 {
     (buffer.len() * size_of::<T>()) as u64
+}
+
+/// A buffer of zero vectors (walls at rest).
+fn zero_vectors(queue: &Queue, len: usize) -> Result<Buffer<Float4>, ComputeError> {
+    let b = buffer(queue, len)?;
+    b.cmd()
+        .fill(Float4::new(0.0, 0.0, 0.0, 0.0), None)
+        .enq()
+        .map_err(|e| ComputeError::ocl("clearing a device buffer", e))?;
+    Ok(b)
 }
 
 /// A buffer of zeros (a warm start's first step starts from nothing).

@@ -2,6 +2,7 @@
 //! the kernel pipeline, the time-step control, the instability watch and
 //! the CPU reference.
 
+mod bodies;
 mod buffers;
 pub mod checkpoint;
 mod dfsph;

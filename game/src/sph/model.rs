@@ -5,12 +5,15 @@ use engine::compute::Defines;
 
 use super::{Grid, SmoothingKernel, StepRecord};
 use crate::scene::{
-    CellOrder, DensityMethod, EquationOfState, Interaction, KernelChoice, NeighbourSearch, PressureSolver, Scene,
-    Shifting, Slip, TimeStep, Viscosity, Walls,
+    CellOrder, DensityMethod, EquationOfState, Interaction, KernelChoice, Motion, NeighbourSearch, PressureSolver,
+    Scene, Shifting, Slip, TimeStep, Viscosity, Walls,
 };
 
 /// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
 pub const HEALTH_GROUP: usize = 64;
+
+/// The motion codes of kernels/motion.cl (`Model::motion_records`).
+pub const MOTION_KINDS: [(u32, &str); 3] = [(0, "MOTION_NONE"), (1, "MOTION_LINEAR"), (2, "MOTION_SINUSOIDAL")];
 
 /// The buffers a search needs besides the cell tables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,6 +51,8 @@ pub struct Model {
     /// wall surfaces with either kind of wall.
     pub wall_min: [f64; 3],
     pub wall_max: [f64; 3],
+    /// Whether an obstacle moves (kernels/motion.cl).
+    pub moving_bodies: bool,
     /// Beyond these a fluid particle has left the domain (half a spacing out).
     pub escape_min: [f64; 3],
     pub escape_max: [f64; 3],
@@ -74,6 +79,7 @@ impl Model {
             search: physics.neighbour_search,
             interaction: physics.interaction,
             neighbours_to_find: physics.neighbour_list_length().unwrap_or(0),
+            moving_bodies: scene.obstacles.iter().any(|o| o.moves()),
             wall_min: scene.domain.min,
             wall_max: scene.domain.max,
             escape_min: scene.domain.min.map(|x| x - 0.5 * scene.spacing),
@@ -308,6 +314,10 @@ impl Model {
                     .set_float("BACKGROUND_PRESSURE", background_pressure);
             }
         }
+        d.set("MOVING_BODIES", self.moving_bodies as u32);
+        for (kind, name) in MOTION_KINDS {
+            d.set(name, kind);
+        }
         d.set("PRESSURE_DFSPH", self.dfsph() as u32);
         if let PressureSolver::Dfsph { density_tolerance, divergence_tolerance, max_iterations } = self.pressure_solver
         {
@@ -368,6 +378,30 @@ impl Model {
         }
         StepRecord::defines(&mut d);
         d
+    }
+
+    /// Each obstacle's motion as kernels/motion.cl reads it, two float4 an
+    /// obstacle: (kind, start, stop, period) and (the velocity, or the unit
+    /// axis times the amplitude; phase).
+    pub fn motion_records(scene: &Scene) -> Vec<[f32; 4]> {
+        let unit = |v: [f64; 3]| {
+            let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if length > 0.0 { v.map(|x| x / length) } else { v }
+        };
+        scene
+            .obstacles
+            .iter()
+            .flat_map(|o| match o.motion {
+                None => [[0.0; 4], [0.0; 4]],
+                Some(Motion::Linear { velocity: v, start, stop }) => {
+                    [[1.0, start as f32, stop as f32, 0.0], [v[0] as f32, v[1] as f32, v[2] as f32, 0.0]]
+                }
+                Some(Motion::Sinusoidal { axis, amplitude, period, phase, start }) => {
+                    let a = unit(axis).map(|x| (x * amplitude) as f32);
+                    [[2.0, start as f32, f32::INFINITY, period as f32], [a[0], a[1], a[2], phase as f32]]
+                }
+            })
+            .collect()
     }
 
     /// The viscous limit 0.125 h^2 rho0 / mu on the time step of a physical

@@ -15,6 +15,7 @@ use ocl::{Buffer, Event, Program};
 
 use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitting_work_group_size};
 
+use super::bodies::Bodies;
 use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, Snapshot, buffer};
 use super::dfsph::{DfsphSolver, Solve};
 use super::kernel_args::{Binding, NamedKernel};
@@ -29,7 +30,7 @@ macro_rules! source {
 }
 
 /// The OpenCL C sources of the step, in build order.
-pub const SOURCES: [KernelSource; 17] = [
+pub const SOURCES: [KernelSource; 18] = [
     STEP_RECORD_SOURCE,
     source!("common.cl"),
     source!("smoothing.cl"),
@@ -38,6 +39,7 @@ pub const SOURCES: [KernelSource; 17] = [
     source!("health.cl"),
     source!("step_control.cl"),
     source!("grid.cl"),
+    source!("motion.cl"),
     source!("neighbours.cl"),
     source!("pressure_term.cl"),
     source!("viscosity_term.cl"),
@@ -138,7 +140,7 @@ impl Kernels {
 /// thesis's stages, a fill, find_index (the starts of the keys present) and
 /// index_post_pass (the empty keys); with the cell list one pass,
 /// find_cell_starts (a binary search per key).
-struct CellTable {
+pub(super) struct CellTable {
     /// find_index or find_cell_starts.
     starts: NamedKernel,
     /// index_post_pass (the thesis's).
@@ -146,7 +148,7 @@ struct CellTable {
 }
 
 impl CellTable {
-    fn new(
+    pub(super) fn new(
         search: NeighbourSearch,
         kernel: &dyn Fn(&'static str) -> Result<NamedKernel, ComputeError>,
     ) -> Result<Self, ComputeError> {
@@ -158,13 +160,13 @@ impl CellTable {
         })
     }
 
-    fn kernels(&self) -> [Option<&NamedKernel>; 2] {
+    pub(super) fn kernels(&self) -> [Option<&NamedKernel>; 2] {
         [Some(&self.starts), self.empty.as_ref()]
     }
 
     /// Enqueues the table `table` (as the kernels are bound) of `particles`
     /// sorted keys, `entries` long.
-    fn build(
+    pub(super) fn build(
         &self,
         launcher: &mut Launcher,
         table: &Buffer<u32>,
@@ -253,6 +255,8 @@ pub struct Pipeline {
     program: Program,
     /// The packed view and its kernel, made when a view is first asked for.
     view: Option<(Buffer<Float4>, NamedKernel)>,
+    /// Moving obstacles only.
+    bodies: Option<Bodies>,
 }
 
 fn ocl_err<E: std::fmt::Display>(doing: &'static str) -> impl Fn(E) -> ComputeError {
@@ -280,12 +284,18 @@ pub struct Carried {
 }
 
 /// The boundary particles given to [`Pipeline::new`]: each one's position
-/// and weight (xyz, w) and its wall site (the wall's normal into the fluid,
-/// xyz, and the particle's depth below the wall's surface, w; `WallSite`).
+/// and weight (xyz, w), its wall site (the wall's normal into the fluid,
+/// xyz, and the particle's depth below the wall's surface, w; `WallSite`)
+/// and its moving body (`Layout::bodies`; empty when nothing moves); and
+/// the obstacles' boxes (min, max pairs) with their motions
+/// (`Model::motion_records`, empty when nothing moves).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BoundarySet<'a> {
     pub position: &'a [Float4],
     pub wall: &'a [Float4],
+    pub body: &'a [u32],
+    pub obstacles: &'a [Float4],
+    pub motion: &'a [Float4],
 }
 
 impl Pipeline {
@@ -298,9 +308,9 @@ impl Pipeline {
         model: &Model,
         fluid_count: usize,
         boundary: BoundarySet,
-        obstacles: &[Float4],
         tuning: Tuning,
     ) -> Result<Self, ComputeError> {
+        let obstacles = boundary.obstacles;
         let mut defines = model.defines();
         defines.set("NEIGHBOURS_INTERLEAVED", tuning.interleaved_neighbours as u32);
         defines.set("BOUNDARY_PARTICLES", (!boundary.position.is_empty()) as u32);
@@ -325,6 +335,7 @@ impl Pipeline {
             boundary_order: Vec::new(),
             program: program.clone(),
             view: None,
+            bodies: None,
         };
         if model.search == NeighbourSearch::OctantMap {
             let voxel =
@@ -389,8 +400,27 @@ impl Pipeline {
             let volume = NamedKernel::new(program, queue, "compute_boundary_volume", |n| self.buffers.binding(n))?;
             self.launcher.launch(Stage::DensityPressure, &volume, count)?;
         }
-        self.boundary_order = order;
+        self.boundary_order = order.clone();
+        if self.model.moving_bodies {
+            self.store_bodies(program, boundary, &order)?;
+        }
         self.cl.finish()
+    }
+
+    /// Moving obstacles: the boundary set as stored (position and weight,
+    /// wall site) becomes its rest state, with each particle's body in that
+    /// order, and the obstacles' motions and boxes at rest go up beside it.
+    fn store_bodies(&mut self, program: &Program, boundary: BoundarySet, order: &[u32]) -> Result<(), ComputeError> {
+        let b = &self.buffers;
+        let doing = "storing the moving bodies";
+        b.boundary_position.copy(&b.boundary_rest, None, None).enq().map_err(ocl_err(doing))?;
+        b.boundary_wall.copy(&b.boundary_rest_wall, None, None).enq().map_err(ocl_err(doing))?;
+        let body: Vec<u32> = order.iter().map(|&i| boundary.body.get(i as usize).copied().unwrap_or(0)).collect();
+        b.boundary_body.write(&body).enq().map_err(ocl_err(doing))?;
+        b.motion.write(boundary.motion).enq().map_err(ocl_err(doing))?;
+        b.obstacles.copy(&b.obstacles_rest, None, None).enq().map_err(ocl_err(doing))?;
+        self.bodies = Bodies::new(program, self.cl.queue(), &self.model, &self.buffers)?;
+        Ok(())
     }
 
     pub fn particle_count(&self) -> usize {
@@ -448,6 +478,9 @@ impl Pipeline {
     /// neighbour map. `advance`: the state was just moved by a step (the
     /// fused interaction predicts its pressures over that step).
     pub fn find_neighbours(&mut self, advance: bool) -> Result<(), ComputeError> {
+        if let Some(bodies) = &self.bodies {
+            bodies.update(&mut self.launcher, &mut self.sort, &self.buffers, advance)?;
+        }
         let n = self.particle_count();
         self.launcher.launch(Stage::HashParticles, &self.kernels.hash_particles, n)?;
         self.sort_by_cell()?;

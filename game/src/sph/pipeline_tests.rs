@@ -291,8 +291,8 @@ fn place(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning) -> 
     let position: Vec<Float4> = boundary.iter().map(|&i| f4(p.position[i], p.mass[i])).collect();
     let site = |i: usize| f4([p.wall[i][0], p.wall[i][1], p.wall[i][2]], p.wall[i][3]);
     let wall: Vec<Float4> = boundary.iter().map(|&i| site(i)).collect();
-    let boundary_set = BoundarySet { position: &position, wall: &wall };
-    let pipeline = Pipeline::new(opencl(), model, fluid.len(), boundary_set, obstacles, tuning).unwrap();
+    let boundary_set = BoundarySet { position: &position, wall: &wall, obstacles, ..BoundarySet::default() };
+    let pipeline = Pipeline::new(opencl(), model, fluid.len(), boundary_set, tuning).unwrap();
     let mut placed = Placed { pipeline, fluid, boundary };
     placed.upload(p);
     placed
@@ -325,6 +325,8 @@ impl Placed {
         let weights = self.pipeline.read(|b| &b.boundary_position).unwrap();
         for (b, w) in weights.iter().take(self.boundary.len()).enumerate() {
             sorted.mass[self.fluid.len() + b] = super::mass_of((*w).into()) as f64;
+            // the walls placed here stand still
+            sorted.velocity[self.fluid.len() + b] = [0.0; 3];
         }
         sorted
     }
@@ -359,7 +361,7 @@ fn voxel_neighbours_match_the_reference() {
         for order in [CellOrder::Index, CellOrder::Morton] {
             let scene = with_search(scene.clone(), (NeighbourSearch::OctantMap, order));
             let model = Model::new(&scene);
-            let pipeline = Pipeline::new(opencl(), &model, 10, BoundarySet::default(), &[], tuning()).unwrap();
+            let pipeline = Pipeline::new(opencl(), &model, 10, BoundarySet::default(), tuning()).unwrap();
             let device = pipeline.read(|b| &b.voxel_neighbours).unwrap();
             let expected = reference::voxel_neighbours(&model.grid);
             assert_eq!(device, expected, "{:?} {order:?} grid {:?}", scene.periodic, model.grid);
@@ -1118,6 +1120,86 @@ fn dfsph_factor_and_one_solver_iteration_match_the_reference() {
                 (record.solve_done == 0) as u32,
                 "{label}: an unfinished solve is marked short"
             );
+        }
+    }
+}
+
+#[test]
+fn the_wall_terms_take_the_velocity_relative_to_a_moving_wall() {
+    let (mut rng, seed) = seeded();
+    // the models whose wall terms see the velocity: continuity's density rate
+    // and Riemann term (separate and fused), and the no-slip wall viscosity
+    let moved: Vec<Scene> = models()
+        .into_iter()
+        .filter(|s| {
+            s.physics.density != DensityMethod::Summation
+                || matches!(s.physics.walls, Walls::BoundaryParticles { slip: Slip::NoSlip, .. })
+        })
+        .collect();
+    assert!(moved.len() >= 3, "{} models", moved.len());
+    for (index, mut scene) in moved.into_iter().enumerate() {
+        // every boundary particle belongs to one body moving at `v` from t = 0
+        // (its box far from the particles; at t = 0 it has not moved yet)
+        let v = [0.7, -0.4, if scene.dimensions == 2 { 0.0 } else { 0.3 }];
+        let corner = [0.9, 0.5, if scene.dimensions == 2 { 0.0 } else { 0.4 }];
+        scene.obstacles = vec![Obstacle {
+            min: corner,
+            max: corner.map(|x| x + 0.05),
+            motion: Some(Motion::Linear { velocity: v, start: 0.0, stop: 10.0 }),
+        }];
+        scene.physics.walls = match scene.physics.walls {
+            Walls::Reflect { .. } => Walls::BoundaryParticles { layers: 2, slip: Slip::Free },
+            walls => walls,
+        };
+        let label = format!("seed {seed}, model {index} ({:?}, {:?})", scene.physics.density, scene.physics.walls);
+        let model = Model::new(&scene);
+        assert!(model.moving_bodies);
+        let p = jittered_lattice(&mut rng, &scene, &model);
+        let n = p.position.len();
+        let fluid: Vec<usize> = (0..n).filter(|&i| !p.boundary[i]).collect();
+        let boundary: Vec<usize> = (0..n).filter(|&i| p.boundary[i]).collect();
+        let position: Vec<Float4> = boundary.iter().map(|&i| f4(p.position[i], p.mass[i])).collect();
+        let wall: Vec<Float4> =
+            boundary.iter().map(|&i| f4([p.wall[i][0], p.wall[i][1], p.wall[i][2]], p.wall[i][3])).collect();
+        let body = vec![1u32; boundary.len()];
+        let obstacles = [f4(corner, 0.0), f4(corner.map(|x| x + 0.05), 0.0)];
+        let motion: Vec<Float4> =
+            Model::motion_records(&scene).into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect();
+        let set = BoundarySet { position: &position, wall: &wall, body: &body, obstacles: &obstacles, motion: &motion };
+        let pipeline = Pipeline::new(opencl(), &model, fluid.len(), set, tuning()).unwrap();
+        let mut placed = Placed { pipeline, fluid, boundary };
+        placed.upload(&p);
+        let nf = placed.fluid_count();
+        placed.pipeline.find_neighbours(false).unwrap();
+        placed.pipeline.compute_forces(false).unwrap();
+        let mut sorted = placed.sorted_reference(&p);
+        for k in nf..sorted.position.len() {
+            sorted.velocity[k] = v;
+        }
+        let stored = read_vectors(&placed.pipeline, |b| &b.boundary_velocity);
+        assert!(
+            stored[..sorted.position.len() - nf].iter().all(|w| (0..3).all(|a| (w[a] - v[a]).abs() < 1e-6)),
+            "{label}: wall velocities"
+        );
+        let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
+        let (density, pressure) = reference::density_pressure(&model, &sorted, &neighbours, 0.0);
+        let want = reference::acceleration(&model, &sorted, &neighbours, &density, &pressure);
+        let got = read_vectors(&placed.pipeline, |b| &b.acceleration);
+        let err = worst_error(&got[..nf], &want[..nf]);
+        assert!(err < 1e-3, "{label}: acceleration error {err}");
+        // the same wall at rest gives other forces: the test sees the velocity
+        let mut still = sorted.clone();
+        for k in nf..still.position.len() {
+            still.velocity[k] = [0.0; 3];
+        }
+        let at_rest = reference::acceleration(&model, &still, &neighbours, &density, &pressure);
+        assert!(worst_error(&at_rest[..nf], &want[..nf]) > 1e-2, "{label}: the wall's velocity changes nothing");
+        if let DensityMethod::Continuity { .. } = model.density {
+            placed.pipeline.write_record(&record_with_dt(1.0)).unwrap();
+            placed.pipeline.compute_forces(true).unwrap();
+            let advanced = placed.pipeline.read(|b| &b.state.density).unwrap();
+            let rate: Vec<f64> = (0..nf).map(|i| advanced[i] as f64 - sorted.density[i] as f32 as f64).collect();
+            check_density_rate(&rate, &reference::density_rate(&model, &sorted, &neighbours)[..nf], &label);
         }
     }
 }

@@ -13,6 +13,7 @@ use crate::scene::{DensityMethod, EquationOfState, KernelChoice, Slip, Viscosity
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
     pub position: Vec<[f64; 3]>,
+    /// A boundary particle's is its obstacle's (zero for walls at rest).
     pub velocity: Vec<[f64; 3]>,
     pub mass: Vec<f64>,
     pub boundary: Vec<bool>,
@@ -154,7 +155,9 @@ pub fn acceleration(
                 let grad = k.gradient(d);
                 let m_j = p.mass[j];
                 if p.boundary[j] {
-                    let viscous = wall_viscosity(model, m_j, rho_i, p.velocity[i], d, grad, p.wall[j]);
+                    // the wall terms take the velocity relative to the wall (a moving obstacle's)
+                    let viscous =
+                        wall_viscosity(model, m_j, rho_i, sub(p.velocity[i], p.velocity[j]), d, grad, p.wall[j]);
                     for (axis, value) in a.iter_mut().enumerate() {
                         *value += viscous[axis];
                     }
@@ -168,7 +171,7 @@ pub fn acceleration(
                         let normal = [p.wall[j][0], p.wall[j][1], p.wall[j][2]];
                         let p_pair = p_i
                             + wall_pressure(model, p_i, rho_i, d)
-                            + wall_impact(model, rho_i, p.velocity[i], normal);
+                            + wall_impact(model, rho_i, sub(p.velocity[i], p.velocity[j]), normal);
                         let volume = m_j / model.rest_density;
                         match k.choice {
                             KernelChoice::Mueller => -volume * p_pair / (2.0 * rho_i),
@@ -282,8 +285,7 @@ pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> 
                 .map(|&j| {
                     let d = model.grid.displacement(p.position[i], p.position[j]);
                     let grad = k.gradient(d);
-                    let v_j = if p.boundary[j] { [0.0; 3] } else { p.velocity[j] };
-                    let mut rate = p.mass[j] * dot(sub(p.velocity[i], v_j), grad);
+                    let mut rate = p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad);
                     if !p.boundary[j] {
                         let r2 = dot(d, d);
                         let c0 = model.speed_of_sound();

@@ -152,8 +152,15 @@ impl Simulation {
             .collect();
         let walls: Vec<Float4> =
             layout.walls[fluid..].iter().map(|site| packed_position(site.normal, site.depth)).collect();
-        let boundary_set = BoundarySet { position: &boundary, wall: &walls };
-        let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, &obstacles, tuning)?;
+        let body = if model.moving_bodies { layout.bodies[fluid..].to_vec() } else { Vec::new() };
+        let motion: Vec<Float4> = if model.moving_bodies {
+            Model::motion_records(scene).into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect()
+        } else {
+            Vec::new()
+        };
+        let boundary_set =
+            BoundarySet { position: &boundary, wall: &walls, body: &body, obstacles: &obstacles, motion: &motion };
+        let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, tuning)?;
         let density = initial_density(scene, &model, &layout);
         let (position, velocity) = initial_state(&layout, &density, scale);
         let ids: Vec<u32> = (0..fluid as u32).collect();
@@ -470,7 +477,19 @@ impl Simulation {
         self.pipeline.device_bytes(self.snapshot.as_ref())
     }
 
-    /// Where the boundary particles (walls, obstacles) are; they never move.
+    /// Where the moving obstacles' boundary particles are now, with the
+    /// walls' (read from the device), or `None` when nothing moves and
+    /// [`Simulation::boundary_positions`] holds.
+    pub fn moving_boundary_positions(&self) -> Result<Option<Vec<[f32; 3]>>, SimulationError> {
+        if !self.model.moving_bodies {
+            return Ok(None);
+        }
+        let stored = self.pipeline.read(|b| &b.boundary_position)?;
+        Ok(Some(stored.iter().take(self.pipeline.boundary_count()).map(|p| [p[0], p[1], p[2]]).collect()))
+    }
+
+    /// Where the boundary particles (walls, obstacles) started; only moving
+    /// obstacles' move ([`Simulation::moving_boundary_positions`]).
     pub fn boundary_positions(&self) -> &[[f32; 3]] {
         &self.boundary_positions
     }

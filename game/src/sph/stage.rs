@@ -30,10 +30,12 @@ pub enum Stage {
     DivergenceSolve,
     /// DFSPH's prediction v* and density solve, every iteration.
     DensitySolve,
+    /// Moving obstacles: the boundary set placed, sorted and tabled again (kernels/motion.cl).
+    Bodies,
 }
 
 impl Stage {
-    pub const ALL: [Stage; 17] = [
+    pub const ALL: [Stage; 18] = [
         Stage::HashParticles,
         Stage::Sort,
         Stage::SortPostPass,
@@ -51,6 +53,7 @@ impl Stage {
         Stage::DfsphFactor,
         Stage::DivergenceSolve,
         Stage::DensitySolve,
+        Stage::Bodies,
     ];
 
     /// The kernel's name in kernels/*.cl (the sort is several kernels).
@@ -73,6 +76,7 @@ impl Stage {
             Stage::DfsphFactor => "compute_dfsph_factor",
             Stage::DivergenceSolve => "divergence_solve",
             Stage::DensitySolve => "density_solve",
+            Stage::Bodies => "move_bodies",
         }
     }
 }

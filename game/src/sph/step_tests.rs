@@ -263,7 +263,7 @@ fn the_buffers_allocated_are_the_bytes_planned() {
         scene.physics.interaction = interaction;
         scene.physics.time_step = time_step;
         scene.physics.neighbours_to_find = (search == NeighbourSearch::OctantMap).then_some(96);
-        scene.obstacles = vec![Aabb { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1] }];
+        scene.obstacles = vec![Obstacle { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1], motion: None }];
         let sim = Simulation::new(opencl(), &scene).unwrap();
         let counts = Counts {
             fluid: sim.fluid_count(),

@@ -128,3 +128,105 @@ fn a_free_slip_floor_leaves_the_same_fluid_undragged() {
     let slowest = frame.velocity.iter().map(|v| v[0]).fold(f64::INFINITY, f64::min);
     assert!(slowest > 0.99, "a particle slowed to {slowest} m/s");
 }
+
+/// A closed 2D channel 1 m long and 0.2 m high, full of still water without
+/// gravity, with a piston of boundary particles at x = 0..0.1 m pushed along
+/// x at `speed` from t = 0 (the dam break's weakly compressible model, c0 =
+/// 20 m/s).
+fn piston(speed: f64) -> Scene {
+    parse_scene(
+        std::path::Path::new("inline"),
+        &format!(
+            r#"Scene(
+            name: "piston",
+            dimensions: 2,
+            domain: (min: (0.0, 0.0, 0.0), max: (1.0, 0.2, 0.0)),
+            spacing: 0.01,
+            fluid: [(min: (0.1, 0.0, 0.0), max: (1.0, 0.2, 0.0))],
+            obstacles: [(min: (0.0, 0.0, 0.0), max: (0.1, 0.2, 0.0),
+                         motion: Linear(velocity: ({speed}, 0.0, 0.0), stop: 0.1))],
+            physics: (
+                gravity: (0.0, 0.0, 0.0), smoothing_length: Spacings(1.5), kernel: Wendland,
+                density: Continuity(diffusion: 0.1), equation_of_state: Tait(speed_of_sound: 20.0),
+                viscosity: Artificial(alpha: 0.02), walls: BoundaryParticles(layers: 3),
+                time_step: Adaptive(cfl: 0.2, max: 0.001),
+            ),
+        )"#
+        ),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_piston_raises_the_pressure_by_rho_c0_u() {
+    // the acoustic (water-hammer) jump behind the wave the piston sends
+    // ahead of it: rho0 c0 u = 1000 x 20 x 0.2 = 4 kPa. The wave reaches
+    // x = 0.5 m at t = 0.02 s and comes back from the far wall at 0.07 s.
+    let u = 0.2;
+    let scene = piston(u);
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    let mut samples = Vec::new();
+    while sim.time() < 0.06 {
+        sim.advance(u64::MAX, sim.time() + 0.002).unwrap_or_else(|e| panic!("t = {:.4} s: {e}", sim.time()));
+        if sim.time() > 0.035 {
+            let frame = sim.frame().unwrap();
+            samples.push(crate::probe::shepard_pressure(&frame, &sim.model().kernel, [0.5, 0.1, 0.0]));
+        }
+    }
+    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
+    let expected = 1000.0 * 20.0 * u;
+    assert!((mean / expected - 1.0).abs() < 0.1, "behind the wave: {mean:.0} Pa, rho0 c0 u = {expected:.0} Pa");
+    // ahead of it the water is still: none has reached the far end yet at t = 0.03 s
+    let mut early = Simulation::new(opencl(), &scene).unwrap();
+    early.advance(u64::MAX, 0.02).unwrap();
+    let frame = early.frame().unwrap();
+    let far = crate::probe::shepard_pressure(&frame, &early.model().kernel, [0.9, 0.1, 0.0]);
+    assert!(far.abs() < 0.1 * expected, "at x = 0.9 m before the wave: {far:.0} Pa");
+}
+
+#[test]
+fn a_sliding_plate_drags_a_viscous_layer_with_its_own_velocity() {
+    // Stokes's first problem, seen from the wall: a no-slip floor that
+    // moves at U under still fluid drags it as a still floor under fluid
+    // moving at -U (fluid_follows_stokes_first_problem_at_a_no_slip_floor):
+    // the layer's mean speed grows towards U
+    let scene = parse_scene(
+        std::path::Path::new("inline"),
+        r#"Scene(
+            name: "sliding plate",
+            dimensions: 2,
+            domain: (min: (0.0, 0.0, 0.0), max: (0.6, 0.2, 0.0)),
+            periodic: (x: true),
+            spacing: 0.01,
+            fluid: [(min: (0.0, 0.05, 0.0), max: (0.6, 0.15, 0.0))],
+            obstacles: [(min: (0.0, 0.0, 0.0), max: (0.6, 0.05, 0.0),
+                         motion: Linear(velocity: (0.5, 0.0, 0.0), stop: 0.5))],
+            physics: (
+                gravity: (0.0, 0.0, 0.0), smoothing_length: Spacings(1.5), kernel: Wendland,
+                density: Continuity(diffusion: 0.1), equation_of_state: Tait(speed_of_sound: 20.0),
+                viscosity: Morris(dynamic_viscosity: 5.0), walls: BoundaryParticles(layers: 3, slip: NoSlip),
+                time_step: Adaptive(cfl: 0.2, max: 0.001),
+            ),
+        )"#,
+    );
+    let scene = match scene {
+        Ok(scene) => scene,
+        Err(e) => panic!("{e}"),
+    };
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    sim.advance(u64::MAX, 0.2).unwrap();
+    let frame = sim.frame().unwrap();
+    // the rows next to the plate move with it, the far ones lag
+    let row_speed = |lo: f64, hi: f64| {
+        let (sum, n) = frame
+            .position
+            .iter()
+            .zip(&frame.velocity)
+            .filter(|(p, _)| p[1] > lo && p[1] < hi)
+            .fold((0.0, 0), |(s, n), (_, v)| (s + v[0], n + 1));
+        sum / n.max(1) as f64
+    };
+    let (near, far) = (row_speed(0.05, 0.07), row_speed(0.13, 0.15));
+    assert!(near > 0.3 && near < 0.55, "the rows by the plate move at {near} m/s of 0.5");
+    assert!(far < near && far > 0.0, "the far rows at {far} m/s, the near ones at {near}");
+}

@@ -34,7 +34,8 @@ pub fn factor(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f
         .unzip()
 }
 
-/// D rho_i / Dt = sum_j m_j (v_i - v_j) . grad W_ij (boundary particles at rest).
+/// D rho_i / Dt = sum_j m_j (v_i - v_j) . grad W_ij (a boundary particle's
+/// v_j its obstacle's, zero for walls at rest).
 pub fn density_change_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
     (0..p.position.len())
         .map(|i| {
@@ -45,8 +46,7 @@ pub fn density_change_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize
                 .iter()
                 .map(|&j| {
                     let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
-                    let v_j = if p.boundary[j] { [0.0; 3] } else { p.velocity[j] };
-                    p.mass[j] * dot(sub(p.velocity[i], v_j), grad)
+                    p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad)
                 })
                 .sum()
         })

@@ -1,0 +1,111 @@
+// Obstacles that move (`motion:` in the scene; sph::bodies on the host).
+// Each moving obstacle is a rigid body whose boundary particles keep their
+// place in it: at every state the step examines, hash_bodies places every
+// boundary particle at its rest place plus its body's displacement at the
+// state's time, the sort orders them by cell again, gather_bodies writes
+// the sorted positions, wall sites and velocities, and the boundary's cell
+// table is rebuilt; move_obstacles moves the boxes integrate's backstop
+// holds the fluid out of. The wall terms take the fluid's velocity
+// relative to the wall (WALL_VELOCITY, search.cl).
+// motion[2 k], motion[2 k + 1] describe obstacle k (body k + 1; body 0 is
+// everything at rest), twin of scene::Motion:
+//   (MOTION_LINEAR, start, stop, -), (velocity, -):
+//       x = x0 + velocity (clamp(t, start, stop) - start)
+//   (MOTION_SINUSOIDAL, start, -, period), (axis A, phase):
+//       x = x0 + axis A (sin(2 pi (t - start) / period + phase) - sin(phase)) for t > start
+//   (MOTION_NONE, ...): at rest.
+
+#if MOVING_BODIES
+
+// The time of the state being examined: the record's clock, plus the step
+// that just moved the fluid there when `advance` is set (finish_step
+// advances the clock after).
+inline float body_clock(__global const StepRecord* record, uint advance) {
+    float t = record->time_hi + record->time_lo;
+    return (advance && step_running(record)) ? t + step_dt(record) : t;
+}
+
+inline float3 body_displacement(__global const float4* motion, uint body, float t) {
+    if (body == 0) return (float3)(0.0f);
+    float4 m0 = motion[2 * (body - 1)], m1 = motion[2 * (body - 1) + 1];
+    if (m0.x == MOTION_LINEAR) return m1.xyz * (clamp(t, m0.y, fmax(m0.z, m0.y)) - m0.y);
+    if (m0.x == MOTION_SINUSOIDAL && t > m0.y) {
+        float angle = 2.0f * M_PI_F * (t - m0.y) / m0.w + m1.w;
+        return m1.xyz * (sin(angle) - sin(m1.w));
+    }
+    return (float3)(0.0f);
+}
+
+inline float3 body_velocity(__global const float4* motion, uint body, float t) {
+    if (body == 0) return (float3)(0.0f);
+    float4 m0 = motion[2 * (body - 1)], m1 = motion[2 * (body - 1) + 1];
+    if (m0.x == MOTION_LINEAR) return (t >= m0.y && t < m0.z) ? m1.xyz : (float3)(0.0f);
+    if (m0.x == MOTION_SINUSOIDAL && t >= m0.y) {
+        float omega = 2.0f * M_PI_F / m0.w;
+        return m1.xyz * (omega * cos(omega * (t - m0.y) + m1.w));
+    }
+    return (float3)(0.0f);
+}
+
+// A displaced position wrapped back into the domain along periodic axes
+// (a plate sliding along one comes round again).
+inline float4 wrapped(float4 p) {
+#if PERIODIC_X
+    p.x -= DOMAIN_SIZE_X * floor((p.x - GRID_MIN_X) / DOMAIN_SIZE_X);
+#endif
+#if PERIODIC_Y
+    p.y -= DOMAIN_SIZE_Y * floor((p.y - GRID_MIN_Y) / DOMAIN_SIZE_Y);
+#endif
+#if PERIODIC_Z
+    p.z -= DOMAIN_SIZE_Z * floor((p.z - GRID_MIN_Z) / DOMAIN_SIZE_Z);
+#endif
+    return p;
+}
+
+// The cell key of each boundary particle at its body's place, and its
+// index, for the sort.
+__kernel void hash_bodies(__global const float4* boundary_rest, __global const uint* boundary_body,
+                          __global const float4* motion, __global const StepRecord* record, uint advance,
+                          __global uint* boundary_cell, __global uint* boundary_index, uint boundary_count) {
+    uint b = get_global_id(0);
+    if (b >= boundary_count) return;
+    float4 p = boundary_rest[b];
+    p.xyz += body_displacement(motion, boundary_body[b], body_clock(record, advance));
+    boundary_cell[b] = cell_key(cell_of(wrapped(p)));
+    boundary_index[b] = b;
+}
+
+// The boundary set in the sorted order, at its bodies' places and velocities.
+__kernel void gather_bodies(__global const uint* boundary_index, __global const float4* boundary_rest,
+                            __global const float4* boundary_rest_wall, __global const uint* boundary_body,
+                            __global const float4* motion, __global const StepRecord* record, uint advance,
+                            __global float4* boundary_position, __global float4* boundary_wall,
+                            __global float4* boundary_velocity, uint boundary_count) {
+    uint s = get_global_id(0);
+    if (s >= boundary_count) return;
+    uint b = boundary_index[s];
+    uint body = boundary_body[b];
+    float t = body_clock(record, advance);
+    float4 p = boundary_rest[b];
+    p.xyz += body_displacement(motion, body, t);
+    boundary_position[s] = wrapped(p);
+    boundary_wall[s] = boundary_rest_wall[b];
+    boundary_velocity[s] = (float4)(body_velocity(motion, body, t), 0.0f);
+}
+
+// The obstacles' boxes (min, max pairs) where their bodies are; along a
+// periodic axis a box stays where it was (right for one that spans the
+// axis, as a sliding plate does; validated so).
+
+__kernel void move_obstacles(__global const float4* obstacles_rest, __global const float4* motion,
+                             __global const StepRecord* record, uint advance, __global float4* obstacles,
+                             uint obstacle_count) {
+    uint k = get_global_id(0);
+    if (k >= obstacle_count) return;
+    float3 d = body_displacement(motion, k + 1, body_clock(record, advance));
+    d *= (float3)(!PERIODIC_X, !PERIODIC_Y, !PERIODIC_Z);
+    obstacles[2 * k] = (float4)(obstacles_rest[2 * k].xyz + d, 0.0f);
+    obstacles[2 * k + 1] = (float4)(obstacles_rest[2 * k + 1].xyz + d, 0.0f);
+}
+
+#endif
