@@ -15,6 +15,8 @@
 #   fluid particles (0.5 s), weakly compressible and DFSPH; the 2D dam break
 #   of both (and the thesis model) at a/dp 25, 50 and 100 to T = 6 with
 #   their front errors; the DFSPH bench with its iterations per step.
+# PART `bodies`: the cost of moving boundary particles each step (the
+#   `bodies` column of sph bench) on the wave maker at about 1M particles.
 # PART `baseline`: the bench commands an older binary (before `--searches`)
 #   understands, to compare within one lease, on that binary's scene files
 #   (the folder in BASE_SCENES, default data/scenes).
@@ -73,6 +75,10 @@ dfsph)
     step bench_dfsph bench --device "$device" --scene data/scenes/dam_break_3d_dfsph.ron --sizes 130000,1000000 \
         --steps 20 --warmup 5 --searches cell-list,octant-map --csv "$out/bench_dfsph.csv"
     ;;
+bodies)
+    step bench_bodies bench --device "$device" --scene data/scenes/wave_maker_2d.ron --sizes 100000,1000000 \
+        --steps 20 --warmup 5 --searches cell-list --csv "$out/bench_bodies.csv"
+    ;;
 baseline)
     scenes=${BASE_SCENES:-data/scenes}
     base_spheric=(--scene "$scenes/spheric_test2.ron" --sizes 675400,3126000 --steps 20 --warmup 5)
@@ -82,7 +88,7 @@ baseline)
     step base_run_2d run "$scenes/dam_break_2d.ron" --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, bodies or baseline" >&2
     exit 1
     ;;
 esac

@@ -124,7 +124,7 @@ impl BufferPlan {
         let dfsph = if self.dfsph { 5 * n + self.health_groups as u64 } else { 5 } * 4;
         // rest positions, rest wall sites, velocities; bodies, keys, indices; the motions and rest boxes
         let nb = if self.moving { self.counts.boundary.max(1) as u64 } else { 1 };
-        let no = (2 * self.counts.obstacles).max(2) as u64;
+        let no = if self.moving { (2 * self.counts.obstacles).max(1) as u64 } else { 1 };
         let moving = nb * (3 * f4 + 3 * 4) + 2 * no * f4;
         n * per_fluid
             + 2 * self.counts.boundary.max(1) as u64 * f4

@@ -255,6 +255,8 @@ fn the_buffers_allocated_are_the_bytes_planned() {
         (NeighbourSearch::CellList, Interaction::Separate, TimeStep::Fixed(0.0002)),
         (NeighbourSearch::CellList, Interaction::Fused, TimeStep::Adaptive { cfl: 0.2, max: 0.001 }),
         (NeighbourSearch::OctantMap, Interaction::Separate, TimeStep::Adaptive { cfl: 0.2, max: 0.001 }),
+        // the obstacle moves (its rest state, bodies, keys, velocities, motions)
+        (NeighbourSearch::CellList, Interaction::Separate, TimeStep::Fixed(0.0001)),
     ] {
         let mut scene = base_scene();
         scene.physics.walls = Walls::BoundaryParticles { layers: 2, slip: Slip::Free };
@@ -263,8 +265,11 @@ fn the_buffers_allocated_are_the_bytes_planned() {
         scene.physics.interaction = interaction;
         scene.physics.time_step = time_step;
         scene.physics.neighbours_to_find = (search == NeighbourSearch::OctantMap).then_some(96);
-        scene.obstacles = vec![Obstacle { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1], motion: None }];
+        let motion = (time_step == TimeStep::Fixed(0.0001))
+            .then_some(Motion::Linear { velocity: [0.1, 0.0, 0.0], start: 0.0, stop: 0.5 });
+        scene.obstacles = vec![Obstacle { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1], motion }];
         let sim = Simulation::new(opencl(), &scene).unwrap();
+        assert_eq!(sim.model().moving_bodies, motion.is_some());
         let counts = Counts {
             fluid: sim.fluid_count(),
             boundary: sim.particle_count() - sim.fluid_count(),
