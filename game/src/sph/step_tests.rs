@@ -265,8 +265,11 @@ fn the_buffers_allocated_are_the_bytes_planned() {
         scene.physics.interaction = interaction;
         scene.physics.time_step = time_step;
         scene.physics.neighbours_to_find = (search == NeighbourSearch::OctantMap).then_some(96);
-        let motion = (time_step == TimeStep::Fixed(0.0001))
-            .then_some(Motion::Linear { velocity: [0.1, 0.0, 0.0], start: 0.0, stop: 0.5 });
+        let motion = (time_step == TimeStep::Fixed(0.0001)).then_some(Motion::Linear {
+            velocity: [0.1, 0.0, 0.0],
+            start: 0.0,
+            stop: 0.5,
+        });
         scene.obstacles = vec![Obstacle { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1], motion }];
         let sim = Simulation::new(opencl(), &scene).unwrap();
         assert_eq!(sim.model().moving_bodies, motion.is_some());

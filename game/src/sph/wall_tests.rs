@@ -1,6 +1,7 @@
 //! Whole-step properties of boundary-particle walls on PoCL: fluid slides
-//! along a free-slip wall without losing speed, and a no-slip wall drags a
-//! viscous fluid as Stokes's first problem says.
+//! along a free-slip wall without losing speed, a no-slip wall drags a
+//! viscous fluid as Stokes's first problem says, and walls that move push
+//! and drag the fluid with their own velocity.
 
 use super::Simulation;
 use super::pipeline_tests::opencl;
@@ -175,7 +176,8 @@ fn a_piston_raises_the_pressure_by_rho_c0_u() {
     }
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;
     let expected = 1000.0 * 20.0 * u;
-    assert!((mean / expected - 1.0).abs() < 0.1, "behind the wave: {mean:.0} Pa, rho0 c0 u = {expected:.0} Pa");
+    // measured +0.8% (4,033 Pa)
+    assert!((mean / expected - 1.0).abs() < 0.03, "behind the wave: {mean:.0} Pa, rho0 c0 u = {expected:.0} Pa");
     // ahead of it the water is still: none has reached the far end yet at t = 0.03 s
     let mut early = Simulation::new(opencl(), &scene).unwrap();
     early.advance(u64::MAX, 0.02).unwrap();
