@@ -516,12 +516,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         assert!(err < 1e-3, "{label}: acceleration error {err}");
         let want_rate = reference::density_rate(&model, &sorted, &neighbours);
         if let DensityMethod::Continuity { .. } = model.density {
-            // the density a step of 1 s advances is the carried one plus the rate
-            placed.pipeline.write_record(&record_with_dt(1.0)).unwrap();
-            placed.pipeline.compute_forces(true).unwrap();
-            let advanced = placed.pipeline.read(|b| &b.state.density).unwrap();
-            let rate: Vec<f64> = (0..nf).map(|i| advanced[i] as f64 - sorted.density[i] as f32 as f64).collect();
-            check_density_rate(&rate, &want_rate[..nf], &label);
+            check_density_rate(&advanced_rate(&mut placed.pipeline, &sorted, nf), &want_rate[..nf], &label);
             placed.upload(&p);
             placed.pipeline.find_neighbours(false).unwrap();
             placed.pipeline.compute_forces(false).unwrap();
@@ -629,6 +624,15 @@ fn check_density_pressure(
             density[i]
         );
     }
+}
+
+/// The continuity density rate the device finds for the state placed: the
+/// density a step of 1 s advances to, less the carried one (`sorted`'s).
+fn advanced_rate(pipeline: &mut Pipeline, sorted: &Particles, fluid: usize) -> Vec<f64> {
+    pipeline.write_record(&record_with_dt(1.0)).unwrap();
+    pipeline.compute_forces(true).unwrap();
+    let advanced = pipeline.read(|b| &b.state.density).unwrap();
+    (0..fluid).map(|i| advanced[i] as f64 - sorted.density[i] as f32 as f64).collect()
 }
 
 /// Continuity density rates against the reference's.
@@ -1070,7 +1074,7 @@ fn dfsph_factor_and_one_solver_iteration_match_the_reference() {
                     predicted.velocity[i][a] = sorted.velocity[i][a] as f32 as f64 + dt * acceleration[i][a];
                 }
             }
-            let rate = reference::dfsph::density_change_rate(&model, &predicted, &neighbours);
+            let rate = reference::continuity_rate(&model, &predicted, &neighbours);
             let (error, kappa) =
                 reference::dfsph::stiffness(&model, &predicted, &neighbours, (&density, &alpha), dt, false);
             let got_kappa: Vec<f64> =
@@ -1195,11 +1199,8 @@ fn the_wall_terms_take_the_velocity_relative_to_a_moving_wall() {
         let at_rest = reference::acceleration(&model, &still, &neighbours, &density, &pressure);
         assert!(worst_error(&at_rest[..nf], &want[..nf]) > 1e-2, "{label}: the wall's velocity changes nothing");
         if let DensityMethod::Continuity { .. } = model.density {
-            placed.pipeline.write_record(&record_with_dt(1.0)).unwrap();
-            placed.pipeline.compute_forces(true).unwrap();
-            let advanced = placed.pipeline.read(|b| &b.state.density).unwrap();
-            let rate: Vec<f64> = (0..nf).map(|i| advanced[i] as f64 - sorted.density[i] as f32 as f64).collect();
-            check_density_rate(&rate, &reference::density_rate(&model, &sorted, &neighbours)[..nf], &label);
+            let want = reference::density_rate(&model, &sorted, &neighbours);
+            check_density_rate(&advanced_rate(&mut placed.pipeline, &sorted, nf), &want[..nf], &label);
         }
     }
 }

@@ -266,15 +266,10 @@ fn wall_viscosity(
     v_i.map(|v| f * v)
 }
 
-/// `compute_density_rate`: the continuity equation's d rho/dt with Molteni &
-/// Colagrossi's diffusion of the carried density (see kernels/density.cl).
-pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
-    let density = &p.density;
-    let DensityMethod::Continuity { diffusion } = model.density else {
-        return vec![0.0; p.position.len()];
-    };
-    let k = &model.kernel;
-    let h = k.smoothing_length;
+/// The continuity equation's d rho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij
+/// (Monaghan 1992), a boundary particle's v_j its obstacle's (zero for walls
+/// at rest); 0 for boundary particles.
+pub fn continuity_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
     (0..p.position.len())
         .map(|i| {
             if p.boundary[i] {
@@ -283,21 +278,45 @@ pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> 
             neighbours[i]
                 .iter()
                 .map(|&j| {
-                    let d = model.grid.displacement(p.position[i], p.position[j]);
-                    let grad = k.gradient(d);
-                    let mut rate = p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad);
-                    if !p.boundary[j] {
-                        let r2 = dot(d, d);
-                        let c0 = model.speed_of_sound();
-                        let hydrostatic = -model.rest_density * dot(model.gravity, d) / (c0 * c0);
-                        rate += diffusion * h * c0 * 2.0 * (density[j] - density[i] - hydrostatic) * -dot(d, grad)
-                            / (r2 + 0.01 * h * h)
-                            * p.mass[j]
-                            / density[j];
-                    }
-                    rate
+                    let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
+                    p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad)
                 })
                 .sum()
+        })
+        .collect()
+}
+
+/// `compute_density_rate`: the [`continuity_rate`] with Molteni &
+/// Colagrossi's diffusion of the carried density over fluid neighbours (see
+/// kernels/density.cl); 0 with summation density.
+pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
+    let density = &p.density;
+    let DensityMethod::Continuity { diffusion } = model.density else {
+        return vec![0.0; p.position.len()];
+    };
+    let k = &model.kernel;
+    let h = k.smoothing_length;
+    let c0 = model.speed_of_sound();
+    let rate = continuity_rate(model, p, neighbours);
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return 0.0;
+            }
+            let diffused: f64 = neighbours[i]
+                .iter()
+                .filter(|&&j| !p.boundary[j])
+                .map(|&j| {
+                    let d = model.grid.displacement(p.position[i], p.position[j]);
+                    let grad = k.gradient(d);
+                    let hydrostatic = -model.rest_density * dot(model.gravity, d) / (c0 * c0);
+                    diffusion * h * c0 * 2.0 * (density[j] - density[i] - hydrostatic) * -dot(d, grad)
+                        / (dot(d, d) + 0.01 * h * h)
+                        * p.mass[j]
+                        / density[j]
+                })
+                .sum();
+            rate[i] + diffused
         })
         .collect()
 }

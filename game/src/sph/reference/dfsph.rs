@@ -2,7 +2,7 @@
 //! Koschier 2017), in f64: the factor, one iteration's stiffness and the
 //! velocity change it makes.
 
-use super::{Particles, dot, length, sub};
+use super::{Particles, dot, length};
 use crate::sph::Model;
 
 /// `compute_dfsph_factor`: the summed density and the factor alpha of each
@@ -34,25 +34,6 @@ pub fn factor(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f
         .unzip()
 }
 
-/// D rho_i / Dt = sum_j m_j (v_i - v_j) . grad W_ij (a boundary particle's
-/// v_j its obstacle's, zero for walls at rest).
-pub fn density_change_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
-    (0..p.position.len())
-        .map(|i| {
-            if p.boundary[i] {
-                return 0.0;
-            }
-            neighbours[i]
-                .iter()
-                .map(|&j| {
-                    let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
-                    p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad)
-                })
-                .sum()
-        })
-        .collect()
-}
-
 /// `dfsph_stiffness`: each particle's error (the density solve's predicted
 /// excess, or the divergence solve's compression over one step) and the
 /// stiffness e alpha / dt^2 that removes it, for the velocities in `p`.
@@ -64,7 +45,7 @@ pub fn stiffness(
     dt: f64,
     divergence: bool,
 ) -> (Vec<f64>, Vec<f64>) {
-    let rate = density_change_rate(model, p, neighbours);
+    let rate = super::continuity_rate(model, p, neighbours);
     (0..p.position.len())
         .map(|i| {
             if p.boundary[i] {
