@@ -13,6 +13,9 @@
 //       x = x0 + velocity (clamp(t, start, stop) - start)
 //   (MOTION_SINUSOIDAL, start, -, period), (axis A, phase):
 //       x = x0 + axis A (sin(2 pi (t - start) / period + phase) - sin(phase)) for t > start
+//   (MOTION_TABLE, first row, row count, -), (-): the rows motion_table[first ..
+//       first + count] (time, x, y, z), interpolated, the first row's before
+//       them and the last row's after them
 //   (MOTION_NONE, ...): at rest.
 
 #if MOVING_BODIES
@@ -25,7 +28,38 @@ inline float body_clock(__global const StepRecord* record, uint advance) {
     return (advance && step_running(record)) ? t + step_dt(record) : t;
 }
 
-inline float3 body_displacement(__global const float4* motion, uint body, float t) {
+// The segment of a table holding t: the index of its later row (first + 1
+// .. first + count - 1), by bisection.
+inline uint table_segment(__global const float4* motion_table, uint first, uint count, float t) {
+    uint lo = first + 1, hi = first + count - 1;
+    while (lo < hi) {
+        uint mid = (lo + hi) / 2;
+        if (motion_table[mid].x < t) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
+// A table's displacement (xyz) at t, and in w nothing.
+inline float3 table_displacement(__global const float4* motion_table, float4 m0, float t) {
+    uint first = (uint)m0.y, count = (uint)m0.z;
+    if (t <= motion_table[first].x) return motion_table[first].yzw;
+    if (t >= motion_table[first + count - 1].x) return motion_table[first + count - 1].yzw;
+    uint k = table_segment(motion_table, first, count, t);
+    float4 a = motion_table[k - 1], b = motion_table[k];
+    return a.yzw + (b.yzw - a.yzw) * ((t - a.x) / (b.x - a.x));
+}
+
+inline float3 table_velocity(__global const float4* motion_table, float4 m0, float t) {
+    uint first = (uint)m0.y, count = (uint)m0.z;
+    if (t <= motion_table[first].x || t >= motion_table[first + count - 1].x) return (float3)(0.0f);
+    uint k = table_segment(motion_table, first, count, t);
+    float4 a = motion_table[k - 1], b = motion_table[k];
+    return (b.yzw - a.yzw) / (b.x - a.x);
+}
+
+inline float3 body_displacement(__global const float4* motion, __global const float4* motion_table, uint body,
+                                float t) {
     if (body == 0) return (float3)(0.0f);
     float4 m0 = motion[2 * (body - 1)], m1 = motion[2 * (body - 1) + 1];
     if (m0.x == MOTION_LINEAR) return m1.xyz * (clamp(t, m0.y, fmax(m0.z, m0.y)) - m0.y);
@@ -33,10 +67,11 @@ inline float3 body_displacement(__global const float4* motion, uint body, float 
         float angle = 2.0f * M_PI_F * (t - m0.y) / m0.w + m1.w;
         return m1.xyz * (sin(angle) - sin(m1.w));
     }
+    if (m0.x == MOTION_TABLE) return table_displacement(motion_table, m0, t);
     return (float3)(0.0f);
 }
 
-inline float3 body_velocity(__global const float4* motion, uint body, float t) {
+inline float3 body_velocity(__global const float4* motion, __global const float4* motion_table, uint body, float t) {
     if (body == 0) return (float3)(0.0f);
     float4 m0 = motion[2 * (body - 1)], m1 = motion[2 * (body - 1) + 1];
     if (m0.x == MOTION_LINEAR) return (t >= m0.y && t < m0.z) ? m1.xyz : (float3)(0.0f);
@@ -44,6 +79,7 @@ inline float3 body_velocity(__global const float4* motion, uint body, float t) {
         float omega = 2.0f * M_PI_F / m0.w;
         return m1.xyz * (omega * cos(omega * (t - m0.y) + m1.w));
     }
+    if (m0.x == MOTION_TABLE) return table_velocity(motion_table, m0, t);
     return (float3)(0.0f);
 }
 
@@ -65,12 +101,13 @@ inline float4 wrapped(float4 p) {
 // The cell key of each boundary particle at its body's place, and its
 // index, for the sort.
 __kernel void hash_bodies(__global const float4* boundary_rest, __global const uint* boundary_body,
-                          __global const float4* motion, __global const StepRecord* record, uint advance,
+                          __global const float4* motion, __global const float4* motion_table,
+                          __global const StepRecord* record, uint advance,
                           __global uint* boundary_cell, __global uint* boundary_index, uint boundary_count) {
     uint b = get_global_id(0);
     if (b >= boundary_count) return;
     float4 p = boundary_rest[b];
-    p.xyz += body_displacement(motion, boundary_body[b], body_clock(record, advance));
+    p.xyz += body_displacement(motion, motion_table, boundary_body[b], body_clock(record, advance));
     boundary_cell[b] = cell_key(cell_of(wrapped(p)));
     boundary_index[b] = b;
 }
@@ -78,8 +115,8 @@ __kernel void hash_bodies(__global const float4* boundary_rest, __global const u
 // The boundary set in the sorted order, at its bodies' places and velocities.
 __kernel void gather_bodies(__global const uint* boundary_index, __global const float4* boundary_rest,
                             __global const float4* boundary_rest_wall, __global const uint* boundary_body,
-                            __global const float4* motion, __global const StepRecord* record, uint advance,
-                            __global float4* boundary_position, __global float4* boundary_wall,
+                            __global const float4* motion, __global const float4* motion_table,
+                            __global const StepRecord* record, uint advance, __global float4* boundary_position, __global float4* boundary_wall,
                             __global float4* boundary_velocity, uint boundary_count) {
     uint s = get_global_id(0);
     if (s >= boundary_count) return;
@@ -87,10 +124,10 @@ __kernel void gather_bodies(__global const uint* boundary_index, __global const 
     uint body = boundary_body[b];
     float t = body_clock(record, advance);
     float4 p = boundary_rest[b];
-    p.xyz += body_displacement(motion, body, t);
+    p.xyz += body_displacement(motion, motion_table, body, t);
     boundary_position[s] = wrapped(p);
     boundary_wall[s] = boundary_rest_wall[b];
-    boundary_velocity[s] = (float4)(body_velocity(motion, body, t), 0.0f);
+    boundary_velocity[s] = (float4)(body_velocity(motion, motion_table, body, t), 0.0f);
 }
 
 // The obstacles' boxes (min, max pairs) where their bodies are; along a
@@ -98,11 +135,11 @@ __kernel void gather_bodies(__global const uint* boundary_index, __global const 
 // axis, as a sliding plate does; validated so).
 
 __kernel void move_obstacles(__global const float4* obstacles_rest, __global const float4* motion,
-                             __global const StepRecord* record, uint advance, __global float4* obstacles,
-                             uint obstacle_count) {
+                             __global const float4* motion_table, __global const StepRecord* record,
+                             uint advance, __global float4* obstacles, uint obstacle_count) {
     uint k = get_global_id(0);
     if (k >= obstacle_count) return;
-    float3 d = body_displacement(motion, k + 1, body_clock(record, advance));
+    float3 d = body_displacement(motion, motion_table, k + 1, body_clock(record, advance));
     d *= (float3)(!PERIODIC_X, !PERIODIC_Y, !PERIODIC_Z);
     obstacles[2 * k] = (float4)(obstacles_rest[2 * k].xyz + d, 0.0f);
     obstacles[2 * k + 1] = (float4)(obstacles_rest[2 * k + 1].xyz + d, 0.0f);

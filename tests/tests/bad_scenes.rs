@@ -179,3 +179,12 @@ fn motions_that_cannot_be_run() {
         assert!(message.starts_with(start), "{name}: {message}");
     }
 }
+
+#[test]
+fn a_motion_table_that_goes_back_in_time_is_refused_at_its_row() {
+    let err = load_scene(&fixture("motion_table_backwards")).expect_err("a table whose times go back");
+    let table = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/bad_scenes/motion_table_backwards.csv");
+    assert_eq!(err.file, table, "{err}");
+    assert_eq!(err.location.map(|l| l.line), Some(4), "{err}");
+    assert_eq!(err.message, "the times must increase: 0.1 s after 0.2 s");
+}

@@ -3,6 +3,7 @@
 mod grid;
 mod layout;
 pub mod limits;
+pub mod motion_table;
 mod resolution;
 mod schema;
 mod validate;
@@ -40,9 +41,11 @@ pub fn load_scene_at(file: &Path, spacing: Option<f64>) -> Result<Scene, DataErr
     }
 }
 
-/// Parses and validates scene text; `file` names it in errors.
+/// Parses and validates scene text; `file` names it in errors, and motion
+/// tables are read from beside it.
 pub fn parse_scene(file: &Path, text: &str) -> Result<Scene, DataError> {
-    let scene: Scene = data::parse_ron(file, text)?;
+    let mut scene: Scene = data::parse_ron(file, text)?;
+    motion_table::read_tables(file, &mut scene)?;
     scene.validate().map_err(|issue| {
         let location = data::locate_path(text, &issue.path);
         DataError::new(file, Some(location), format!("{}: {}", issue.path.join("."), issue.message))

@@ -56,7 +56,7 @@ impl Aabb {
 
 /// A solid box of boundary particles (or, with reflecting walls, a box the
 /// fluid is reflected from), at rest or moving as `motion` says.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Its corners at t = 0.
@@ -79,7 +79,7 @@ impl Obstacle {
 
 /// A prescribed rigid motion of an obstacle (a translation; the box keeps
 /// its orientation). Twin of `body_displacement` in kernels/motion.cl.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub enum Motion {
     /// At rest until `start`, at `velocity` (m/s) from `start` to `stop`
@@ -103,12 +103,27 @@ pub enum Motion {
         #[serde(default)]
         start: f64,
     },
+    /// The displacement read from a CSV file beside the scene file, with the
+    /// header `time,x,y,z` (s, m): from t = 0 with no displacement, the times
+    /// increasing, linearly interpolated between rows and held at the last
+    /// row after it (a gate lifted as an experiment recorded it).
+    Table {
+        file: String,
+        /// The rows (time, x, y, z), read when the scene is loaded
+        /// (`scene::motion_table`).
+        #[serde(skip)]
+        rows: Vec<[f64; 4]>,
+    },
 }
 
 impl Motion {
     /// The displacement from the place at t = 0, at time `t` (m).
     pub fn displacement(&self, t: f64) -> Vec3 {
+        if let Motion::Table { rows, .. } = self {
+            return table_at(rows, t).0;
+        }
         match *self {
+            Motion::Table { .. } => unreachable!("read above"),
             Motion::Linear { velocity, start, stop } => {
                 let moved = t.clamp(start, stop.max(start)) - start;
                 velocity.map(|v| v * moved)
@@ -126,7 +141,11 @@ impl Motion {
 
     /// The velocity at time `t` (m/s).
     pub fn velocity(&self, t: f64) -> Vec3 {
+        if let Motion::Table { rows, .. } = self {
+            return table_at(rows, t).1;
+        }
         match *self {
+            Motion::Table { .. } => unreachable!("read above"),
             Motion::Linear { velocity, start, stop } => {
                 if t >= start && t < stop {
                     velocity
@@ -148,7 +167,13 @@ impl Motion {
     /// The extreme displacements along each axis over the whole motion
     /// (low, high), to check the box stays in the domain.
     pub fn reach(&self) -> (Vec3, Vec3) {
+        if let Motion::Table { rows, .. } = self {
+            let low = std::array::from_fn(|a| rows.iter().map(|r| r[a + 1]).fold(0.0, f64::min));
+            let high = std::array::from_fn(|a| rows.iter().map(|r| r[a + 1]).fold(0.0, f64::max));
+            return (low, high);
+        }
         let ends = match *self {
+            Motion::Table { .. } => unreachable!("read above"),
             Motion::Linear { velocity, start, stop } => {
                 let far = velocity.map(|v| v * (stop - start).max(0.0));
                 [[0.0; 3], far]
@@ -165,6 +190,28 @@ impl Motion {
         let high = std::array::from_fn(|a| ends[0][a].max(ends[1][a]).max(0.0));
         (low, high)
     }
+}
+
+/// A table's displacement and velocity at `t`: interpolated between the
+/// rows around it, the first row's before it and the last row's after it
+/// (at rest outside the table).
+fn table_at(rows: &[[f64; 4]], t: f64) -> (Vec3, Vec3) {
+    let at = |r: &[f64; 4]| [r[1], r[2], r[3]];
+    let (Some(first), Some(last)) = (rows.first(), rows.last()) else { return ([0.0; 3], [0.0; 3]) };
+    if t <= first[0] {
+        return (at(first), [0.0; 3]);
+    }
+    if t >= last[0] {
+        return (at(last), [0.0; 3]);
+    }
+    let k = rows.partition_point(|r| r[0] <= t).clamp(1, rows.len() - 1);
+    let (a, b) = (rows[k - 1], rows[k]);
+    let span = b[0] - a[0];
+    let f = (t - a[0]) / span;
+    (
+        std::array::from_fn(|i| a[i + 1] + f * (b[i + 1] - a[i + 1])),
+        std::array::from_fn(|i| (b[i + 1] - a[i + 1]) / span),
+    )
 }
 
 /// `v` over its length (zero stays zero).

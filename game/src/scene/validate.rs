@@ -89,6 +89,12 @@ impl Scene {
                 }
                 non_negative(&["obstacles", "start"], start)?;
             }
+            Motion::Table { ref rows, .. } => {
+                // the rows were checked as they were read (scene::motion_table)
+                if rows.len() < 2 {
+                    return Err(issue(&["obstacles", "file"], "the motion table holds fewer than two rows"));
+                }
+            }
         }
         let (low, high) = motion.reach();
         let periodic = self.periodic.axes();

@@ -456,8 +456,9 @@ mod tests {
         let buffers = Buffers::new(opencl().queue(), BufferPlan::new(&model, counts), &[]).unwrap();
         let kernels = kernel_signatures();
         assert!(kernels.len() >= 19, "only {} kernels parsed", kernels.len());
-        // pack_view's own two, bound by Pipeline::read_view
-        let local = ["view", "field"];
+        // pack_view's own two, bound by Pipeline::read_view, and the motion
+        // tables, which sph::bodies holds
+        let local = ["view", "field", "motion_table"];
         for (kernel, args) in &kernels {
             for (ty, name) in args {
                 let Some(binding) = buffers.binding(name) else {

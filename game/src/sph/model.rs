@@ -13,7 +13,8 @@ use crate::scene::{
 pub const HEALTH_GROUP: usize = 64;
 
 /// The motion codes of kernels/motion.cl (`Model::motion_records`).
-pub const MOTION_KINDS: [(u32, &str); 3] = [(0, "MOTION_NONE"), (1, "MOTION_LINEAR"), (2, "MOTION_SINUSOIDAL")];
+pub const MOTION_KINDS: [(u32, &str); 4] =
+    [(0, "MOTION_NONE"), (1, "MOTION_LINEAR"), (2, "MOTION_SINUSOIDAL"), (3, "MOTION_TABLE")];
 
 /// The buffers a search needs besides the cell tables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -382,26 +383,35 @@ impl Model {
 
     /// Each obstacle's motion as kernels/motion.cl reads it, two float4 an
     /// obstacle: (kind, start, stop, period) and (the velocity, or the unit
-    /// axis times the amplitude; phase).
-    pub fn motion_records(scene: &Scene) -> Vec<[f32; 4]> {
+    /// axis times the amplitude; phase); a table's are (kind, its first row,
+    /// its row count, -) and nothing, its rows (time, x, y, z) in the second
+    /// list, all tables one after the other.
+    pub fn motion_records(scene: &Scene) -> (Vec<[f32; 4]>, Vec<[f32; 4]>) {
         let unit = |v: [f64; 3]| {
             let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
             if length > 0.0 { v.map(|x| x / length) } else { v }
         };
-        scene
-            .obstacles
-            .iter()
-            .flat_map(|o| match o.motion {
+        let mut table: Vec<[f32; 4]> = Vec::new();
+        let mut records = Vec::new();
+        for o in &scene.obstacles {
+            let pair = match &o.motion {
                 None => [[0.0; 4], [0.0; 4]],
                 Some(Motion::Linear { velocity: v, start, stop }) => {
-                    [[1.0, start as f32, stop as f32, 0.0], [v[0] as f32, v[1] as f32, v[2] as f32, 0.0]]
+                    [[1.0, *start as f32, *stop as f32, 0.0], [v[0] as f32, v[1] as f32, v[2] as f32, 0.0]]
                 }
                 Some(Motion::Sinusoidal { axis, amplitude, period, phase, start }) => {
-                    let a = unit(axis).map(|x| (x * amplitude) as f32);
-                    [[2.0, start as f32, f32::INFINITY, period as f32], [a[0], a[1], a[2], phase as f32]]
+                    let a = unit(*axis).map(|x| (x * amplitude) as f32);
+                    [[2.0, *start as f32, f32::INFINITY, *period as f32], [a[0], a[1], a[2], *phase as f32]]
                 }
-            })
-            .collect()
+                Some(Motion::Table { rows, .. }) => {
+                    let first = table.len() as f32;
+                    table.extend(rows.iter().map(|r| r.map(|x| x as f32)));
+                    [[3.0, first, rows.len() as f32, 0.0], [0.0; 4]]
+                }
+            };
+            records.extend(pair);
+        }
+        (records, table)
     }
 
     /// The viscous limit 0.125 h^2 rho0 / mu on the time step of a physical

@@ -296,6 +296,8 @@ pub struct BoundarySet<'a> {
     pub body: &'a [u32],
     pub obstacles: &'a [Float4],
     pub motion: &'a [Float4],
+    /// The motion tables' rows (time, x, y, z), all tables one after the other.
+    pub motion_table: &'a [Float4],
 }
 
 impl Pipeline {
@@ -419,7 +421,7 @@ impl Pipeline {
         b.boundary_body.write(&body).enq().map_err(ocl_err(doing))?;
         b.motion.write(boundary.motion).enq().map_err(ocl_err(doing))?;
         b.obstacles.copy(&b.obstacles_rest, None, None).enq().map_err(ocl_err(doing))?;
-        self.bodies = Bodies::new(program, self.cl.queue(), &self.model, &self.buffers)?;
+        self.bodies = Bodies::new(program, self.cl.queue(), &self.model, &self.buffers, boundary.motion_table)?;
         Ok(())
     }
 

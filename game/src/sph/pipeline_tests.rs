@@ -1168,8 +1168,15 @@ fn the_wall_terms_take_the_velocity_relative_to_a_moving_wall() {
         let body = vec![1u32; boundary.len()];
         let obstacles = [f4(corner, 0.0), f4(corner.map(|x| x + 0.05), 0.0)];
         let motion: Vec<Float4> =
-            Model::motion_records(&scene).into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect();
-        let set = BoundarySet { position: &position, wall: &wall, body: &body, obstacles: &obstacles, motion: &motion };
+            Model::motion_records(&scene).0.into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect();
+        let set = BoundarySet {
+            position: &position,
+            wall: &wall,
+            body: &body,
+            obstacles: &obstacles,
+            motion: &motion,
+            motion_table: &[],
+        };
         let pipeline = Pipeline::new(opencl(), &model, fluid.len(), set, tuning()).unwrap();
         let mut placed = Placed { pipeline, fluid, boundary };
         placed.upload(&p);

@@ -153,13 +153,18 @@ impl Simulation {
         let walls: Vec<Float4> =
             layout.walls[fluid..].iter().map(|site| packed_position(site.normal, site.depth)).collect();
         let body = if model.moving_bodies { layout.bodies[fluid..].to_vec() } else { Vec::new() };
-        let motion: Vec<Float4> = if model.moving_bodies {
-            Model::motion_records(scene).into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect()
-        } else {
-            Vec::new()
+        let (records, rows) = if model.moving_bodies { Model::motion_records(scene) } else { Default::default() };
+        let float4s =
+            |v: Vec<[f32; 4]>| -> Vec<Float4> { v.into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect() };
+        let (motion, motion_table) = (float4s(records), float4s(rows));
+        let boundary_set = BoundarySet {
+            position: &boundary,
+            wall: &walls,
+            body: &body,
+            obstacles: &obstacles,
+            motion: &motion,
+            motion_table: &motion_table,
         };
-        let boundary_set =
-            BoundarySet { position: &boundary, wall: &walls, body: &body, obstacles: &obstacles, motion: &motion };
         let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, tuning)?;
         let density = initial_density(scene, &model, &layout);
         let (position, velocity) = initial_state(&layout, &density, scale);

@@ -270,9 +270,10 @@ fn the_buffers_allocated_are_the_bytes_planned() {
             start: 0.0,
             stop: 0.5,
         });
+        let moves = motion.is_some();
         scene.obstacles = vec![Obstacle { min: [0.05, 0.0, 0.05], max: [0.1, 0.05, 0.1], motion }];
         let sim = Simulation::new(opencl(), &scene).unwrap();
-        assert_eq!(sim.model().moving_bodies, motion.is_some());
+        assert_eq!(sim.model().moving_bodies, moves);
         let counts = Counts {
             fluid: sim.fluid_count(),
             boundary: sim.particle_count() - sim.fluid_count(),

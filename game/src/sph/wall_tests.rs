@@ -135,27 +135,39 @@ fn a_free_slip_floor_leaves_the_same_fluid_undragged() {
 /// x at `speed` from t = 0 (the dam break's weakly compressible model, c0 =
 /// 20 m/s).
 fn piston(speed: f64) -> Scene {
-    parse_scene(
-        std::path::Path::new("inline"),
-        &format!(
-            r#"Scene(
-            name: "piston",
-            dimensions: 2,
-            domain: (min: (0.0, 0.0, 0.0), max: (1.0, 0.2, 0.0)),
-            spacing: 0.01,
-            fluid: [(min: (0.1, 0.0, 0.0), max: (1.0, 0.2, 0.0))],
-            obstacles: [(min: (0.0, 0.0, 0.0), max: (0.1, 0.2, 0.0),
-                         motion: Linear(velocity: ({speed}, 0.0, 0.0), stop: 0.1))],
-            physics: (
-                gravity: (0.0, 0.0, 0.0), smoothing_length: Spacings(1.5), kernel: Wendland,
-                density: Continuity(diffusion: 0.1), equation_of_state: Tait(speed_of_sound: 20.0),
-                viscosity: Artificial(alpha: 0.02), walls: BoundaryParticles(layers: 3),
-                time_step: Adaptive(cfl: 0.2, max: 0.001),
-            ),
-        )"#
-        ),
-    )
-    .unwrap()
+    let motion = format!("Linear(velocity: ({speed}, 0.0, 0.0), stop: 0.1)");
+    parse_scene(std::path::Path::new("inline"), &PISTON_TEXT.replace("MOTION", &motion)).unwrap()
+}
+
+/// The piston channel's scene, its piston's `motion:` to be written in for MOTION.
+const PISTON_TEXT: &str = r#"Scene(
+    name: "piston",
+    dimensions: 2,
+    domain: (min: (0.0, 0.0, 0.0), max: (1.0, 0.2, 0.0)),
+    spacing: 0.01,
+    fluid: [(min: (0.1, 0.0, 0.0), max: (1.0, 0.2, 0.0))],
+    obstacles: [(min: (0.0, 0.0, 0.0), max: (0.1, 0.2, 0.0), motion: MOTION)],
+    physics: (
+        gravity: (0.0, 0.0, 0.0), smoothing_length: Spacings(1.5), kernel: Wendland,
+        density: Continuity(diffusion: 0.1), equation_of_state: Tait(speed_of_sound: 20.0),
+        viscosity: Artificial(alpha: 0.02), walls: BoundaryParticles(layers: 3),
+        time_step: Adaptive(cfl: 0.2, max: 0.001),
+    ),
+)"#;
+
+/// The mean pressure at x = 0.5 m, mid-height, from t = 0.035 to 0.06 s:
+/// behind the wave a piston set off at t = 0, before the far wall's echo.
+fn pressure_behind_the_wave(scene: &Scene) -> f64 {
+    let mut sim = Simulation::new(opencl(), scene).unwrap();
+    let mut samples = Vec::new();
+    while sim.time() < 0.06 {
+        sim.advance(u64::MAX, sim.time() + 0.002).unwrap_or_else(|e| panic!("t = {:.4} s: {e}", sim.time()));
+        if sim.time() > 0.035 {
+            let frame = sim.frame().unwrap();
+            samples.push(crate::probe::shepard_pressure(&frame, &sim.model().kernel, [0.5, 0.1, 0.0]));
+        }
+    }
+    samples.iter().sum::<f64>() / samples.len() as f64
 }
 
 #[test]
@@ -165,16 +177,7 @@ fn a_piston_raises_the_pressure_by_rho_c0_u() {
     // x = 0.5 m at t = 0.02 s and comes back from the far wall at 0.07 s.
     let u = 0.2;
     let scene = piston(u);
-    let mut sim = Simulation::new(opencl(), &scene).unwrap();
-    let mut samples = Vec::new();
-    while sim.time() < 0.06 {
-        sim.advance(u64::MAX, sim.time() + 0.002).unwrap_or_else(|e| panic!("t = {:.4} s: {e}", sim.time()));
-        if sim.time() > 0.035 {
-            let frame = sim.frame().unwrap();
-            samples.push(crate::probe::shepard_pressure(&frame, &sim.model().kernel, [0.5, 0.1, 0.0]));
-        }
-    }
-    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
+    let mean = pressure_behind_the_wave(&scene);
     let expected = 1000.0 * 20.0 * u;
     // measured +0.8% (4,033 Pa)
     assert!((mean / expected - 1.0).abs() < 0.03, "behind the wave: {mean:.0} Pa, rho0 c0 u = {expected:.0} Pa");
@@ -184,6 +187,21 @@ fn a_piston_raises_the_pressure_by_rho_c0_u() {
     let frame = early.frame().unwrap();
     let far = crate::probe::shepard_pressure(&frame, &early.model().kernel, [0.9, 0.1, 0.0]);
     assert!(far.abs() < 0.1 * expected, "at x = 0.9 m before the wave: {far:.0} Pa");
+}
+
+#[test]
+fn a_piston_driven_by_a_table_is_the_piston_driven_by_its_velocity() {
+    // the same stroke as a table beside the scene file: 2 cm in 0.1 s, held after
+    let dir = std::env::temp_dir().join(format!("sph-table-piston-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("stroke.csv"), "time,x,y,z\n0,0,0,0\n0.1,0.02,0,0\n1.0,0.02,0,0\n").unwrap();
+    let scene_text = PISTON_TEXT.replace("MOTION", "Table(file: \"stroke.csv\")");
+    let path = dir.join("piston.ron");
+    std::fs::write(&path, scene_text).unwrap();
+    let tabled = load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    let (by_table, by_velocity) = (pressure_behind_the_wave(&tabled), pressure_behind_the_wave(&piston(0.2)));
+    assert!((by_table / by_velocity - 1.0).abs() < 0.01, "table {by_table:.0} Pa, velocity {by_velocity:.0} Pa");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
