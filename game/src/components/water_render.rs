@@ -114,11 +114,15 @@ impl WaterRender {
         let mut points = std::mem::take(&mut self.points);
         simulation.packed_view(WaterParticles::view_field(self.settings.color_field), &mut points)?;
         let fluid = WaterParticles::packed(points, &scene, &self.settings);
-        let moved = if self.settings.show_boundary { simulation.moving_boundary_positions()? } else { None };
-        if self.scene_generation != Some(generation) || moved.is_some() {
-            let boundary = moved.as_deref().unwrap_or(simulation.boundary_positions());
-            layers.set_scene(facade, &scene, boundary, fluid.radius)?;
+        if self.scene_generation != Some(generation) {
+            layers.set_scene(facade, &scene, simulation.boundary_positions(), fluid.radius)?;
             self.scene_generation = Some(generation);
+        }
+        // moving obstacles' particles where they are, while they are drawn
+        if self.settings.show_boundary
+            && let Some(moved) = simulation.moving_boundary_positions()?
+        {
+            layers.set_walls(facade, &moved, fluid.radius)?;
         }
         layers.set_fluid(facade, &fluid)?;
         layers.show_walls(self.settings.show_boundary);

@@ -46,6 +46,16 @@ impl FluidLayers {
         radius: f32,
     ) -> Result<(), RenderError> {
         self.outline.set_segments(facade, &scene_outline(scene))?;
+        self.set_walls(facade, boundary, radius)
+    }
+
+    /// The boundary particles where they are now (a moving obstacle's move).
+    pub fn set_walls(
+        &mut self,
+        facade: &(impl Facade + ?Sized),
+        boundary: &[[f32; 3]],
+        radius: f32,
+    ) -> Result<(), RenderError> {
         self.has_walls = !boundary.is_empty();
         if self.has_walls {
             let points: Vec<[f32; 4]> = boundary.iter().map(|p| [p[0], p[1], p[2], 0.5]).collect();

@@ -230,7 +230,12 @@ fn for_each_boundary(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, f64, Wa
                         }
                     });
                     let depth = faces.iter().map(|(_, depth)| depth * depth).sum::<f64>().sqrt();
-                    f(p, x.width * y.width * z.width, WallSite { normal: unit(faces.map(|(n, _)| n)), depth }, 0);
+                    f(
+                        p,
+                        x.width * y.width * z.width,
+                        WallSite { normal: unit_vector(faces.map(|(n, _)| n)), depth },
+                        0,
+                    );
                 }
             }
         }
@@ -270,17 +275,11 @@ fn for_each_obstacle_shell(scene: &Scene, layers: u32, mut f: impl FnMut(Vec3, W
                         normal[face.0] += face.1;
                     }
                     let depth = if depth.is_finite() { depth } else { 0.0 };
-                    f(p, WallSite { normal: unit(normal), depth }, body);
+                    f(p, WallSite { normal: unit_vector(normal), depth }, body);
                 }
             }
         }
     }
-}
-
-/// `v` over its length; zero stays zero.
-fn unit(v: Vec3) -> Vec3 {
-    let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if length > 0.0 { v.map(|x| x / length) } else { v }
 }
 
 #[cfg(test)]

@@ -215,7 +215,7 @@ fn table_at(rows: &[[f64; 4]], t: f64) -> (Vec3, Vec3) {
 }
 
 /// `v` over its length (zero stays zero).
-fn unit_vector(v: Vec3) -> Vec3 {
+pub fn unit_vector(v: Vec3) -> Vec3 {
     let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
     if length > 0.0 { v.map(|x| x / length) } else { v }
 }

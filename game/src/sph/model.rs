@@ -6,7 +6,7 @@ use engine::compute::Defines;
 use super::{Grid, SmoothingKernel, StepRecord};
 use crate::scene::{
     CellOrder, DensityMethod, EquationOfState, Interaction, KernelChoice, Motion, NeighbourSearch, PressureSolver,
-    Scene, Shifting, Slip, TimeStep, Viscosity, Walls,
+    Scene, Shifting, Slip, TimeStep, Viscosity, Walls, unit_vector,
 };
 
 /// Work-group size of `reduce_health` (HEALTH_GROUP in kernels/health.cl).
@@ -387,10 +387,6 @@ impl Model {
     /// its row count, -) and nothing, its rows (time, x, y, z) in the second
     /// list, all tables one after the other.
     pub fn motion_records(scene: &Scene) -> (Vec<[f32; 4]>, Vec<[f32; 4]>) {
-        let unit = |v: [f64; 3]| {
-            let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if length > 0.0 { v.map(|x| x / length) } else { v }
-        };
         let mut table: Vec<[f32; 4]> = Vec::new();
         let mut records = Vec::new();
         for o in &scene.obstacles {
@@ -400,7 +396,7 @@ impl Model {
                     [[1.0, *start as f32, *stop as f32, 0.0], [v[0] as f32, v[1] as f32, v[2] as f32, 0.0]]
                 }
                 Some(Motion::Sinusoidal { axis, amplitude, period, phase, start }) => {
-                    let a = unit(*axis).map(|x| (x * amplitude) as f32);
+                    let a = unit_vector(*axis).map(|x| (x * amplitude) as f32);
                     [[2.0, *start as f32, f32::INFINITY, *period as f32], [a[0], a[1], a[2], *phase as f32]]
                 }
                 Some(Motion::Table { rows, .. }) => {

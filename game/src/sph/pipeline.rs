@@ -402,10 +402,10 @@ impl Pipeline {
             let volume = NamedKernel::new(program, queue, "compute_boundary_volume", |n| self.buffers.binding(n))?;
             self.launcher.launch(Stage::DensityPressure, &volume, count)?;
         }
-        self.boundary_order = order.clone();
         if self.model.moving_bodies {
             self.store_bodies(program, boundary, &order)?;
         }
+        self.boundary_order = order;
         self.cl.finish()
     }
 

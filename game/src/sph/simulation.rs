@@ -489,8 +489,14 @@ impl Simulation {
         if !self.model.moving_bodies {
             return Ok(None);
         }
-        let stored = self.pipeline.read(|b| &b.boundary_position)?;
-        Ok(Some(stored.iter().take(self.pipeline.boundary_count()).map(|p| [p[0], p[1], p[2]]).collect()))
+        Ok(Some(self.stored_boundary()?.iter().map(|p| [p[0], p[1], p[2]]).collect()))
+    }
+
+    /// The boundary particles as the device stores them now (position, weight).
+    fn stored_boundary(&self) -> Result<Vec<Float4>, SimulationError> {
+        let mut stored = self.pipeline.read(|b| &b.boundary_position)?;
+        stored.truncate(self.pipeline.boundary_count());
+        Ok(stored)
     }
 
     /// Where the boundary particles (walls, obstacles) started; only moving
@@ -568,9 +574,8 @@ impl Simulation {
     /// pressure of their own, each with the mass its neighbours see
     /// (Akinci's weight with summation density).
     pub fn boundary_frame(&self) -> Result<Frame, SimulationError> {
-        let stored = self.pipeline.read(|b| &b.boundary_position)?;
-        let n = self.pipeline.boundary_count();
-        let points = &stored[..n.min(stored.len())];
+        let stored = self.stored_boundary()?;
+        let points = &stored[..];
         Ok(Frame {
             time: self.time,
             position: points.iter().map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect(),
