@@ -3,13 +3,13 @@
 //! chart of each quantity's error (or change, `Judged::SelfConvergence`)
 //! against the spacing with its observed order, and `convergence.csv`.
 
-use super::verbosity::say;
 use std::fmt::Write as _;
 
 use engine::compute::OpenCLSystem;
 
 use super::run::progress_bar;
 use super::validate::{CaseScene, ValidateArgs};
+use super::verbosity::say;
 use crate::error::GameError;
 use crate::output::{Outcome, OutputError, write_file};
 use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};

@@ -10,6 +10,7 @@ pub mod exit;
 mod progress;
 mod resume;
 mod run;
+mod run_folder;
 mod study;
 mod validate;
 pub mod verbosity;

@@ -3,13 +3,13 @@
 //! the simulation the frames written and the probe rows recorded so far,
 //! and the run taken up again from it.
 
-use super::verbosity::say;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use engine::compute::OpenCLSystem;
 
 use super::run::FrameWriter;
+use super::verbosity::say;
 use crate::error::GameError;
 use crate::output::{FrameIndex, OutputError, write_file};
 use crate::probe::{ProbeRecorder, ProbeSeries};

@@ -1,4 +1,3 @@
-use super::verbosity::{detail, say};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -11,17 +10,16 @@ use engine::render::RenderError;
 
 use crate::components::{GameContext, WaterModel, WaterModelDef, WaterRenderDef};
 use crate::error::GameError;
-use crate::output::{
-    FailedState, FrameFormat, FrameIndex, INDEX_CSV, INDEX_PVD, Outcome, OutputError, Summary, write_preview, write_via,
-};
+use crate::output::{FailedState, FrameFormat, FrameIndex, Outcome, Summary, write_preview, write_via};
 use crate::probe::ProbeRecorder;
 use crate::render::{SNAPSHOT_SIZE, save_snapshot};
 use crate::scene::{Scene, TimeStep, limits, load_scene_at};
 use crate::sph::{End, FluidView, Frame, Sampler, Simulation, SimulationError, Stage, Stop, drive, interrupt};
 
-use super::exit;
 pub use super::progress::progress_bar;
 use super::resume::{self, CheckpointWriter, Shared};
+use super::verbosity::{detail, say};
+use super::{exit, run_folder};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -140,7 +138,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
             return Err(GameError::Usage(format!("--resume: {} holds no {}", args.out.display(), resume::CHECKPOINT)));
         }
     } else {
-        prepare_out(&args.out, args.overwrite)?;
+        run_folder::prepare_out(&args.out, args.overwrite)?;
     }
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     if let Some(notice) = cl.notice() {
@@ -270,43 +268,6 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
             Ok(ExitCode::from(exit::INTERRUPTED))
         }
     }
-}
-
-/// The files a run writes into its folder (frames, probes, summary, preview).
-fn is_run_output(name: &str) -> bool {
-    let points = |stem: &str| name.starts_with(stem) && [".csv", ".vtp", ".vtk"].iter().any(|ext| name.ends_with(ext));
-    points("frame_")
-        || points("walls.")
-        || matches!(name, "summary.json" | "probes.csv" | "preview.png" | "checkpoint.bin" | INDEX_CSV | INDEX_PVD)
-        || name.contains(".partial")
-}
-
-/// Makes `out` ready for one run: created if missing; holding another
-/// run's outputs, refused, or with `overwrite` cleared of them first (other
-/// files are left alone).
-fn prepare_out(out: &Path, overwrite: bool) -> Result<(), GameError> {
-    std::fs::create_dir_all(out).map_err(OutputError::at(out))?;
-    let entries = std::fs::read_dir(out).map_err(OutputError::at(out))?;
-    let old: Vec<PathBuf> = entries
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(is_run_output))
-        .collect();
-    if old.is_empty() {
-        return Ok(());
-    }
-    if !overwrite {
-        return Err(GameError::Usage(format!(
-            "{} holds another run's outputs ({} files, e.g. {}): choose another --out, or pass --overwrite to clear them",
-            out.display(),
-            old.len(),
-            old[0].file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
-        )));
-    }
-    for path in &old {
-        std::fs::remove_file(path).map_err(OutputError::at(path))?;
-    }
-    Ok(())
 }
 
 /// Writes a frame file every `every` simulated seconds (0: first and last).

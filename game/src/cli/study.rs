@@ -1,7 +1,6 @@
 //! `sph study stability` and `sph study speed-accuracy`: sweeps over many
 //! runs, written as CSV and PNG charts, with a table on stdout.
 
-use super::verbosity::say;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -9,6 +8,7 @@ use std::process::ExitCode;
 use engine::compute::OpenCLSystem;
 
 use super::run::progress_bar;
+use super::verbosity::say;
 use super::{csv_value, percent};
 use crate::error::GameError;
 use crate::output::{Outcome, OutputError};

@@ -1,7 +1,6 @@
 //! `sph validate CASE`: runs a validation case at several resolutions and
 //! models, writes CSV and PNG plots into its folder and prints the errors.
 
-use super::verbosity::say;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,6 +11,7 @@ use engine::compute::OpenCLSystem;
 use engine::data::DataError;
 
 use super::run::progress_bar;
+use super::verbosity::say;
 use super::{csv_value, percent};
 use crate::error::GameError;
 use crate::output::{Outcome, OutputError};
