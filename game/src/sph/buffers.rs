@@ -155,6 +155,10 @@ impl BufferPlan {
 /// Everything the step allocates on the device.
 pub struct Buffers {
     pub plan: BufferPlan,
+    /// The fluid particles the step runs over, at most the `plan`'s count
+    /// allocated: all of them, but for a rank of a distributed run, whose
+    /// own particles and ghosts change from step to step.
+    pub active: usize,
     /// The state the step reads, and its twin the sort gathers into (and
     /// the continuity density's update writes its new density into).
     pub state: ParticleState,
@@ -242,6 +246,7 @@ impl Buffers {
         };
         Ok(Self {
             plan,
+            active: n,
             state: ParticleState::new(queue, n)?,
             sorted: ParticleState::new(queue, n)?,
             acceleration: buffer(queue, n)?,
@@ -290,6 +295,11 @@ impl Buffers {
         })
     }
 
+    /// Work-groups of reduce_health over the active particles.
+    pub fn active_groups(&self) -> usize {
+        self.active.div_ceil(HEALTH_GROUP).max(1)
+    }
+
     /// The buffer or value a kernel argument of this name is bound to.
     pub fn binding(&self, name: &str) -> Option<Binding<'_>> {
         let (s, t) = (&self.state, &self.sorted);
@@ -335,10 +345,10 @@ impl Buffers {
             "motion" => Binding::Float4s(&self.motion),
             "motion_table" => Binding::Float4s(&self.motion_table),
             "damping" => Binding::Float4s(&self.damping),
-            "particle_count" => Binding::Uint(self.plan.counts.fluid as u32),
+            "particle_count" => Binding::Uint(self.active as u32),
             "boundary_count" => Binding::Uint(self.plan.counts.boundary as u32),
             "obstacle_count" => Binding::Uint(self.plan.counts.obstacles as u32),
-            "groups" => Binding::Uint(self.plan.health_groups as u32),
+            "groups" => Binding::Uint(self.active_groups() as u32),
             // set by the pipeline before each launch that needs them
             "advance" | "divergence" => Binding::Uint(0),
             "target_hi" | "target_lo" | "backoff" | "max_compression" | "initial_energy" | "allowed_gain" => {

@@ -2,6 +2,12 @@
 //! that reduce_health finds (kernels/health.cl), for the time step and the
 //! instability watch.
 
+/// The bit of a particle id that marks a ghost: a copy of a particle that
+/// another rank of a distributed run owns, there as a neighbour only.
+/// reduce_health skips ghosts (kernels/health.cl), so a rank's health is
+/// that of its own particles.
+pub const GHOST_ID: u32 = 1 << 31;
+
 /// The largest values, counts and energy sums over the fluid.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Health {
@@ -24,5 +30,19 @@ impl Health {
     /// The fluid's mechanical energy: kinetic plus potential.
     pub fn mechanical_energy(&self) -> f64 {
         self.kinetic_energy + self.potential_energy
+    }
+
+    /// The health of two parts of the fluid together (two ranks' own
+    /// particles): the larger maxima, the counts and sums added.
+    pub fn combine(&self, other: &Health) -> Health {
+        Health {
+            max_speed: self.max_speed.max(other.max_speed),
+            max_acceleration: self.max_acceleration.max(other.max_acceleration),
+            max_compression: self.max_compression.max(other.max_compression),
+            non_finite: self.non_finite + other.non_finite,
+            escaped: self.escaped + other.escaped,
+            kinetic_energy: self.kinetic_energy + other.kinetic_energy,
+            potential_energy: self.potential_energy + other.potential_energy,
+        }
     }
 }

@@ -341,6 +341,7 @@ impl Model {
         let mut d = Defines::new();
         let g = &self.grid;
         d.set("DIMENSIONS", g.dimensions);
+        d.set("GHOST_ID", super::GHOST_ID);
         for (a, axis) in ["X", "Y", "Z"].iter().enumerate() {
             d.set(&format!("GRID_CELLS_{axis}"), g.cells[a]);
             d.set_float(&format!("GRID_MIN_{axis}"), g.min[a]);

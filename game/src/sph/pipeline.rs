@@ -434,8 +434,31 @@ impl Pipeline {
         Ok(())
     }
 
+    /// The fluid particles the step runs over ([`Pipeline::set_particle_count`]).
     pub fn particle_count(&self) -> usize {
+        self.buffers.active
+    }
+
+    /// The fluid particles the buffers hold at most.
+    pub fn capacity(&self) -> usize {
         self.buffers.plan.counts.fluid
+    }
+
+    /// Runs the step over the first `count` fluid particles of the buffers
+    /// (a rank of a distributed run: its own particles and its ghosts),
+    /// at most [`Pipeline::capacity`]. Their state is put there by
+    /// [`Pipeline::restore_carried`].
+    pub fn set_particle_count(&mut self, count: usize) -> Result<(), ComputeError> {
+        if count > self.capacity() {
+            let why = format!("{count} fluid particles for buffers of {}", self.capacity());
+            return Err(ComputeError::ocl("setting the particle count", why));
+        }
+        self.buffers.active = count;
+        const COUNTED: [&str; 2] = ["particle_count", "groups"];
+        for kernel in self.kernels.all().chain(self.view.as_ref().map(|(_, kernel)| kernel)) {
+            kernel.rebind(&COUNTED, |name| self.buffers.binding(name))?;
+        }
+        Ok(())
     }
 
     pub fn boundary_count(&self) -> usize {
@@ -528,7 +551,7 @@ impl Pipeline {
                 Some(solver) => {
                     self.launcher.launch(Stage::DfsphFactor, &k.density, n)?;
                     if advance {
-                        solver.solve(&mut self.launcher, Solve::Divergence, n, self.buffers.plan.health_groups)?;
+                        solver.solve(&mut self.launcher, Solve::Divergence, n, self.buffers.active_groups())?;
                     }
                 }
             },
@@ -557,7 +580,7 @@ impl Pipeline {
         let n = self.particle_count();
         if let Some(solver) = &self.kernels.dfsph {
             solver.predict(&mut self.launcher, n)?;
-            solver.solve(&mut self.launcher, Solve::Density, n, self.buffers.plan.health_groups)?;
+            solver.solve(&mut self.launcher, Solve::Density, n, self.buffers.active_groups())?;
         }
         self.launcher.launch(Stage::Integrate, &self.kernels.integrate, n)?;
         if let Some(shift) = &self.kernels.apply_shift {
@@ -579,7 +602,7 @@ impl Pipeline {
     /// its clock (with `advance`), runs the watch and chooses the next time step.
     pub fn finish_step(&mut self, advance: bool) -> Result<(), ComputeError> {
         let n = self.particle_count();
-        let groups = self.buffers.plan.health_groups;
+        let groups = self.buffers.active_groups();
         let k = &self.kernels;
         self.launcher.launch_sized(Stage::Health, &k.reduce_health, groups * HEALTH_GROUP, HEALTH_GROUP)?;
         debug_assert!(n <= groups * HEALTH_GROUP);
@@ -665,45 +688,43 @@ impl Pipeline {
         self.launcher.buffer(Stage::Snapshot, copy, "restoring the record")
     }
 
-    /// Everything of the device's state that a step carries into the next.
+    /// Everything of the device's state that a step carries into the next,
+    /// of the active particles.
     pub fn carried(&self) -> Result<Carried, ComputeError> {
         Ok(Carried {
-            position: self.read(|b| &b.state.position)?,
-            velocity: self.read(|b| &b.state.velocity)?,
-            particle_id: self.read(|b| &b.state.particle_id)?,
-            density: self.read(|b| &b.state.density)?,
-            acceleration: self.read(|b| &b.acceleration)?,
-            pressure: self.read(|b| &b.pressure)?,
-            density_rate: self.read(|b| &b.density_rate)?,
-            predicted_pressure: self.read(|b| &b.predicted_pressure)?,
-            shift: self.read(|b| &b.shift)?,
+            position: self.read_fluid(|b| &b.state.position)?,
+            velocity: self.read_fluid(|b| &b.state.velocity)?,
+            particle_id: self.read_fluid(|b| &b.state.particle_id)?,
+            density: self.read_fluid(|b| &b.state.density)?,
+            acceleration: self.read_fluid(|b| &b.acceleration)?,
+            pressure: self.read_fluid(|b| &b.pressure)?,
+            density_rate: self.read_fluid(|b| &b.density_rate)?,
+            predicted_pressure: self.read_fluid(|b| &b.predicted_pressure)?,
+            shift: self.read_fluid(|b| &b.shift)?,
             carried_stiffness: self.read(|b| &b.carried_stiffness)?,
             record: self.read(|b| &b.record)?.first().copied().unwrap_or_else(StepRecord::start),
         })
     }
 
     /// Puts a [`Pipeline::carried`] state back: the next step goes on as
-    /// the one after it would have. Every array must have the length of its
-    /// buffer (a checkpoint of this scene).
+    /// the one after it would have. Every array must have the length
+    /// [`Pipeline::read_fluid`] reads of its buffer (a checkpoint of this
+    /// scene, or a rank's particles after [`Pipeline::set_particle_count`]).
     pub fn restore_carried(&mut self, c: &Carried) -> Result<(), ComputeError> {
-        fn put<T: ocl::OclPrm>(buffer: &Buffer<T>, data: &[T], what: &'static str) -> Result<(), ComputeError> {
-            if data.len() != buffer.len() {
-                return Err(ComputeError::ocl(what, format!("{} values for a buffer of {}", data.len(), buffer.len())));
-            }
-            buffer.write(data).enq().map_err(ocl_err(what))
-        }
         let b = &self.buffers;
-        put(&b.state.position, &c.position, "restoring positions")?;
-        put(&b.state.velocity, &c.velocity, "restoring velocities")?;
-        put(&b.state.particle_id, &c.particle_id, "restoring particle ids")?;
-        put(&b.state.density, &c.density, "restoring densities")?;
-        put(&b.acceleration, &c.acceleration, "restoring accelerations")?;
-        put(&b.pressure, &c.pressure, "restoring pressures")?;
-        put(&b.density_rate, &c.density_rate, "restoring the density rate")?;
-        put(&b.predicted_pressure, &c.predicted_pressure, "restoring the predicted pressure")?;
-        put(&b.shift, &c.shift, "restoring the shift")?;
-        put(&b.carried_stiffness, &c.carried_stiffness, "restoring the stiffness")?;
-        put(&b.record, &[c.record], "restoring the step record")?;
+        let fluid = (self.capacity(), self.particle_count());
+        put_fluid(&b.state.position, &c.position, fluid, "restoring positions")?;
+        put_fluid(&b.state.velocity, &c.velocity, fluid, "restoring velocities")?;
+        put_fluid(&b.state.particle_id, &c.particle_id, fluid, "restoring particle ids")?;
+        put_fluid(&b.state.density, &c.density, fluid, "restoring densities")?;
+        put_fluid(&b.acceleration, &c.acceleration, fluid, "restoring accelerations")?;
+        put_fluid(&b.pressure, &c.pressure, fluid, "restoring pressures")?;
+        put_fluid(&b.density_rate, &c.density_rate, fluid, "restoring the density rate")?;
+        put_fluid(&b.predicted_pressure, &c.predicted_pressure, fluid, "restoring the predicted pressure")?;
+        put_fluid(&b.shift, &c.shift, fluid, "restoring the shift")?;
+        let whole = (b.carried_stiffness.len(), b.carried_stiffness.len());
+        put_fluid(&b.carried_stiffness, &c.carried_stiffness, whole, "restoring the stiffness")?;
+        put_fluid(&b.record, &[c.record], (1, 1), "restoring the step record")?;
         self.cl.finish()
     }
 
@@ -746,7 +767,7 @@ impl Pipeline {
     pub fn read_view(&mut self, field: ViewField, points: &mut Vec<[f32; 4]>) -> Result<(), ComputeError> {
         let n = self.particle_count();
         if self.view.is_none() {
-            let view: Buffer<Float4> = buffer(self.cl.queue(), n)?;
+            let view: Buffer<Float4> = buffer(self.cl.queue(), self.capacity())?;
             let b = &self.buffers;
             let kernel = NamedKernel::new(&self.program, self.cl.queue(), "pack_view", |name| match name {
                 "view" => Some(Binding::Float4s(&view)),
@@ -793,9 +814,16 @@ impl Pipeline {
     /// Reads one device buffer of the pipeline (for diagnostics and tests).
     pub fn read<T: ocl::OclPrm>(&self, pick: impl Fn(&Buffers) -> &Buffer<T>) -> Result<Vec<T>, ComputeError> {
         let buffer = pick(&self.buffers);
-        let mut out = vec![T::default(); buffer.len()];
-        buffer.read(&mut out).enq().map_err(ocl_err("reading a buffer"))?;
-        Ok(out)
+        read_prefix(buffer, buffer.len())
+    }
+
+    /// Reads a buffer of one entry per fluid particle: the active
+    /// particles' entries ([`Pipeline::set_particle_count`]), or the whole
+    /// of a placeholder shorter than the capacity (a buffer the model does
+    /// not use).
+    pub fn read_fluid<T: ocl::OclPrm>(&self, pick: impl Fn(&Buffers) -> &Buffer<T>) -> Result<Vec<T>, ComputeError> {
+        let buffer = pick(&self.buffers);
+        read_prefix(buffer, fluid_len(buffer.len(), self.capacity(), self.particle_count()))
     }
 
     fn sort_by_cell(&mut self) -> Result<(), ComputeError> {
@@ -827,6 +855,38 @@ impl Pipeline {
         }
         Ok(())
     }
+}
+
+/// The entries of a buffer of `len` that hold fluid particles: the active
+/// ones of a buffer with one per allocated particle, else all of it.
+fn fluid_len(len: usize, capacity: usize, active: usize) -> usize {
+    if len == capacity { active } else { len }
+}
+
+fn read_prefix<T: ocl::OclPrm>(buffer: &Buffer<T>, len: usize) -> Result<Vec<T>, ComputeError> {
+    let mut out = vec![T::default(); len];
+    if len > 0 {
+        buffer.read(&mut out).enq().map_err(ocl_err("reading a buffer"))?;
+    }
+    Ok(out)
+}
+
+/// Writes `data` to the start of a buffer whose fluid entries (`fluid`:
+/// capacity and active count, see [`fluid_len`]) it must fill exactly.
+fn put_fluid<T: ocl::OclPrm>(
+    buffer: &Buffer<T>,
+    data: &[T],
+    (capacity, active): (usize, usize),
+    what: &'static str,
+) -> Result<(), ComputeError> {
+    let expected = fluid_len(buffer.len(), capacity, active);
+    if data.len() != expected {
+        return Err(ComputeError::ocl(what, format!("{} values where {expected} are held", data.len())));
+    }
+    if data.is_empty() {
+        return Ok(());
+    }
+    buffer.write(data).enq().map_err(ocl_err(what))
 }
 
 /// Enqueues device copies of the state buffers `integrate` changes.

@@ -288,6 +288,11 @@ fn f4(v: [f64; 3], w: f64) -> Float4 {
 }
 
 fn place(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning) -> Placed {
+    place_in(model, p, obstacles, tuning, 0)
+}
+
+/// As [`place`], in buffers that hold `spare` more fluid particles than `p` has.
+fn place_in(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning, spare: usize) -> Placed {
     let n = p.position.len();
     let fluid: Vec<usize> = (0..n).filter(|&i| !p.boundary[i]).collect();
     let boundary: Vec<usize> = (0..n).filter(|&i| p.boundary[i]).collect();
@@ -295,7 +300,8 @@ fn place(model: &Model, p: &Particles, obstacles: &[Float4], tuning: Tuning) -> 
     let site = |i: usize| f4([p.wall[i][0], p.wall[i][1], p.wall[i][2]], p.wall[i][3]);
     let wall: Vec<Float4> = boundary.iter().map(|&i| site(i)).collect();
     let boundary_set = BoundarySet { position: &position, wall: &wall, obstacles, ..BoundarySet::default() };
-    let pipeline = Pipeline::new(opencl(), model, fluid.len(), boundary_set, tuning).unwrap();
+    let mut pipeline = Pipeline::new(opencl(), model, fluid.len() + spare, boundary_set, tuning).unwrap();
+    pipeline.set_particle_count(fluid.len()).unwrap();
     let mut placed = Placed { pipeline, fluid, boundary };
     placed.upload(p);
     placed
@@ -875,6 +881,75 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
     let health = placed.pipeline.health().unwrap();
     assert_eq!(health.non_finite, 1, "seed {seed}");
     assert!(health.kinetic_energy.is_finite() && health.potential_energy.is_finite(), "seed {seed}: {health:?}");
+}
+
+#[test]
+fn buffers_holding_more_particles_than_the_step_runs_over_give_the_same_step() {
+    // a distributed run's rank: its own particles and ghosts, fewer than its buffers hold
+    let (mut rng, seed) = seeded();
+    for scene in [models().remove(0), models().pop().expect("a fused continuity model")] {
+        let model = Model::new(&scene);
+        let p = random_particles(&mut rng, &scene, &model, 700);
+        let mut exact = place(&model, &p, &[], tuning());
+        let mut roomy = place_in(&model, &p, &[], tuning(), 333);
+        assert_eq!(
+            (roomy.pipeline.particle_count(), roomy.pipeline.capacity()),
+            (exact.fluid_count(), exact.fluid_count() + 333)
+        );
+        for placed in [&mut exact, &mut roomy] {
+            placed.pipeline.write_record(&record_with_dt(1e-4)).unwrap();
+            placed.pipeline.find_neighbours(false).unwrap();
+            placed.pipeline.compute_forces(false).unwrap();
+            placed.pipeline.integrate().unwrap();
+            placed.pipeline.find_neighbours(true).unwrap();
+            placed.pipeline.compute_forces(true).unwrap();
+            placed.pipeline.finish_step(true).unwrap();
+        }
+        // the same kernels over the same particles in the same order: bit for bit
+        let (a, b) = (exact.pipeline.carried().unwrap(), roomy.pipeline.carried().unwrap());
+        let label = format!("seed {seed}: {:?}", model.density);
+        assert!(a.position == b.position && a.velocity == b.velocity && a.particle_id == b.particle_id, "{label}");
+        assert!(a.density == b.density && a.pressure == b.pressure && a.acceleration == b.acceleration, "{label}");
+        // (one uninitialised entry each without the fused interaction)
+        let fused = a.density_rate == b.density_rate && a.predicted_pressure == b.predicted_pressure;
+        assert!(fused || !model.fused(), "{label}");
+        assert_eq!(a.record, b.record, "{label}");
+        assert_eq!(exact.pipeline.health().unwrap(), roomy.pipeline.health().unwrap(), "seed {seed}");
+        // and a state of another count goes in only after the count is set
+        let mut fewer = a.clone();
+        fewer.position.pop();
+        assert!(roomy.pipeline.restore_carried(&fewer).is_err(), "seed {seed}");
+        assert!(roomy.pipeline.set_particle_count(roomy.pipeline.capacity() + 1).is_err(), "seed {seed}");
+    }
+}
+
+#[test]
+fn ghost_particles_are_left_out_of_the_health() {
+    let (mut rng, seed) = seeded();
+    let scene = models().remove(2);
+    let model = Model::new(&scene);
+    let mut p = random_particles(&mut rng, &scene, &model, 600);
+    let fluid: Vec<usize> = (0..p.position.len()).filter(|&i| !p.boundary[i]).collect();
+    // the fastest particle and one outside the domain are ghosts: another rank's
+    p.velocity[fluid[0]] = [40.0, 0.0, 0.0];
+    p.position[fluid[1]][0] = scene.domain.max[0] + 0.1;
+    let mut placed = place(&model, &p, &[], tuning());
+    let mut state = placed.pipeline.carried().unwrap();
+    state.particle_id[0] |= super::GHOST_ID;
+    state.particle_id[1] |= super::GHOST_ID;
+    placed.pipeline.restore_carried(&state).unwrap();
+    placed.pipeline.find_neighbours(false).unwrap();
+    placed.pipeline.compute_forces(false).unwrap();
+    let health = placed.pipeline.health().unwrap();
+    let velocity = placed.pipeline.read(|b| &b.state.velocity).unwrap();
+    let ids = placed.pipeline.read(|b| &b.state.particle_id).unwrap();
+    let own = |i: &usize| ids[*i] & super::GHOST_ID == 0;
+    let norm = |v: &Float4| ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) as f64).sqrt();
+    let speed = (0..fluid.len()).filter(own).map(|i| norm(&velocity[i])).fold(0.0, f64::max);
+    assert_eq!((0..fluid.len()).filter(own).count(), fluid.len() - 2, "seed {seed}");
+    assert_eq!(health.escaped, 0, "seed {seed}");
+    // f32 lengths: 1e-6 relative
+    assert!((health.max_speed - speed).abs() <= 1e-6 * speed && speed < 40.0, "seed {seed}: {health:?}");
 }
 
 #[test]

@@ -127,55 +127,14 @@ impl Simulation {
 
     /// As [`Simulation::new`], with the device launch choices given.
     pub fn with_tuning(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
-        let model = Model::new(scene);
-        let counts = scene_counts(scene);
-        check_fits(cl, &model, counts)?;
-        let layout = Layout::new(scene);
-        let obstacles: Vec<Float4> = scene
-            .obstacles
-            .iter()
-            .flat_map(|o| match scene.dimensions {
-                // a 2D obstacle spans the plane z = 0
-                2 => [[o.min[0], o.min[1], -1.0], [o.max[0], o.max[1], 1.0]],
-                _ => [o.min, o.max],
-            })
-            .map(|p| Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, 0.0))
-            .collect();
-        let fluid = layout.fluid_count;
-        let scale = model.volume_scale();
-        let boundary: Vec<Float4> = (fluid..layout.len())
-            .map(|i| packed_position(layout.positions[i], model.rest_density * layout.volumes[i] * scale))
-            .collect();
-        let walls: Vec<Float4> =
-            layout.walls[fluid..].iter().map(|site| packed_position(site.normal, site.depth)).collect();
-        let body = if model.moving_bodies { layout.bodies[fluid..].to_vec() } else { Vec::new() };
-        let (records, rows) = Model::motion_records(scene);
-        let float4s =
-            |v: Vec<[f32; 4]>| -> Vec<Float4> { v.into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect() };
-        let (motion, motion_table) = (float4s(records), float4s(rows));
-        let damping = float4s(Model::damping_records(scene));
-        let boundary_set = BoundarySet {
-            position: &boundary,
-            wall: &walls,
-            body: &body,
-            obstacles: &obstacles,
-            motion: &motion,
-            motion_table: &motion_table,
-            damping: &damping,
-        };
-        let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, tuning)?;
-        let density = initial_density(scene, &model, &layout);
-        let (position, velocity) = initial_state(&layout, &density, scale);
-        let ids: Vec<u32> = (0..fluid as u32).collect();
-        let density: Vec<f32> = density[..fluid].iter().map(|&rho| rho as f32).collect();
-        pipeline.upload(&position, &velocity, &ids, &density)?;
+        let Start { model, mut pipeline, fluid, boundary_positions } = Start::new(cl, scene, tuning)?;
         let snapshot = model.keeps_snapshot().then(|| pipeline.new_snapshot()).transpose()?;
         // the initial state's health (the energy bound follows from it)
         pipeline.set_watch(scene.physics.max_compression, 0.0, f64::INFINITY)?;
         examine(&mut pipeline, false)?;
         let record = pipeline.read_record()?;
         let health = record.health();
-        let density = pipeline.read(|b| &b.state.density)?;
+        let density = pipeline.read_fluid(|b| &b.state.density)?;
         let elastic = elastic_energy(&model, density.iter().map(|&rho| rho as f64));
         let watch = Watch::new(scene, &model, fluid, &health, elastic);
         let (max_compression, initial_energy, allowed_gain) = watch.bounds();
@@ -187,7 +146,7 @@ impl Simulation {
             model,
             pipeline,
             fluid_count: fluid,
-            boundary_positions: layout.positions[fluid..].iter().map(|p| p.map(|x| x as f32)).collect(),
+            boundary_positions,
             time: 0.0,
             steps: 0,
             last_dt: record.next_dt as f64,
@@ -358,9 +317,9 @@ impl Simulation {
     /// back from the device: only a failed step pays for it).
     fn instability(&self, cause: super::Cause) -> Result<Box<Instability>, SimulationError> {
         let particles = self.pipeline.read_state()?;
-        let acceleration = self.pipeline.read(|b| &b.acceleration)?;
-        let density = self.pipeline.read(|b| &b.state.density)?;
-        let pressure = self.pipeline.read(|b| &b.pressure)?;
+        let acceleration = self.pipeline.read_fluid(|b| &b.acceleration)?;
+        let density = self.pipeline.read_fluid(|b| &b.state.density)?;
+        let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
         let worst = self.watch.worst_particle(&cause, &particles, &acceleration, &density, &pressure);
         Ok(Box::new(Instability { step: self.steps, time: self.time, cause, worst, retries: self.retries }))
     }
@@ -512,10 +471,10 @@ impl Simulation {
     /// (about 5x cheaper than [`Simulation::frame`] at 1M particles,
     /// BENCHMARKS.md).
     pub fn fluid_view(&self) -> Result<FluidView, SimulationError> {
-        let position = self.pipeline.read(|b| &b.state.position)?;
-        let velocity = self.pipeline.read(|b| &b.state.velocity)?;
-        let density = self.pipeline.read(|b| &b.state.density)?;
-        let pressure = self.pipeline.read(|b| &b.pressure)?;
+        let position = self.pipeline.read_fluid(|b| &b.state.position)?;
+        let velocity = self.pipeline.read_fluid(|b| &b.state.velocity)?;
+        let density = self.pipeline.read_fluid(|b| &b.state.density)?;
+        let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
         let n = self.fluid_count;
         let mut view = FluidView {
             positions: Vec::with_capacity(n),
@@ -544,8 +503,8 @@ impl Simulation {
     /// pressure of the current state.
     pub fn frame(&self) -> Result<Frame, SimulationError> {
         let state = self.pipeline.read_state()?;
-        let density = self.pipeline.read(|b| &b.state.density)?;
-        let pressure = self.pipeline.read(|b| &b.pressure)?;
+        let density = self.pipeline.read_fluid(|b| &b.state.density)?;
+        let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
         let n = self.fluid_count;
         let mut frame = Frame {
             time: self.time,
@@ -585,16 +544,78 @@ impl Simulation {
     }
 }
 
+/// A scene laid out on the device: its model, and the pipeline holding
+/// its boundary and its fluid at the start (ids in layout order, not yet
+/// sorted), `fluid` particles of it.
+pub(super) struct Start {
+    pub model: Model,
+    pub pipeline: Pipeline,
+    pub fluid: usize,
+    /// The static boundary particles' positions (for drawing walls).
+    pub boundary_positions: Vec<[f32; 3]>,
+}
+
+impl Start {
+    /// Checks that the scene fits the device, lays out the particles,
+    /// builds the kernels for the scene's model and uploads the state.
+    pub fn new(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
+        let model = Model::new(scene);
+        let counts = scene_counts(scene);
+        check_fits(cl, &model, counts)?;
+        let layout = Layout::new(scene);
+        let obstacles: Vec<Float4> = scene
+            .obstacles
+            .iter()
+            .flat_map(|o| match scene.dimensions {
+                // a 2D obstacle spans the plane z = 0
+                2 => [[o.min[0], o.min[1], -1.0], [o.max[0], o.max[1], 1.0]],
+                _ => [o.min, o.max],
+            })
+            .map(|p| Float4::new(p[0] as f32, p[1] as f32, p[2] as f32, 0.0))
+            .collect();
+        let fluid = layout.fluid_count;
+        let scale = model.volume_scale();
+        let boundary: Vec<Float4> = (fluid..layout.len())
+            .map(|i| packed_position(layout.positions[i], model.rest_density * layout.volumes[i] * scale))
+            .collect();
+        let walls: Vec<Float4> =
+            layout.walls[fluid..].iter().map(|site| packed_position(site.normal, site.depth)).collect();
+        let body = if model.moving_bodies { layout.bodies[fluid..].to_vec() } else { Vec::new() };
+        let (records, rows) = Model::motion_records(scene);
+        let float4s =
+            |v: Vec<[f32; 4]>| -> Vec<Float4> { v.into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect() };
+        let (motion, motion_table) = (float4s(records), float4s(rows));
+        let damping = float4s(Model::damping_records(scene));
+        let boundary_set = BoundarySet {
+            position: &boundary,
+            wall: &walls,
+            body: &body,
+            obstacles: &obstacles,
+            motion: &motion,
+            motion_table: &motion_table,
+            damping: &damping,
+        };
+        let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, tuning)?;
+        let density = initial_density(scene, &model, &layout);
+        let (position, velocity) = initial_state(&layout, &density, scale);
+        let ids: Vec<u32> = (0..fluid as u32).collect();
+        let density: Vec<f32> = density[..fluid].iter().map(|&rho| rho as f32).collect();
+        pipeline.upload(&position, &velocity, &ids, &density)?;
+        let boundary_positions = layout.positions[fluid..].iter().map(|p| p.map(|x| x as f32)).collect();
+        Ok(Self { model, pipeline, fluid, boundary_positions })
+    }
+}
+
 /// One step: move, find the neighbours of the moved state, its forces and
 /// health, advance the clock and watch it.
-fn one_step(pipeline: &mut Pipeline) -> Result<(), ComputeError> {
+pub(super) fn one_step(pipeline: &mut Pipeline) -> Result<(), ComputeError> {
     pipeline.integrate()?;
     examine(pipeline, true)
 }
 
 /// The neighbours, forces and health of the pipeline's current state (the
 /// clock advanced by the step that led to it, with `advance`).
-fn examine(pipeline: &mut Pipeline, advance: bool) -> Result<(), ComputeError> {
+pub(super) fn examine(pipeline: &mut Pipeline, advance: bool) -> Result<(), ComputeError> {
     pipeline.find_neighbours(advance)?;
     pipeline.compute_forces(advance)?;
     pipeline.finish_step(advance)
