@@ -6,8 +6,8 @@ cd "$(dirname "$0")"
 
 step() { printf '\n==> %s\n' "$*"; }
 
-step "System packages"
-tools/setup.sh
+step "System packages (with Open MPI, for the distributed runs' tests)"
+tools/setup.sh --mpi
 
 step "Formatting (cargo fmt --check)"
 cargo fmt --all -- --check
@@ -15,10 +15,10 @@ cargo fmt --all -- --check
 step "Lints (cargo clippy, warnings are errors)"
 cargo clippy --workspace --all-targets -- -D warnings
 
-step "Lints with the salva peer (cargo clippy -p game --features salva)"
-cargo clippy -p game --features salva --all-targets -- -D warnings
+step "Lints with the salva peer and MPI (cargo clippy -p game --features salva,mpi)"
+cargo clippy -p game --features salva,mpi --all-targets -- -D warnings
 
-step "Tests (cargo test, with the salva peer, under xvfb-run)"
-xvfb-run -a -s "-screen 0 1280x1024x24" cargo test --workspace --features game/salva
+step "Tests (cargo test, with the salva peer and MPI, under xvfb-run)"
+xvfb-run -a -s "-screen 0 1280x1024x24" cargo test --workspace --features game/salva,game/mpi
 
 step "All checks passed"

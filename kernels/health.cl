@@ -5,7 +5,8 @@
 // value; partial[2 g + 1] the number of particles more than half a spacing
 // outside the domain on a wall axis (ESCAPE_MIN/MAX), the kinetic energy
 // sum m |v|^2 / 2 and the potential energy sum -m g.(x - GRID_MIN) of the
-// group's finite particles (m = mass_of(position)).
+// group's finite particles (m = mass_of(position)). Ghosts (ids with the
+// GHOST_ID bit: copies of another rank's particles) are not counted.
 #define HEALTH_GROUP 64
 
 // Two partial maxima combined (counts add up in w).
@@ -46,14 +47,15 @@ void reduce_group(__local float4* maxima, __local float4* sums, float4 m, float4
 __kernel __attribute__((reqd_work_group_size(HEALTH_GROUP, 1, 1)))
 void reduce_health(__global const float4* position, __global const float4* velocity,
                    __global const float4* acceleration, __global const float* density,
-                   __global const float* pressure, __global float4* partial, uint particle_count) {
+                   __global const float* pressure, __global const uint* particle_id, __global float4* partial,
+                   uint particle_count) {
     __local float4 maxima[HEALTH_GROUP];
     __local float4 sums[HEALTH_GROUP];
     uint i = get_global_id(0);
     uint l = get_local_id(0);
     float4 m = (float4)(0.0f);
     float4 s = (float4)(0.0f);
-    if (i < particle_count) {
+    if (i < particle_count && !(particle_id[i] & GHOST_ID)) {
         float4 p = position[i], v = velocity[i], a = acceleration[i];
         float rho = density[i];
         int finite = isfinite(p.x) && isfinite(p.y) && isfinite(p.z) && isfinite(v.x) && isfinite(v.y)

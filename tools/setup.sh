@@ -2,6 +2,8 @@
 # Installs the system packages the project needs, if any are missing, and
 # checks that Rust is there. A second run installs nothing and takes a moment.
 # Debian/Ubuntu (apt); on other systems it lists what to install by hand.
+#   tools/setup.sh          what `sph` needs
+#   tools/setup.sh --mpi    and Open MPI, to build `--features mpi` (test.sh does)
 set -euo pipefail
 
 packages=(
@@ -14,6 +16,10 @@ packages=(
     # a TrueType font for the text of charts (game/src/plot reads DejaVuSans.ttf; no fontconfig needed)
     fonts-dejavu-core
 )
+if [ "${1:-}" = "--mpi" ]; then
+    # Open MPI to run and link against, and libclang for rsmpi's bindings
+    packages+=(libopenmpi-dev openmpi-bin libclang-dev)
+fi
 if ! command -v cc >/dev/null 2>&1; then
     packages+=(pkg-config build-essential) # a C compiler and linker for cargo
 fi

@@ -132,22 +132,28 @@ fn describe(platform: Platform, platform_name: String, device: Device) -> Result
 
 /// Chooses a device: the first whose `platform / device` label (or
 /// platform's short name) contains `wanted` (case-insensitive), or with no
-/// wish the first GPU, else the first
-/// device. The second value is a notice for the user when falling back.
+/// wish the first GPU, else the first device; `nth` > 0 takes the nth
+/// after it among those (counting round), so that the ranks of one host
+/// take a device each. The second value is a notice for the user when
+/// falling back.
 pub fn choose<'a>(
     devices: &'a [DeviceEntry],
     wanted: Option<&str>,
+    nth: usize,
 ) -> Result<(&'a DeviceEntry, Option<String>), ComputeError> {
+    let pick = |candidates: Vec<&'a DeviceEntry>| candidates.get(nth % candidates.len().max(1)).copied();
     if let Some(wanted) = wanted {
         let needle = wanted.to_lowercase();
-        return devices.iter().find(|d| d.matches(&needle)).map(|d| (d, None)).ok_or_else(|| ComputeError::NoDevice {
-            wanted: wanted.to_string(),
-            available: devices.iter().map(|d| format!("  {d}")).collect::<Vec<_>>().join("\n"),
+        return pick(devices.iter().filter(|d| d.matches(&needle)).collect()).map(|d| (d, None)).ok_or_else(|| {
+            ComputeError::NoDevice {
+                wanted: wanted.to_string(),
+                available: devices.iter().map(|d| format!("  {d}")).collect::<Vec<_>>().join("\n"),
+            }
         });
     }
-    if let Some(gpu) = devices.iter().find(|d| d.kind == DeviceKind::Gpu) {
+    if let Some(gpu) = pick(devices.iter().filter(|d| d.kind == DeviceKind::Gpu).collect()) {
         return Ok((gpu, None));
     }
-    let first = devices.first().ok_or(ComputeError::NoPlatform)?;
+    let first = pick(devices.iter().collect()).ok_or(ComputeError::NoPlatform)?;
     Ok((first, Some(format!("no GPU found; running on {}", first.label()))))
 }

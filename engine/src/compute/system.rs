@@ -21,8 +21,14 @@ impl OpenCLSystem {
     /// Opens the device whose `platform / device` label contains `wanted`, or
     /// the preferred default (a GPU, else the first device) when `None`.
     pub fn new(wanted: Option<&str>) -> Result<Self, ComputeError> {
+        Self::nth(wanted, 0)
+    }
+
+    /// As [`OpenCLSystem::new`], on the `nth` of the devices that fit the
+    /// wish ([`device::choose`]): a rank's own device on a host of several.
+    pub fn nth(wanted: Option<&str>, nth: usize) -> Result<Self, ComputeError> {
         let devices = device::list_devices()?;
-        let (entry, notice) = device::choose(devices, wanted)?;
+        let (entry, notice) = device::choose(devices, wanted, nth)?;
         let context = Context::builder()
             .platform(entry.platform)
             .devices(entry.device)

@@ -8,7 +8,7 @@ use crate::error::GameError;
 use crate::output::movie::{Made, Movie, frames_dir};
 use crate::render::{SNAPSHOT_SIZE, Snapshotter};
 use crate::scene::Scene;
-use crate::sph::{FluidView, Frame, Sampler, Simulation};
+use crate::sph::{FluidView, Frame, Sampler};
 
 use super::verbosity::say;
 
@@ -50,12 +50,12 @@ impl MovieWriter {
     }
 }
 
-impl Sampler<GameError> for MovieWriter {
+impl<D: ?Sized> Sampler<GameError, D> for MovieWriter {
     fn interval(&self) -> f64 {
         self.every
     }
 
-    fn sample(&mut self, _sim: &Simulation, frame: &Frame) -> Result<(), GameError> {
+    fn sample(&mut self, _sim: &D, frame: &Frame) -> Result<(), GameError> {
         let picture = self.camera.picture(&FluidView::from(frame), frame.time)?;
         self.movie.push(&picture)?;
         Ok(())

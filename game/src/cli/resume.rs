@@ -23,12 +23,12 @@ pub const CHECKPOINT: &str = "checkpoint.bin";
 /// A sampler shared with the checkpoint writer, which reads its state.
 pub struct Shared<'a, S>(pub &'a RefCell<S>);
 
-impl<S: Sampler<GameError>> Sampler<GameError> for Shared<'_, S> {
+impl<D: ?Sized, S: Sampler<GameError, D>> Sampler<GameError, D> for Shared<'_, S> {
     fn interval(&self) -> f64 {
         self.0.borrow().interval()
     }
 
-    fn sample(&mut self, sim: &Simulation, frame: &Frame) -> Result<(), GameError> {
+    fn sample(&mut self, sim: &D, frame: &Frame) -> Result<(), GameError> {
         self.0.borrow_mut().sample(sim, frame)
     }
 }

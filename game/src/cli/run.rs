@@ -14,7 +14,8 @@ use crate::output::{FailedState, FrameFormat, FrameIndex, Outcome, Summary, writ
 use crate::probe::ProbeRecorder;
 use crate::render::{SNAPSHOT_SIZE, save_snapshot};
 use crate::scene::{Scene, TimeStep, limits, load_scene_at};
-use crate::sph::{End, FluidView, Frame, Sampler, Simulation, SimulationError, Stage, Stop, drive, interrupt};
+use crate::sph::distributed::launched_ranks;
+use crate::sph::{Driven, End, FluidView, Frame, Sampler, Simulation, SimulationError, Stage, Stop, drive, interrupt};
 
 use super::film::MovieWriter;
 pub use super::progress::progress_bar;
@@ -143,6 +144,14 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
             scene.time_floor()
         )));
     }
+    let stop = match (steps, until) {
+        (Some(n), _) => Stop::Steps(n),
+        (_, Some(t)) => Stop::Time(t),
+        (None, None) => unreachable!("a default stop time is set above"),
+    };
+    if let Some(ranks) = launched_ranks().filter(|&ranks| ranks > 1) {
+        return super::run_ranks::run(args, &scene, stop, ranks);
+    }
     if args.resume {
         if !args.out.join(resume::CHECKPOINT).exists() {
             return Err(GameError::Usage(format!("--resume: {} holds no {}", args.out.display(), resume::CHECKPOINT)));
@@ -169,11 +178,6 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
         cl.device().label()
     );
 
-    let stop = match (steps, until) {
-        (Some(n), _) => Stop::Steps(n),
-        (_, Some(t)) => Stop::Time(t),
-        (None, None) => unreachable!("a default stop time is set above"),
-    };
     if args.walls {
         let walls = sim.boundary_frame()?;
         let path = args.format.write_named(&args.out, "walls", &walls)?;
@@ -182,8 +186,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     let progress = progress_bar(stop);
     interrupt::stop_on_signals();
     let started = Instant::now();
-    let index = FrameIndex::default();
-    let mut frames = FrameWriter { dir: &args.out, format: args.format, every: args.every, written: 0, index };
+    let mut frames = FrameWriter::new(&args.out, args.format, args.every);
     let mut probes = ProbeRecorder::new(&scene);
     if args.resume {
         *sim = resume::resume(&cl, &scene, &args.out, &mut frames, &mut probes)?;
@@ -300,12 +303,18 @@ pub struct FrameWriter<'a> {
     pub index: FrameIndex,
 }
 
-impl Sampler<GameError> for FrameWriter<'_> {
+impl<'a> FrameWriter<'a> {
+    pub fn new(dir: &'a Path, format: FrameFormat, every: f64) -> Self {
+        Self { dir, format, every, written: 0, index: FrameIndex::default() }
+    }
+}
+
+impl<D: Driven + ?Sized> Sampler<GameError, D> for FrameWriter<'_> {
     fn interval(&self) -> f64 {
         self.every
     }
 
-    fn sample(&mut self, sim: &Simulation, frame: &Frame) -> Result<(), GameError> {
+    fn sample(&mut self, sim: &D, frame: &Frame) -> Result<(), GameError> {
         let path = self.format.write(self.dir, self.written, frame)?;
         self.index.push(self.dir, &path, frame.time, sim.steps())?;
         self.written += 1;
@@ -316,7 +325,7 @@ impl Sampler<GameError> for FrameWriter<'_> {
 /// `preview.png`: the fluid rendered by OpenGL (headless EGL, as the app's
 /// default WaterRender would draw it), or, where there is no OpenGL, the CPU
 /// preview with a one-line notice.
-fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), GameError> {
+pub(super) fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), GameError> {
     write_via(path, |partial| {
         let view = FluidView::from(frame);
         match save_snapshot(partial, &view, frame.time, scene, &WaterRenderDef::default(), SNAPSHOT_SIZE) {
@@ -331,14 +340,8 @@ fn write_preview_png(path: &Path, frame: &Frame, scene: &Scene) -> Result<(), Ga
 }
 
 pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcome) -> Result<Summary, GameError> {
-    let frame = sim.frame()?;
-    let rho0 = sim.model().rest_density;
-    // non-finite values (an unstable end) are left out: no NaN reaches summary.json
-    let finite = || frame.density.iter().filter(|rho| rho.is_finite());
-    let max_density_error = finite().map(|rho| (rho / rho0 - 1.0).abs()).fold(0.0, f64::max);
-    let max_compression = finite().map(|rho| rho / rho0 - 1.0).fold(0.0, f64::max);
-    let max_rarefaction = finite().map(|rho| 1.0 - rho / rho0).fold(0.0, f64::max);
-    let mean_density_error = finite().map(|rho| (rho / rho0 - 1.0).abs()).sum::<f64>() / finite().count().max(1) as f64;
+    let DensityFigures { max_density_error, max_compression, max_rarefaction, mean_density_error } =
+        DensityFigures::of(&sim.frame()?, sim.model().rest_density);
     let mut kernel_ms_per_step = BTreeMap::new();
     if let Some(t) = sim.pipeline().timings() {
         for stage in Stage::ALL {
@@ -378,5 +381,28 @@ pub fn summarise(sim: &Simulation, cl: &OpenCLSystem, wall: f64, outcome: Outcom
         pressure_solver: sim.solver_stats().copied(),
         outcome,
         failure,
+        ranks: None,
     })
+}
+
+/// The fluid's density against rest at the end of a run, for `summary.json`.
+pub(super) struct DensityFigures {
+    pub max_density_error: f64,
+    pub max_compression: f64,
+    pub max_rarefaction: f64,
+    pub mean_density_error: f64,
+}
+
+impl DensityFigures {
+    pub fn of(frame: &Frame, rho0: f64) -> Self {
+        // non-finite values (an unstable end) are left out: no NaN reaches summary.json
+        let finite = || frame.density.iter().filter(|rho| rho.is_finite());
+        Self {
+            max_density_error: finite().map(|rho| (rho / rho0 - 1.0).abs()).fold(0.0, f64::max),
+            max_compression: finite().map(|rho| rho / rho0 - 1.0).fold(0.0, f64::max),
+            max_rarefaction: finite().map(|rho| 1.0 - rho / rho0).fold(0.0, f64::max),
+            mean_density_error: finite().map(|rho| (rho / rho0 - 1.0).abs()).sum::<f64>()
+                / finite().count().max(1) as f64,
+        }
+    }
 }

@@ -128,6 +128,21 @@ pub struct Summary {
     pub outcome: Outcome,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<FailedState>,
+    /// A distributed run's ranks (`mpirun -n K sph run`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ranks: Option<Vec<RankReport>>,
+}
+
+/// One rank of a distributed run at its end.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RankReport {
+    pub rank: usize,
+    pub device: String,
+    /// Its own fluid particles, and the ghosts of its neighbours' it holds.
+    pub particles: usize,
+    pub ghosts: usize,
+    /// Wall milliseconds per step spent exchanging particles (host copies and MPI).
+    pub exchange_ms_per_step: f64,
 }
 
 impl Summary {

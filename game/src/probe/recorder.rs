@@ -2,7 +2,7 @@
 
 use super::{ProbeSeries, ProbeSet};
 use crate::scene::Scene;
-use crate::sph::{Frame, Sampler, Simulation};
+use crate::sph::{Driven, Frame, Sampler};
 
 /// Samples a set of probes into a series every `every` simulated seconds.
 pub struct ProbeRecorder {
@@ -22,12 +22,12 @@ impl ProbeRecorder {
     }
 }
 
-impl<E> Sampler<E> for ProbeRecorder {
+impl<E, D: Driven + ?Sized> Sampler<E, D> for ProbeRecorder {
     fn interval(&self) -> f64 {
         self.every
     }
 
-    fn sample(&mut self, sim: &Simulation, frame: &Frame) -> Result<(), E> {
+    fn sample(&mut self, sim: &D, frame: &Frame) -> Result<(), E> {
         self.series.push(sim.time(), self.set.sample(frame));
         Ok(())
     }

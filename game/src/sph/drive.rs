@@ -6,6 +6,47 @@ use indicatif::ProgressBar;
 use super::interrupt::stop_requested;
 use super::{Frame, Instability, Simulation, SimulationError};
 
+/// What [`drive`] runs: a simulation on one device, or one rank of a
+/// distributed run (every rank drives its own through the same stops and
+/// samples; only rank 0 gets the frames).
+pub trait Driven {
+    fn steps(&self) -> u64;
+    fn time(&self) -> f64;
+    /// The steps a batch holds at most (see [`Simulation::batch_steps`]).
+    fn batch_steps(&self) -> u64;
+    /// See [`Simulation::advance`].
+    fn advance(&mut self, max_steps: u64, until: f64) -> Result<(), SimulationError>;
+    /// The fluid now, ordered by particle id; `None` on the ranks that do
+    /// not sample (a distributed run's other than 0).
+    fn frame(&self) -> Result<Option<Frame>, SimulationError>;
+    /// Whether a stop was asked for (on any rank of a distributed run).
+    fn stop_requested(&self) -> Result<bool, SimulationError> {
+        Ok(stop_requested())
+    }
+}
+
+impl Driven for Simulation {
+    fn steps(&self) -> u64 {
+        Simulation::steps(self)
+    }
+
+    fn time(&self) -> f64 {
+        Simulation::time(self)
+    }
+
+    fn batch_steps(&self) -> u64 {
+        Simulation::batch_steps(self)
+    }
+
+    fn advance(&mut self, max_steps: u64, until: f64) -> Result<(), SimulationError> {
+        Simulation::advance(self, max_steps, until)
+    }
+
+    fn frame(&self) -> Result<Option<Frame>, SimulationError> {
+        Simulation::frame(self).map(Some)
+    }
+}
+
 /// How a driven run ended.
 #[derive(Debug)]
 pub enum End {
@@ -27,7 +68,7 @@ pub enum Stop {
 }
 
 impl Stop {
-    fn reached(self, sim: &Simulation) -> bool {
+    fn reached(self, sim: &(impl Driven + ?Sized)) -> bool {
         match self {
             Stop::Steps(n) => sim.steps() >= n,
             Stop::Time(t) => sim.time() >= t - 1e-12,
@@ -45,7 +86,7 @@ impl Stop {
     /// The next batch towards this stop and a sample due at `sample`
     /// seconds: at most one batch's steps (the progress shows between
     /// batches), ending at whichever comes first.
-    fn batch(self, sim: &Simulation, sample: f64) -> (u64, f64) {
+    fn batch(self, sim: &(impl Driven + ?Sized), sample: f64) -> (u64, f64) {
         let steps = sim.batch_steps();
         match self {
             Stop::Steps(n) => (steps.min(n - sim.steps()), sample),
@@ -53,7 +94,7 @@ impl Stop {
         }
     }
 
-    fn progress(self, sim: &Simulation) -> u64 {
+    fn progress(self, sim: &(impl Driven + ?Sized)) -> u64 {
         match self {
             Stop::Steps(_) => sim.steps(),
             Stop::Time(_) => (sim.time() * 1000.0) as u64,
@@ -62,10 +103,11 @@ impl Stop {
 }
 
 /// Something that looks at the fluid every `interval` simulated seconds
-/// (0: at the start and the end only), always at the start and the end.
-pub trait Sampler<E> {
+/// (0: at the start and the end only), always at the start and the end,
+/// of a run of `D`.
+pub trait Sampler<E, D: ?Sized = Simulation> {
     fn interval(&self) -> f64;
-    fn sample(&mut self, sim: &Simulation, frame: &Frame) -> Result<(), E>;
+    fn sample(&mut self, sim: &D, frame: &Frame) -> Result<(), E>;
 }
 
 /// Steps `sim` until `stop` or an instability, calling each sampler when it
@@ -77,10 +119,10 @@ pub trait Sampler<E> {
 /// watch. A stop asked for between batches ends the run as at its stop. A
 /// resumed simulation (`Simulation::resume`) is not sampled at its start:
 /// its samplers go on from their next times after it.
-pub fn drive<E: From<SimulationError>>(
-    sim: &mut Simulation,
+pub fn drive<E: From<SimulationError>, D: Driven + ?Sized>(
+    sim: &mut D,
     stop: Stop,
-    samplers: &mut [&mut dyn Sampler<E>],
+    samplers: &mut [&mut dyn Sampler<E, D>],
     progress: &ProgressBar,
 ) -> Result<End, E> {
     // a resumed run (steps taken) was sampled up to now: each sampler's next time is after it
@@ -88,7 +130,7 @@ pub fn drive<E: From<SimulationError>>(
         |interval: f64| if sim.steps() == 0 || interval <= 0.0 { 0.0 } else { next_after(sim.time(), interval) };
     let mut next: Vec<f64> = samplers.iter().map(|s| start(s.interval())).collect();
     loop {
-        let interrupted = stop_requested();
+        let interrupted = sim.stop_requested()?;
         let done = interrupted || stop.reached(sim);
         let (time, first) = (sim.time(), sim.steps() == 0);
         let due = |interval: f64, next: f64| first || done || (interval > 0.0 && time >= next - 1e-12);
@@ -99,7 +141,9 @@ pub fn drive<E: From<SimulationError>>(
                 if !due(interval, *next) {
                     continue;
                 }
-                sampler.sample(sim, &frame)?;
+                if let Some(frame) = &frame {
+                    sampler.sample(sim, frame)?;
+                }
                 if interval > 0.0 {
                     *next = next.max(next_after(time, interval));
                 }

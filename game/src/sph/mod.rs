@@ -28,7 +28,7 @@ pub use crate::scene::Grid;
 pub use buffers::{BufferPlan, Buffers, Counts, ParticleState, Snapshot};
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use dfsph::SolverStats;
-pub use drive::{End, Sampler, Stop, drive};
+pub use drive::{Driven, End, Sampler, Stop, drive};
 pub use fluid_view::FluidView;
 pub use front::surge_front;
 pub use health::{GHOST_ID, Health};

@@ -35,6 +35,9 @@ pub enum SimulationError {
     TooLarge { particles: usize, needed_mib: f64, available_mib: f64, device: String, hint: String },
     #[error("{0}")]
     Unstable(Box<Instability>),
+    /// A rank of a distributed run could not go on (other than by an instability).
+    #[error(transparent)]
+    Distributed(Box<super::distributed::DistributedError>),
 }
 
 /// The fluid particles of one moment, indexed by particle id (0..fluid count).

@@ -104,7 +104,7 @@ fn run(
     progress.set_length(Stop::Time(until).progress_units().0);
     progress.set_position(0);
     let started = Instant::now();
-    let end = drive::<ValidationError>(&mut sim, Stop::Time(until), &mut [&mut recorder, &mut extremes], progress)?;
+    let end = drive::<ValidationError, _>(&mut sim, Stop::Time(until), &mut [&mut recorder, &mut extremes], progress)?;
     let outcome = Outcome::ended(&end, &sim);
     let run = CaseRun {
         scene: scene.name.clone(),

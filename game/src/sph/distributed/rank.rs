@@ -27,9 +27,11 @@ use super::particles::{CarriedFields, Particle, decode, encode};
 use super::slabs::{SlabError, Slabs, split_axis};
 use super::transport::{Reduce, Transport, TransportError};
 use crate::scene::Scene;
+use crate::sph::interrupt::stop_requested;
 use crate::sph::simulation::{Start, examine};
 use crate::sph::{
-    Carried, Frame, Health, Instability, Model, Pipeline, SimulationError, Tuning, Watch, elastic_energy, mass_of,
+    Carried, Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, Tuning, Watch, elastic_energy,
+    mass_of,
 };
 
 #[derive(Debug, Error)]
@@ -81,8 +83,9 @@ pub struct Rank<T: Transport> {
     own: usize,
     time: f64,
     steps: u64,
-    /// The time step of the next step, the least of all ranks'.
+    /// The time step of the next step, the least of all ranks', and of the last one.
     next_dt: f32,
+    last_dt: f64,
     /// Of all ranks' own particles together.
     health: Health,
     /// Wall seconds spent in exchanges (host copies and transport).
@@ -138,6 +141,7 @@ impl<T: Transport> Rank<T> {
             time: 0.0,
             steps: 0,
             next_dt: 0.0,
+            last_dt: 0.0,
             health: Health::default(),
             exchange_seconds: 0.0,
         };
@@ -190,6 +194,25 @@ impl<T: Transport> Rank<T> {
 
     pub fn rank(&self) -> usize {
         self.transport.rank()
+    }
+
+    pub fn transport(&self) -> &T {
+        &self.transport
+    }
+
+    /// The time step the last step took (s).
+    pub fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+
+    /// Fluid particles over all ranks.
+    pub fn fluid_count(&self) -> usize {
+        self.fluid_total
+    }
+
+    /// Boundary particles (every rank holds them all).
+    pub fn boundary_count(&self) -> usize {
+        self.pipeline.boundary_count()
     }
 
     /// This rank's own particles, and its ghosts.
@@ -307,6 +330,7 @@ impl<T: Transport> Rank<T> {
         self.next_dt = (-maxima[3]) as f32;
         self.time = record.time();
         self.steps += record.steps as u64;
+        self.last_dt = record.last_dt as f64;
         Ok(())
     }
 
@@ -318,6 +342,47 @@ impl<T: Transport> Rank<T> {
                 Err(SimulationError::Unstable(Box::new(instability)).into())
             }
         }
+    }
+}
+
+impl From<DistributedError> for SimulationError {
+    fn from(e: DistributedError) -> Self {
+        match e {
+            DistributedError::Simulation(e) => e,
+            other => SimulationError::Distributed(Box::new(other)),
+        }
+    }
+}
+
+/// Steps a batch holds at most between two looks of [`drive`]: its progress and its stop.
+const BATCH_STEPS: u64 = 16;
+
+impl<T: Transport> Driven for Rank<T> {
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn batch_steps(&self) -> u64 {
+        BATCH_STEPS
+    }
+
+    fn advance(&mut self, max_steps: u64, until: f64) -> Result<(), SimulationError> {
+        Ok(Rank::advance(self, max_steps, until)?)
+    }
+
+    fn frame(&self) -> Result<Option<Frame>, SimulationError> {
+        Ok(Rank::frame(self)?)
+    }
+
+    /// Asked for on any rank: all ranks stop at the same step.
+    fn stop_requested(&self) -> Result<bool, SimulationError> {
+        let asked = if stop_requested() { 1.0 } else { 0.0 };
+        let any = self.transport.all_reduce(&[asked], Reduce::Max).map_err(DistributedError::from)?;
+        Ok(any[0] > 0.0)
     }
 }
 

@@ -1,0 +1,239 @@
+//! `mpirun -n K sph run SCENE ...`: the scene cut into K slabs, one rank
+//! (an MPI process, on a device of its own) each, driven through the same
+//! stops and samplers as a run on one device. Rank 0 gathers the frames
+//! and writes every output: the frames with their index, `probes.csv`,
+//! `summary.json` (with each rank's particles, ghosts and exchange time)
+//! and `preview.png`.
+
+use std::process::ExitCode;
+
+use crate::error::GameError;
+use crate::scene::Scene;
+use crate::sph::Stop;
+
+use super::run::RunArgs;
+
+/// The distributed run of `sph run` started as one of `ranks` MPI processes.
+pub fn run(args: &RunArgs, scene: &Scene, stop: Stop, ranks: usize) -> Result<ExitCode, GameError> {
+    if let Some(option) = refused_options(args) {
+        return Err(GameError::Usage(format!("{option} is not offered by a distributed run yet")));
+    }
+    #[cfg(feature = "mpi")]
+    return with_mpi::run(args, scene, stop, ranks);
+    #[cfg(not(feature = "mpi"))]
+    {
+        let _ = (scene, stop);
+        Err(GameError::Usage(format!(
+            "started as one of {ranks} MPI ranks, but this sph was built without MPI: build it with \
+             `cargo build --release -p game --features mpi` (with Open MPI's libopenmpi-dev and libclang-dev installed)"
+        )))
+    }
+}
+
+/// The options a distributed run does not offer yet, with the reason.
+fn refused_options(args: &RunArgs) -> Option<&'static str> {
+    [
+        (args.resume, "--resume (checkpoints hold one device's state)"),
+        (args.checkpoint_every.is_some(), "--checkpoint-every (checkpoints hold one device's state)"),
+        (args.movie.is_some(), "--movie"),
+        (args.walls, "--walls"),
+    ]
+    .into_iter()
+    .find_map(|(given, option)| given.then_some(option))
+}
+
+#[cfg(feature = "mpi")]
+mod with_mpi {
+    use std::cell::RefCell;
+    use std::process::ExitCode;
+    use std::time::Instant;
+
+    use indicatif::ProgressBar;
+
+    use engine::compute::OpenCLSystem;
+
+    use super::super::progress::progress_bar;
+    use super::super::run::{DensityFigures, FrameWriter, RunArgs, write_preview_png};
+    use super::super::verbosity::say;
+    use super::super::{exit, resume::Shared, run_folder};
+    use crate::error::GameError;
+    use crate::output::{Outcome, RankReport, Summary};
+    use crate::probe::ProbeRecorder;
+    use crate::scene::Scene;
+    use crate::sph::distributed::mpi_transport::{Mpi, local_rank};
+    use crate::sph::distributed::{DistributedError, Rank, Transport};
+    use crate::sph::{End, Sampler, SimulationError, Stop, Tuning, drive, interrupt};
+
+    /// Errors every rank meets alike (the scene's): rank 0 says them and
+    /// every rank stops. Any other error on one rank aborts the job, so
+    /// that no rank waits for it.
+    fn shared_by_all(e: &GameError) -> bool {
+        match e {
+            GameError::Usage(_) | GameError::Data(_) => true,
+            GameError::Simulation(SimulationError::Distributed(e)) => {
+                matches!(
+                    **e,
+                    DistributedError::Dfsph | DistributedError::HaloTooNarrow { .. } | DistributedError::Slabs(_)
+                )
+            }
+            GameError::Simulation(SimulationError::TooLarge { .. }) => true,
+            _ => false,
+        }
+    }
+
+    pub fn run(args: &RunArgs, scene: &Scene, stop: Stop, ranks: usize) -> Result<ExitCode, GameError> {
+        let mpi = Mpi::start().map_err(DistributedError::from).map_err(SimulationError::from)?;
+        let (me, size) = (mpi.rank(), mpi.size());
+        debug_assert_eq!(size, ranks);
+        let mut rank = None;
+        let result = run_rank(args, scene, stop, mpi, &mut rank);
+        match result {
+            Ok(code) => Ok(code),
+            Err(e) if shared_by_all(&e) => {
+                if me == 0 {
+                    return Err(e);
+                }
+                Ok(ExitCode::from(exit::ERROR))
+            }
+            Err(e) => {
+                eprintln!("error on rank {me} of {size}: {e}");
+                match &rank {
+                    Some(rank) => rank.transport().abort(i32::from(exit::ERROR)),
+                    None => Err(e),
+                }
+            }
+        }
+    }
+
+    fn run_rank(
+        args: &RunArgs,
+        scene: &Scene,
+        stop: Stop,
+        mpi: Mpi,
+        slot: &mut Option<Rank<Mpi>>,
+    ) -> Result<ExitCode, GameError> {
+        let root = mpi.rank() == 0;
+        if root {
+            run_folder::prepare_out(&args.out, args.overwrite)?;
+        }
+        let cl = OpenCLSystem::nth(args.device.as_deref(), local_rank())?;
+        let tuning = Tuning::for_device(cl.device());
+        let rank = slot.insert(Rank::new(&cl, scene, tuning, mpi, None).map_err(SimulationError::from)?);
+        if root {
+            let (own, ghosts) = rank.counts();
+            say!(
+                "{}: {} fluid + {} boundary particles in {} slabs along {}; rank 0 on {}: {own} particles and {ghosts} ghosts",
+                scene.name,
+                rank.fluid_count(),
+                rank.boundary_count(),
+                rank.transport().size(),
+                ['x', 'y', 'z'][rank.slabs().axis()],
+                cl.device().label()
+            );
+        }
+        let progress = if root { progress_bar(stop) } else { ProgressBar::hidden() };
+        interrupt::stop_on_signals();
+        let started = Instant::now();
+        let frames = RefCell::new(FrameWriter::new(&args.out, args.format, args.every));
+        let probes = RefCell::new(ProbeRecorder::new(scene));
+        let (mut frame_sampler, mut probe_sampler) = (Shared(&frames), Shared(&probes));
+        let mut samplers: Vec<&mut dyn Sampler<GameError, Rank<Mpi>>> = vec![&mut frame_sampler];
+        if !probes.borrow().set.is_empty() {
+            samplers.push(&mut probe_sampler);
+        }
+        let end = drive(rank, stop, &mut samplers, &progress)?;
+        drop(samplers);
+        progress.finish_and_clear();
+        let wall = started.elapsed().as_secs_f64();
+        let reports = reports(rank, &cl)?;
+        let frame = rank.frame().map_err(SimulationError::from)?;
+        let (Some(frame), Some(reports)) = (frame, reports) else {
+            return Ok(code(&end));
+        };
+        let probes = probes.into_inner();
+        if !probes.set.is_empty() {
+            probes.series.write_csv(&args.out.join("probes.csv"))?;
+            if let Some(window) = scene.probes.filter {
+                probes.series.filtered(window).write_csv(&args.out.join("probes_filtered.csv"))?;
+            }
+        }
+        let figures = DensityFigures::of(&frame, scene.physics.rest_density);
+        let unstable = matches!(end, End::Unstable(_));
+        let outcome = match &end {
+            End::Unstable(instability) => Outcome::new(Some(instability), 0),
+            End::Interrupted => Outcome::Interrupted { step: rank.steps(), time: rank.time() },
+            End::Finished => Outcome::Stable,
+        };
+        let particles = frame.mass.len();
+        let summary = Summary {
+            scene: scene.name.clone(),
+            device: reports.iter().map(|r| r.device.clone()).collect::<Vec<_>>().join(", "),
+            particles,
+            boundary_particles: rank.boundary_count(),
+            steps: rank.steps(),
+            simulated_seconds: rank.time(),
+            wall_seconds: wall,
+            particle_steps_per_second: particles as f64 * rank.steps() as f64 / wall.max(1e-9),
+            max_density_error: (!unstable).then_some(figures.max_density_error),
+            max_compression: figures.max_compression,
+            max_rarefaction: (!unstable).then_some(figures.max_rarefaction),
+            mean_density_error: (!unstable).then_some(figures.mean_density_error),
+            escaped_particles: rank.health().escaped as usize,
+            neighbour_overflow: 0,
+            last_dt: rank.last_dt(),
+            kernel_ms_per_step: Default::default(),
+            pressure_solver: None,
+            outcome,
+            failure: None,
+            ranks: Some(reports),
+        };
+        summary.write(&args.out.join("summary.json"))?;
+        if !unstable {
+            write_preview_png(&args.out.join("preview.png"), &frame, scene)?;
+        }
+        say!(
+            "{} steps, {:.3} s simulated in {:.1} s on {} ranks ({:.3e} particle-steps/s); wrote {} frames to {}",
+            summary.steps,
+            summary.simulated_seconds,
+            wall,
+            summary.ranks.as_ref().map_or(0, Vec::len),
+            summary.particle_steps_per_second,
+            frames.into_inner().written,
+            args.out.display()
+        );
+        if let End::Unstable(instability) = &end {
+            eprintln!("{instability}");
+        }
+        Ok(code(&end))
+    }
+
+    /// Every rank's particles, ghosts and exchange time, on rank 0.
+    fn reports(rank: &Rank<Mpi>, cl: &OpenCLSystem) -> Result<Option<Vec<RankReport>>, GameError> {
+        let (own, ghosts) = rank.counts();
+        let per_step = rank.exchange_seconds() * 1e3 / rank.steps().max(1) as f64;
+        let mut words = vec![own as u32, ghosts as u32];
+        words.extend(per_step.to_bits().to_le_bytes().chunks(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])));
+        words.extend(cl.device().label().bytes().map(u32::from));
+        let gathered = rank.transport().gather(words).map_err(DistributedError::from).map_err(SimulationError::from)?;
+        Ok(gathered.map(|all| {
+            all.iter()
+                .enumerate()
+                .map(|(r, w)| RankReport {
+                    rank: r,
+                    particles: w[0] as usize,
+                    ghosts: w[1] as usize,
+                    exchange_ms_per_step: f64::from_bits(u64::from(w[2]) | (u64::from(w[3]) << 32)),
+                    device: String::from_utf8_lossy(&w[4..].iter().map(|&b| b as u8).collect::<Vec<_>>()).into_owned(),
+                })
+                .collect()
+        }))
+    }
+
+    fn code(end: &End) -> ExitCode {
+        ExitCode::from(match end {
+            End::Finished => exit::DONE,
+            End::Unstable(_) => exit::UNSTABLE,
+            End::Interrupted => exit::INTERRUPTED,
+        })
+    }
+}
