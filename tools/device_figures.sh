@@ -19,6 +19,8 @@
 #   `bodies` column of sph bench) on the wave maker at about 1M particles.
 # PART `moving`: sph validate sloshing and wave-maker, piston and flap (the moving tank, the
 #   paddle and its sponge layer) at their full plans.
+# PART `ranks`: mpirun over 1, 2, 4 and 8 GPUs (strong and weak scaling;
+#   a binary built with `--features mpi`, Open MPI on the machine).
 # PART `baseline`: the bench commands an older binary (before `--searches`)
 #   understands, to compare within one lease, on that binary's scene files
 #   (the folder in BASE_SCENES, default data/scenes).
@@ -94,8 +96,32 @@ baseline)
     step base_bench_spheric_h2 bench --device "$device" "${base_spheric[@]}" --smoothing 2.0 --neighbours 320
     step base_run_2d run "$scenes/dam_break_2d.ron" --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
+ranks)
+    # A binary built with --features mpi, and mpirun on the machine (Open MPI's
+    # runtime debs unpacked as the .gl ones are). Strong scaling: SPHERIC test 2
+    # at dp 0.006 m (4.4M particles) on 1, 2, 4 and 8 GPUs; weak scaling: the 3D
+    # dam break at about 4M fluid particles per GPU. Each summary.json has the
+    # ranks' particles, ghosts and exchange ms per step.
+    gpus=$(nvidia-smi -L 2>/dev/null | wc -l)
+    ranks_run() {
+        local name=$1 n=$2
+        shift 2
+        echo "==> $name: mpirun -n $n $*"
+        local started=$SECONDS
+        mpirun --allow-run-as-root -n "$n" "$bin" run "$@" --device "$device" -q --out "$out/$name" --overwrite \
+            > "$out/$name.log" 2>&1
+        echo "    ($((SECONDS - started)) s) $(grep -o '"wall_seconds": [0-9.]*' "$out/$name/summary.json" 2>/dev/null)"
+    }
+    for n in 1 2 4 8; do
+        [ "$n" -le "$gpus" ] || break
+        ranks_run "ranks_strong_$n" "$n" data/scenes/spheric_test2.ron --spacing 0.006 --steps 200
+        # about 4M fluid particles per rank (the 3D dam break has 16k at 0.02 m: 4M at 0.00317 m)
+        weak=$(python3 -c "print(round(0.00317 / $n ** (1 / 3), 6))")
+        ranks_run "ranks_weak_$n" "$n" data/scenes/dam_break_3d.ron --spacing "$weak" --steps 200
+    done
+    ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, bodies or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, bodies, moving, ranks or baseline" >&2
     exit 1
     ;;
 esac
