@@ -209,9 +209,9 @@ mod with_mpi {
 
     /// Every rank's particles, ghosts and exchange time, on rank 0.
     fn reports(rank: &Rank<Mpi>, cl: &OpenCLSystem) -> Result<Option<Vec<RankReport>>, GameError> {
-        let (own, ghosts) = rank.counts();
+        let ((own, ghosts), (capacity, bytes)) = (rank.counts(), rank.capacity());
         let per_step = rank.exchange_seconds() * 1e3 / rank.steps().max(1) as f64;
-        let mut words = vec![own as u32, ghosts as u32];
+        let mut words = vec![own as u32, ghosts as u32, capacity as u32, bytes as u32, (bytes >> 32) as u32];
         words.extend(per_step.to_bits().to_le_bytes().chunks(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])));
         words.extend(cl.device().label().bytes().map(u32::from));
         let gathered = rank.transport().gather(words).map_err(DistributedError::from).map_err(SimulationError::from)?;
@@ -222,8 +222,10 @@ mod with_mpi {
                     rank: r,
                     particles: w[0] as usize,
                     ghosts: w[1] as usize,
-                    exchange_ms_per_step: f64::from_bits(u64::from(w[2]) | (u64::from(w[3]) << 32)),
-                    device: String::from_utf8_lossy(&w[4..].iter().map(|&b| b as u8).collect::<Vec<_>>()).into_owned(),
+                    capacity: w[2] as usize,
+                    device_bytes: u64::from(w[3]) | (u64::from(w[4]) << 32),
+                    exchange_ms_per_step: f64::from_bits(u64::from(w[5]) | (u64::from(w[6]) << 32)),
+                    device: String::from_utf8_lossy(&w[7..].iter().map(|&b| b as u8).collect::<Vec<_>>()).into_owned(),
                 })
                 .collect()
         }))

@@ -141,6 +141,9 @@ pub struct RankReport {
     /// Its own fluid particles, and the ghosts of its neighbours' it holds.
     pub particles: usize,
     pub ghosts: usize,
+    /// The fluid particles its buffers hold, and their device bytes.
+    pub capacity: usize,
+    pub device_bytes: u64,
     /// Wall milliseconds per step spent exchanging particles (host copies and MPI).
     pub exchange_ms_per_step: f64,
 }

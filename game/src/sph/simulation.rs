@@ -130,7 +130,13 @@ impl Simulation {
 
     /// As [`Simulation::new`], with the device launch choices given.
     pub fn with_tuning(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
-        let Start { model, mut pipeline, fluid, boundary_positions } = Start::new(cl, scene, tuning)?;
+        let laid = LaidOut::new(scene);
+        check_fits(cl, &laid.model, laid.counts)?;
+        let fluid = laid.fluid_count();
+        let mut pipeline = laid.pipeline(cl, fluid, tuning)?;
+        let ids: Vec<u32> = (0..fluid as u32).collect();
+        pipeline.upload(&laid.position, &laid.velocity, &ids, &laid.density)?;
+        let LaidOut { model, boundary_positions, .. } = laid;
         let snapshot = model.keeps_snapshot().then(|| pipeline.new_snapshot()).transpose()?;
         // the initial state's health (the energy bound follows from it)
         pipeline.set_watch(scene.physics.max_compression, 0.0, f64::INFINITY)?;
@@ -547,24 +553,30 @@ impl Simulation {
     }
 }
 
-/// A scene laid out on the device: its model, and the pipeline holding
-/// its boundary and its fluid at the start (ids in layout order, not yet
-/// sorted), `fluid` particles of it.
-pub(super) struct Start {
+/// A scene laid out on the host, before any device work: its model, its
+/// boundary set and its fluid at the start (ids in layout order).
+pub(super) struct LaidOut {
     pub model: Model,
-    pub pipeline: Pipeline,
-    pub fluid: usize,
+    /// The scene's counts, the fluid's at its upper bound (the memory check's).
+    pub counts: Counts,
+    boundary: Vec<Float4>,
+    walls: Vec<Float4>,
+    body: Vec<u32>,
+    obstacles: Vec<Float4>,
+    motion: Vec<Float4>,
+    motion_table: Vec<Float4>,
+    damping: Vec<Float4>,
+    /// The fluid particles' positions (with their masses), velocities and densities.
+    pub position: Vec<Float4>,
+    pub velocity: Vec<Float4>,
+    pub density: Vec<f32>,
     /// The static boundary particles' positions (for drawing walls).
     pub boundary_positions: Vec<[f32; 3]>,
 }
 
-impl Start {
-    /// Checks that the scene fits the device, lays out the particles,
-    /// builds the kernels for the scene's model and uploads the state.
-    pub fn new(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
+impl LaidOut {
+    pub fn new(scene: &Scene) -> Self {
         let model = Model::new(scene);
-        let counts = scene_counts(scene);
-        check_fits(cl, &model, counts)?;
         let layout = Layout::new(scene);
         let obstacles: Vec<Float4> = scene
             .obstacles
@@ -589,23 +601,47 @@ impl Start {
             |v: Vec<[f32; 4]>| -> Vec<Float4> { v.into_iter().map(|m| Float4::new(m[0], m[1], m[2], m[3])).collect() };
         let (motion, motion_table) = (float4s(records), float4s(rows));
         let damping = float4s(Model::damping_records(scene));
-        let boundary_set = BoundarySet {
-            position: &boundary,
-            wall: &walls,
-            body: &body,
-            obstacles: &obstacles,
-            motion: &motion,
-            motion_table: &motion_table,
-            damping: &damping,
-        };
-        let mut pipeline = Pipeline::new(cl, &model, fluid, boundary_set, tuning)?;
         let density = initial_density(scene, &model, &layout);
         let (position, velocity) = initial_state(&layout, &density, scale);
-        let ids: Vec<u32> = (0..fluid as u32).collect();
         let density: Vec<f32> = density[..fluid].iter().map(|&rho| rho as f32).collect();
-        pipeline.upload(&position, &velocity, &ids, &density)?;
         let boundary_positions = layout.positions[fluid..].iter().map(|p| p.map(|x| x as f32)).collect();
-        Ok(Self { model, pipeline, fluid, boundary_positions })
+        let counts = scene_counts(scene);
+        Self {
+            model,
+            counts,
+            boundary,
+            walls,
+            body,
+            obstacles,
+            motion,
+            motion_table,
+            damping,
+            position,
+            velocity,
+            density,
+            boundary_positions,
+        }
+    }
+
+    pub fn fluid_count(&self) -> usize {
+        self.position.len()
+    }
+
+    /// Checks that buffers for `capacity` fluid particles fit the device,
+    /// then builds the kernels for the model, allocates them and stores the
+    /// boundary. The fluid is uploaded by the caller.
+    pub fn pipeline(&self, cl: &OpenCLSystem, capacity: usize, tuning: Tuning) -> Result<Pipeline, SimulationError> {
+        check_fits(cl, &self.model, Counts { fluid: capacity, ..self.counts })?;
+        let boundary_set = BoundarySet {
+            position: &self.boundary,
+            wall: &self.walls,
+            body: &self.body,
+            obstacles: &self.obstacles,
+            motion: &self.motion,
+            motion_table: &self.motion_table,
+            damping: &self.damping,
+        };
+        Ok(Pipeline::new(cl, &self.model, capacity, boundary_set, tuning)?)
     }
 }
 

@@ -4,7 +4,7 @@
 
 use ocl::prm::Float4;
 
-use crate::sph::{Carried, GHOST_ID, Model};
+use crate::sph::{Carried, GHOST_ID, Model, StepRecord};
 
 /// Everything the next step needs of one fluid particle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,12 +114,13 @@ impl CarriedFields {
             .collect()
     }
 
-    /// The carried state of `particles`, with the placeholders, the DFSPH
-    /// stiffness and the record of `like`.
-    pub fn join(&self, particles: &[Particle], like: &Carried) -> Carried {
+    /// The carried state of `particles` with `record`: the arrays the
+    /// model does not use are one-entry placeholders, as its buffers are
+    /// (DFSPH, which carries its stiffness by id, does not run distributed).
+    pub fn join(&self, particles: &[Particle], record: StepRecord) -> Carried {
         let f4 = |v: [f32; 4]| Float4::new(v[0], v[1], v[2], v[3]);
-        let per = |on: bool, value: &dyn Fn(&Particle) -> f32, placeholder: &[f32]| {
-            if on { particles.iter().map(value).collect() } else { placeholder.to_vec() }
+        let per = |on: bool, value: &dyn Fn(&Particle) -> f32| {
+            if on { particles.iter().map(value).collect() } else { vec![0.0] }
         };
         Carried {
             position: particles.iter().map(|p| f4(p.position)).collect(),
@@ -128,11 +129,11 @@ impl CarriedFields {
             density: particles.iter().map(|p| p.density).collect(),
             acceleration: particles.iter().map(|p| f4(p.acceleration)).collect(),
             pressure: particles.iter().map(|p| p.pressure).collect(),
-            density_rate: per(self.fused, &|p| p.density_rate, &like.density_rate),
-            predicted_pressure: per(self.fused, &|p| p.predicted_pressure, &like.predicted_pressure),
-            shift: if self.shifting { particles.iter().map(|p| f4(p.shift)).collect() } else { like.shift.clone() },
-            carried_stiffness: like.carried_stiffness.clone(),
-            record: like.record,
+            density_rate: per(self.fused, &|p| p.density_rate),
+            predicted_pressure: per(self.fused, &|p| p.predicted_pressure),
+            shift: if self.shifting { particles.iter().map(|p| f4(p.shift)).collect() } else { vec![f4([0.0; 4])] },
+            carried_stiffness: vec![0.0],
+            record,
         }
     }
 }
@@ -140,7 +141,6 @@ impl CarriedFields {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sph::StepRecord;
 
     fn particle(i: u32) -> Particle {
         let x = i as f32;
@@ -184,20 +184,7 @@ mod tests {
                     p
                 })
                 .collect();
-            let placeholder = Carried {
-                position: vec![],
-                velocity: vec![],
-                particle_id: vec![],
-                density: vec![],
-                acceleration: vec![],
-                pressure: vec![],
-                density_rate: vec![0.5],
-                predicted_pressure: vec![0.25],
-                shift: vec![Float4::new(9.0, 9.0, 9.0, 9.0)],
-                carried_stiffness: vec![0.0],
-                record: StepRecord { steps: 3, ..StepRecord::start() },
-            };
-            let joined = fields.join(&ps, &placeholder);
+            let joined = fields.join(&ps, StepRecord { steps: 3, ..StepRecord::start() });
             assert_eq!(joined.position.len(), 4);
             assert_eq!(joined.density_rate.len(), if fused { 4 } else { 1 });
             assert_eq!(joined.shift.len(), if shifting { 4 } else { 1 });

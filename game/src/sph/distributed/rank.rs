@@ -28,9 +28,9 @@ use super::slabs::{SlabError, Slabs, split_axis};
 use super::transport::{Reduce, Transport, TransportError};
 use crate::scene::Scene;
 use crate::sph::interrupt::stop_requested;
-use crate::sph::simulation::{Start, examine};
+use crate::sph::simulation::{LaidOut, examine};
 use crate::sph::{
-    Carried, Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, Tuning, Watch, elastic_energy,
+    Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, StepRecord, Tuning, Watch, elastic_energy,
     mass_of,
 };
 
@@ -72,8 +72,13 @@ pub fn halo_needed(model: &Model) -> (f64, u32) {
 /// One rank of a distributed run (see the module's documentation).
 pub struct Rank<T: Transport> {
     transport: T,
-    model: Model,
+    cl: OpenCLSystem,
+    tuning: Tuning,
+    /// The scene's model and boundary set, to build larger buffers with.
+    laid: LaidOut,
     pipeline: Pipeline,
+    /// The scene's bound on compression, which the device watches.
+    max_compression: f64,
     fields: CarriedFields,
     slabs: Slabs,
     halo: f64,
@@ -90,6 +95,8 @@ pub struct Rank<T: Transport> {
     health: Health,
     /// Wall seconds spent in exchanges (host copies and transport).
     exchange_seconds: f64,
+    /// How many times the buffers were made larger.
+    rebuilds: u32,
 }
 
 impl<T: Transport> Rank<T> {
@@ -119,20 +126,28 @@ impl<T: Transport> Rank<T> {
         let grid = &model.grid;
         let axis = split_axis(grid.size, grid.periodic, grid.dimensions)?;
         Slabs::even(axis, (grid.min[axis], grid.min[axis] + grid.size[axis]), transport.size(), halo)?;
-        let Start { model, pipeline, fluid, .. } = Start::new(cl, scene, tuning)?;
-        let fields = CarriedFields::of(&model);
-        let start = pipeline.carried()?;
-        let all = fields.split(&start);
-        let elastic = elastic_energy(&model, start.density.iter().map(|&rho| rho as f64));
+        let mut laid = LaidOut::new(scene);
+        let fluid = laid.fluid_count();
+        let all = initial_particles(&mut laid);
+        let elastic = elastic_energy(&model, all.iter().map(|p| p.density as f64));
+        let (slabs, ranks) = (histogram(&model, axis, &all), transport.size());
+        let slabs = Slabs::balanced(axis, axis_range(&model, axis), &slabs, ranks, halo)?;
+        let me = transport.rank();
+        let mine: Vec<Particle> = all.into_iter().filter(|p| slabs.owner(xyz(p)) == me).collect();
+        let (own, with_ghosts) = with_ghosts(&transport, &slabs, halo, mine)?;
+        let max_compression = scene.physics.max_compression;
+        let capacity = capacity_for(with_ghosts.len(), fluid);
+        let pipeline = rank_pipeline(&laid, cl, capacity, tuning, max_compression)?;
         // replaced below, once the health of all ranks' particles is known
         let placeholder = Watch::new(scene, &model, fluid, &Health::default(), elastic);
-        let slabs =
-            Slabs::balanced(axis, axis_range(&model, axis), &histogram(&model, axis, &all), transport.size(), halo)?;
         let mut rank = Self {
             transport,
-            model,
+            cl: cl.clone(),
+            tuning,
+            fields: CarriedFields::of(&model),
+            laid,
             pipeline,
-            fields,
+            max_compression,
             slabs,
             halo,
             watch: placeholder,
@@ -144,15 +159,12 @@ impl<T: Transport> Rank<T> {
             last_dt: 0.0,
             health: Health::default(),
             exchange_seconds: 0.0,
+            rebuilds: 0,
         };
-        let me = rank.transport.rank();
-        let mine: Vec<Particle> = all.into_iter().filter(|p| rank.slabs.owner(xyz(p)) == me).collect();
-        rank.install(mine, &start)?;
-        // the energy is watched on the host, over all ranks; the device watches the rest
-        rank.pipeline.set_watch(scene.physics.max_compression, 0.0, f64::INFINITY)?;
+        rank.put(own, with_ghosts, StepRecord::start())?;
         examine(&mut rank.pipeline, false)?;
         rank.gather_health()?;
-        rank.watch = Watch::new(scene, &rank.model, fluid, &rank.health, elastic);
+        rank.watch = Watch::new(scene, &rank.laid.model, fluid, &rank.health, elastic);
         rank.check()?;
         Ok(rank)
     }
@@ -203,6 +215,12 @@ impl<T: Transport> Rank<T> {
     /// The time step the last step took (s).
     pub fn last_dt(&self) -> f64 {
         self.last_dt
+    }
+
+    /// The fluid particles this rank's buffers hold at most (its own and
+    /// ghosts, with room to grow), and the device bytes of its buffers.
+    pub fn capacity(&self) -> (usize, u64) {
+        (self.pipeline.capacity(), self.pipeline.device_bytes(None))
     }
 
     /// Fluid particles over all ranks.
@@ -264,11 +282,11 @@ impl<T: Transport> Rank<T> {
         let mine: Vec<Particle> = self.fields.split(&state).into_iter().filter(|p| !p.is_ghost()).collect();
         if (self.steps + 1).is_multiple_of(REBALANCE_STEPS) {
             let axis = self.slabs.axis();
-            let local: Vec<f64> = histogram(&self.model, axis, &mine).iter().map(|&c| c as f64).collect();
+            let local: Vec<f64> = histogram(&self.laid.model, axis, &mine).iter().map(|&c| c as f64).collect();
             let counts = self.transport.all_reduce(&local, Reduce::Sum)?;
             let counts: Vec<u64> = counts.iter().map(|&c| c as u64).collect();
             self.slabs =
-                Slabs::balanced(axis, axis_range(&self.model, axis), &counts, self.transport.size(), self.halo)?;
+                Slabs::balanced(axis, axis_range(&self.laid.model, axis), &counts, self.transport.size(), self.halo)?;
         }
         let me = self.transport.rank();
         // a particle moves less than a halo in a step: its owner is a neighbour
@@ -284,27 +302,24 @@ impl<T: Transport> Rank<T> {
         let (from_lower, from_upper) = self.transport.swap(encode(&lower), encode(&upper))?;
         stay.extend(decode(&from_lower));
         stay.extend(decode(&from_upper));
-        self.install(stay, &state)?;
+        let (own, with_ghosts) = with_ghosts(&self.transport, &self.slabs, self.halo, stay)?;
+        self.put(own, with_ghosts, state.record)?;
         self.exchange_seconds += started.elapsed().as_secs_f64();
         Ok(())
     }
 
-    /// Puts this rank's own particles `mine` and the ghosts its neighbours
-    /// send for them on the device (with the placeholders and record of `like`).
-    fn install(&mut self, mut mine: Vec<Particle>, like: &Carried) -> Result<(), DistributedError> {
-        let me = self.transport.rank();
-        let axis = self.slabs.axis();
-        let near = |face: Option<f64>, inside: &dyn Fn(f64, f64) -> bool| -> Vec<Particle> {
-            face.map(|f| mine.iter().filter(|p| inside(p.coordinate(axis), f)).copied().collect()).unwrap_or_default()
-        };
-        let halo = self.halo;
-        let to_lower = near(self.slabs.lower_face(me), &|x, face| x < face + halo);
-        let to_upper = near(self.slabs.upper_face(me), &|x, face| x >= face - halo);
-        let (from_lower, from_upper) = self.transport.swap(encode(&to_lower), encode(&to_upper))?;
-        self.own = mine.len();
-        mine.extend(decode(&from_lower).into_iter().chain(decode(&from_upper)).map(Particle::as_ghost));
-        self.pipeline.set_particle_count(mine.len())?;
-        self.pipeline.restore_carried(&self.fields.join(&mine, like))?;
+    /// Puts the rank's particles on the device: its `own` first ones and
+    /// the ghosts after them, with `record`, in buffers made larger first
+    /// when they do not fit ([`capacity_for`]).
+    fn put(&mut self, own: usize, particles: Vec<Particle>, record: StepRecord) -> Result<(), DistributedError> {
+        if particles.len() > self.pipeline.capacity() {
+            let capacity = capacity_for(particles.len(), self.fluid_total);
+            self.pipeline = rank_pipeline(&self.laid, &self.cl, capacity, self.tuning, self.max_compression)?;
+            self.rebuilds += 1;
+        }
+        self.own = own;
+        self.pipeline.set_particle_count(particles.len())?;
+        self.pipeline.restore_carried(&self.fields.join(&particles, record))?;
         Ok(())
     }
 
@@ -390,6 +405,69 @@ fn xyz(p: &Particle) -> [f32; 3] {
     [p.position[0], p.position[1], p.position[2]]
 }
 
+/// A rank's pipeline for `capacity` fluid particles: its device watches
+/// all but the energy, which the host watches over all ranks together.
+fn rank_pipeline(
+    laid: &LaidOut,
+    cl: &OpenCLSystem,
+    capacity: usize,
+    tuning: Tuning,
+    max_compression: f64,
+) -> Result<Pipeline, DistributedError> {
+    let pipeline = laid.pipeline(cl, capacity, tuning)?;
+    pipeline.set_watch(max_compression, 0.0, f64::INFINITY)?;
+    Ok(pipeline)
+}
+
+/// A rank's particles `mine` and, after them as ghosts, those its
+/// neighbours send for them: (how many are its own, all of them).
+fn with_ghosts(
+    transport: &impl Transport,
+    slabs: &Slabs,
+    halo: f64,
+    mut mine: Vec<Particle>,
+) -> Result<(usize, Vec<Particle>), DistributedError> {
+    let (me, axis) = (transport.rank(), slabs.axis());
+    let near = |face: Option<f64>, inside: &dyn Fn(f64, f64) -> bool| -> Vec<Particle> {
+        face.map(|f| mine.iter().filter(|p| inside(p.coordinate(axis), f)).copied().collect()).unwrap_or_default()
+    };
+    let to_lower = near(slabs.lower_face(me), &|x, face| x < face + halo);
+    let to_upper = near(slabs.upper_face(me), &|x, face| x >= face - halo);
+    let (from_lower, from_upper) = transport.swap(encode(&to_lower), encode(&to_upper))?;
+    let own = mine.len();
+    mine.extend(decode(&from_lower).into_iter().chain(decode(&from_upper)).map(Particle::as_ghost));
+    Ok((own, mine))
+}
+
+/// The fluid particles a rank's buffers hold for `count` of them now: a
+/// quarter more (at least 256 more), so that a slab that fills up a little
+/// seldom needs new buffers, and never more than all the fluid.
+fn capacity_for(count: usize, total: usize) -> usize {
+    (count + (count / 4).max(256)).min(total).max(count)
+}
+
+/// The fluid of a laid-out scene as particles (ids in layout order), at
+/// rest density's start: what `Pipeline::upload` puts on the device. The
+/// host copy is handed over, not kept.
+fn initial_particles(laid: &mut LaidOut) -> Vec<Particle> {
+    let f4 = |v: &ocl::prm::Float4| [v[0], v[1], v[2], v[3]];
+    let (position, velocity, density) =
+        (std::mem::take(&mut laid.position), std::mem::take(&mut laid.velocity), std::mem::take(&mut laid.density));
+    (0..position.len())
+        .map(|i| Particle {
+            position: f4(&position[i]),
+            velocity: f4(&velocity[i]),
+            id: i as u32,
+            density: density[i],
+            acceleration: [0.0; 4],
+            pressure: 0.0,
+            density_rate: 0.0,
+            predicted_pressure: 0.0,
+            shift: [0.0; 4],
+        })
+        .collect()
+}
+
 /// The grid's extent along `axis`.
 fn axis_range(model: &Model, axis: usize) -> (f64, f64) {
     (model.grid.min[axis], model.grid.min[axis] + model.grid.size[axis])
@@ -405,4 +483,41 @@ fn histogram(model: &Model, axis: usize, particles: &[Particle]) -> Vec<u64> {
         counts[(t.max(0.0) as usize).min(bins - 1)] += 1;
     }
     counts
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use super::super::transport::Threads;
+    use super::*;
+    use crate::scene::load_scene;
+    use crate::test_device::opencl;
+
+    #[test]
+    fn a_rank_holds_buffers_for_its_share_and_makes_them_larger_when_it_outgrows_them() {
+        assert_eq!(capacity_for(100, 10_000), 356);
+        assert_eq!(capacity_for(4000, 10_000), 5000);
+        assert_eq!(capacity_for(9000, 10_000), 10_000);
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_2d.ron");
+        let scene = load_scene(&path).unwrap().at_spacing(0.04).unwrap();
+        let cl = opencl();
+        let transport = Threads::ranks(1, Duration::from_secs(5)).pop().unwrap();
+        let mut rank = Rank::new(cl, &scene, Tuning::for_device(cl.device()), transport, None).unwrap();
+        let own = rank.fields.split(&rank.pipeline.carried().unwrap());
+        assert_eq!(rank.pipeline.capacity(), capacity_for(own.len(), own.len()));
+        // the rank's own particles and as many ghosts again (copies moved up by a metre)
+        let mut more = own.clone();
+        more.extend(
+            own.iter().map(|p| {
+                Particle { position: [p.position[0], p.position[1] + 1.0, 0.0, p.position[3]], ..*p }.as_ghost()
+            }),
+        );
+        let record = rank.pipeline.read_record().unwrap();
+        rank.fluid_total = more.len();
+        rank.put(own.len(), more.clone(), record).unwrap();
+        assert_eq!((rank.rebuilds, rank.counts()), (1, (own.len(), own.len())));
+        assert!(rank.pipeline.capacity() >= more.len());
+        assert_eq!(rank.fields.split(&rank.pipeline.carried().unwrap()), more);
+    }
 }

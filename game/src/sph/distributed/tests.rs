@@ -96,6 +96,28 @@ fn ranks_step_a_summation_density_scene_as_one_device_does() {
 }
 
 #[test]
+fn each_rank_holds_buffers_for_its_share_not_for_all_the_fluid() {
+    // 5,000 particles: a slab of the column a third of them, its halos two support radii each side
+    let scene = dam_break(0.01);
+    let handles: Vec<_> = Threads::ranks(3, Duration::from_secs(60))
+        .into_iter()
+        .map(|transport| {
+            let scene = scene.clone();
+            std::thread::spawn(move || {
+                let cl = opencl();
+                let mut rank = Rank::new(cl, &scene, Tuning::for_device(cl.device()), transport, None).unwrap();
+                rank.advance(5, f64::INFINITY).unwrap();
+                (rank.capacity().0, rank.counts(), rank.fluid_count())
+            })
+        })
+        .collect();
+    for handle in handles {
+        let (capacity, (own, ghosts), total) = handle.join().unwrap();
+        assert!(own + ghosts <= capacity && capacity < total, "{capacity} for {own} + {ghosts} of {total}");
+    }
+}
+
+#[test]
 fn a_halo_narrower_than_the_model_needs_and_dfsph_are_refused() {
     let scene = dam_break(0.05);
     let cl = opencl();
