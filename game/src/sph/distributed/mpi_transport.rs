@@ -1,23 +1,23 @@
 //! The ranks as MPI processes (rsmpi over Open MPI): `mpirun -n K sph run ...`.
 //!
-//! Point-to-point words go as MPI messages, tagged by what they are; a
-//! receive polls with a deadline ([`PATIENCE`]), so a rank whose neighbour
-//! stopped says so instead of hanging. The reductions are MPI collectives,
-//! which have no deadline: a rank that fails aborts the job
+//! Every exchange is point-to-point MPI messages, tagged by what they are,
+//! and every receive polls with a deadline ([`PATIENCE`]), so a rank whose
+//! peer stopped or hangs says so instead of waiting for ever (an MPI
+//! collective has no deadline: the reductions go through rank 0 instead,
+//! [`Transport::all_reduce`], 2 (K - 1) small messages each). A rank that fails aborts the job
 //! ([`Mpi::abort`]), and mpirun then stops every rank.
 
 use std::time::{Duration, Instant};
 
-use mpi::collective::SystemOperation;
 use mpi::environment::Universe;
 use mpi::point_to_point::MatchedReceiveVec;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 
-use super::transport::{PATIENCE, Reduce, Transport, TransportError};
+use super::transport::{PATIENCE, Transport, TransportError};
 
 const SWAP_TAG: i32 = 1;
-const GATHER_TAG: i32 = 2;
+const MESSAGE_TAG: i32 = 2;
 
 pub struct Mpi {
     // finalises MPI when dropped, after the communicator
@@ -46,7 +46,7 @@ impl Mpi {
         self.world.abort(code)
     }
 
-    fn receive(&self, peer: usize, tag: i32, doing: &'static str) -> Result<Vec<u32>, TransportError> {
+    fn receive_tagged(&self, peer: usize, tag: i32, doing: &'static str) -> Result<Vec<u32>, TransportError> {
         let process = self.world.process_at_rank(peer as i32);
         let (started, mut pause) = (Instant::now(), Duration::from_micros(1));
         loop {
@@ -71,6 +71,17 @@ impl Transport for Mpi {
         self.world.size() as usize
     }
 
+    fn send(&self, peer: usize, words: Vec<u32>, _doing: &'static str) -> Result<(), TransportError> {
+        self.world.process_at_rank(peer as i32).send_with_tag(&words[..], MESSAGE_TAG);
+        Ok(())
+    }
+
+    fn receive(&self, peer: usize, doing: &'static str) -> Result<Vec<u32>, TransportError> {
+        self.receive_tagged(peer, MESSAGE_TAG, doing)
+    }
+
+    /// Both sends posted before either receive: neighbours sending large
+    /// halos to each other at once do not wait for each other.
     fn swap(&self, to_lower: Vec<u32>, to_upper: Vec<u32>) -> Result<(Vec<u32>, Vec<u32>), TransportError> {
         let doing = "swapping particles with their neighbours";
         let rank = self.rank();
@@ -83,35 +94,12 @@ impl Transport for Mpi {
                     self.world.process_at_rank(peer as i32).immediate_send_with_tag(scope, &words[..], SWAP_TAG)
                 })
                 .collect();
-            let from_lower = lower.map(|peer| self.receive(peer, SWAP_TAG, doing)).transpose();
-            let from_upper = upper.map(|peer| self.receive(peer, SWAP_TAG, doing)).transpose();
+            let from_lower = lower.map(|peer| self.receive_tagged(peer, SWAP_TAG, doing)).transpose();
+            let from_upper = upper.map(|peer| self.receive_tagged(peer, SWAP_TAG, doing)).transpose();
             for send in sends {
                 send.wait();
             }
             Ok((from_lower?.unwrap_or_default(), from_upper?.unwrap_or_default()))
         })
-    }
-
-    fn all_reduce(&self, values: &[f64], op: Reduce) -> Result<Vec<f64>, TransportError> {
-        let mut total = vec![0.0; values.len()];
-        let op = match op {
-            Reduce::Min => SystemOperation::min(),
-            Reduce::Max => SystemOperation::max(),
-            Reduce::Sum => SystemOperation::sum(),
-        };
-        self.world.all_reduce_into(values, &mut total[..], op);
-        Ok(total)
-    }
-
-    fn gather(&self, words: Vec<u32>) -> Result<Option<Vec<Vec<u32>>>, TransportError> {
-        if self.rank() != 0 {
-            self.world.process_at_rank(0).send_with_tag(&words[..], GATHER_TAG);
-            return Ok(None);
-        }
-        let mut all = vec![words];
-        for peer in 1..self.size() {
-            all.push(self.receive(peer, GATHER_TAG, "gathering particles")?);
-        }
-        Ok(Some(all))
     }
 }

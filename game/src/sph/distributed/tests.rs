@@ -43,7 +43,8 @@ fn run_ranks(scene: &Scene, ranks: usize, steps: u64) -> Vec<RankRun> {
 }
 
 /// Runs `scene` on one device and on 2 and 3 ranks, and compares.
-fn ranks_match_one_device(scene: &Scene, steps: u64) {
+/// `migrates`: whether particles cross a face within `steps` (asserted).
+fn ranks_match_one_device(scene: &Scene, steps: u64, migrates: bool) {
     let mut single = Simulation::new(opencl(), scene).unwrap();
     single.advance(steps, f64::INFINITY).unwrap();
     let want = single.frame().unwrap();
@@ -66,7 +67,7 @@ fn ranks_match_one_device(scene: &Scene, steps: u64) {
         let owned: usize = runs.iter().map(|r| r.counts.0).sum();
         assert_eq!(owned, single.fluid_count(), "{label}");
         let moved = runs.iter().any(|r| r.counts.0 != r.first_counts.0);
-        assert!(moved || ranks == 1, "{label}: no particle changed rank, the test shows no migration");
+        assert!(moved || ranks == 1 || !migrates, "{label}: no particle changed rank, the test shows no migration");
         let got = runs[0].frame.as_ref().expect("rank 0 gathers");
         assert!(runs[1..].iter().all(|r| r.frame.is_none()), "{label}");
         let ids: HashSet<usize> = (0..got.mass.len()).filter(|&i| got.mass[i] > 0.0).collect();
@@ -74,7 +75,11 @@ fn ranks_match_one_device(scene: &Scene, steps: u64) {
         assert_eq!(got.mass, want.mass, "{label}: mass changed");
         // f32 sums in another order: positions within 1e-4 of the spacing
         let worst = (0..want.position.len())
-            .map(|i| (0..2).map(|a| (got.position[i][a] - want.position[i][a]).abs()).fold(0.0, f64::max))
+            .map(|i| {
+                (0..scene.dimensions as usize)
+                    .map(|a| (got.position[i][a] - want.position[i][a]).abs())
+                    .fold(0.0, f64::max)
+            })
             .fold(0.0, f64::max);
         // one rank steps the particles in the one device's order: bit for bit
         assert!(ranks > 1 || worst == 0.0, "{label}: {worst:e}");
@@ -84,7 +89,14 @@ fn ranks_match_one_device(scene: &Scene, steps: u64) {
 
 #[test]
 fn ranks_step_the_dam_break_as_one_device_does() {
-    ranks_match_one_device(&dam_break(0.04), 500);
+    ranks_match_one_device(&dam_break(0.04), 500, true);
+}
+
+#[test]
+fn ranks_step_a_3d_slab_periodic_in_depth_as_one_device_does() {
+    // cut along x; the periodic z stays whole on every rank
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_slab.ron");
+    ranks_match_one_device(&load_scene(&path).unwrap(), 60, false);
 }
 
 #[test]
@@ -92,7 +104,7 @@ fn ranks_step_a_summation_density_scene_as_one_device_does() {
     // summation density: a halo of two support radii, ghosts' densities summed on the rank
     let mut scene = dam_break(0.05);
     scene.physics.density = DensityMethod::Summation;
-    ranks_match_one_device(&scene, 200);
+    ranks_match_one_device(&scene, 200, true);
 }
 
 #[test]

@@ -1,8 +1,9 @@
 //! What the ranks of a distributed run say to each other: each rank swaps
 //! words with the ranks of the slabs beside it, and all ranks reduce a few
-//! numbers together and gather their particles on the first rank. MPI
-//! carries it between processes (`mpi_transport`, feature `mpi`); the
-//! tests run ranks as threads of one process (`Threads`).
+//! numbers together and gather their particles on the first rank, all of
+//! it messages from one rank to another. MPI carries them between
+//! processes (`mpi_transport`, feature `mpi`); the tests run ranks as
+//! threads of one process (`Threads`).
 
 use std::time::Duration;
 
@@ -40,34 +41,71 @@ impl Reduce {
 pub const PATIENCE: Duration = Duration::from_secs(120);
 
 /// The ranks of one run and what they exchange. Every rank calls the same
-/// methods in the same order.
+/// methods in the same order, so the messages between two ranks arrive in
+/// the order they were sent and need no names.
 pub trait Transport {
     fn rank(&self) -> usize;
     fn size(&self) -> usize;
+    /// Sends `words` to rank `peer` (it may wait until they are received).
+    fn send(&self, peer: usize, words: Vec<u32>, doing: &'static str) -> Result<(), TransportError>;
+    /// The next words rank `peer` sent this one, waited for at most the
+    /// transport's patience.
+    fn receive(&self, peer: usize, doing: &'static str) -> Result<Vec<u32>, TransportError>;
     /// Sends `to_lower` to rank - 1 and `to_upper` to rank + 1 (the first
     /// and the last rank send nothing past the ends) and returns what those
-    /// two sent this rank: (from the lower, from the upper).
+    /// two sent this rank: (from the lower, from the upper). Both at once,
+    /// so that no two neighbours wait for each other.
     fn swap(&self, to_lower: Vec<u32>, to_upper: Vec<u32>) -> Result<(Vec<u32>, Vec<u32>), TransportError>;
-    /// The values of every rank combined element by element, on every rank.
-    fn all_reduce(&self, values: &[f64], op: Reduce) -> Result<Vec<f64>, TransportError>;
+
+    /// The values of every rank combined element by element, on every rank:
+    /// through rank 0, in rank order, so every run combines them alike.
+    fn all_reduce(&self, values: &[f64], op: Reduce) -> Result<Vec<f64>, TransportError> {
+        let doing = "reducing the step's health";
+        let words = |values: &[f64]| -> Vec<u32> {
+            values.iter().flat_map(|v| [v.to_bits() as u32, (v.to_bits() >> 32) as u32]).collect()
+        };
+        let values_of = |words: Vec<u32>| -> Vec<f64> {
+            words.chunks_exact(2).map(|w| f64::from_bits(u64::from(w[0]) | (u64::from(w[1]) << 32))).collect()
+        };
+        if self.rank() != 0 {
+            self.send(0, words(values), doing)?;
+            return Ok(values_of(self.receive(0, doing)?));
+        }
+        let mut total = values.to_vec();
+        for peer in 1..self.size() {
+            for (t, v) in total.iter_mut().zip(values_of(self.receive(peer, doing)?)) {
+                *t = op.apply(*t, v);
+            }
+        }
+        for peer in 1..self.size() {
+            self.send(peer, words(&total), doing)?;
+        }
+        Ok(total)
+    }
+
     /// Every rank's words, in rank order, on rank 0 (`None` on the others).
-    fn gather(&self, words: Vec<u32>) -> Result<Option<Vec<Vec<u32>>>, TransportError>;
+    fn gather(&self, words: Vec<u32>) -> Result<Option<Vec<Vec<u32>>>, TransportError> {
+        let doing = "gathering particles";
+        if self.rank() != 0 {
+            self.send(0, words, doing)?;
+            return Ok(None);
+        }
+        let mut all = vec![words];
+        for peer in 1..self.size() {
+            all.push(self.receive(peer, doing)?);
+        }
+        Ok(Some(all))
+    }
 }
 
 /// Ranks as threads of one process, over channels: each call waits at
-/// most [`PATIENCE`] (or the time given) for another rank.
+/// most the patience given for another rank.
 #[cfg(test)]
 pub struct Threads {
     rank: usize,
-    to: Vec<std::sync::mpsc::Sender<Message>>,
-    from: Vec<std::sync::mpsc::Receiver<Message>>,
+    to: Vec<std::sync::mpsc::Sender<Vec<u32>>>,
+    from: Vec<std::sync::mpsc::Receiver<Vec<u32>>>,
     patience: Duration,
-}
-
-#[cfg(test)]
-enum Message {
-    Words(Vec<u32>),
-    Values(Vec<f64>),
 }
 
 #[cfg(test)]
@@ -91,36 +129,6 @@ impl Threads {
             .map(|(rank, (to, from))| Threads { rank, to, from, patience })
             .collect()
     }
-
-    fn send(&self, peer: usize, message: Message, doing: &'static str) -> Result<(), TransportError> {
-        self.to[peer].send(message).map_err(|_| TransportError::Gone { peer, doing })
-    }
-
-    fn receive(&self, peer: usize, doing: &'static str) -> Result<Message, TransportError> {
-        use std::sync::mpsc::RecvTimeoutError;
-        self.from[peer].recv_timeout(self.patience).map_err(|e| match e {
-            RecvTimeoutError::Timeout => TransportError::Timeout { peer, doing, seconds: self.patience.as_secs_f64() },
-            RecvTimeoutError::Disconnected => TransportError::Gone { peer, doing },
-        })
-    }
-
-    fn words(&self, peer: usize, doing: &'static str) -> Result<Vec<u32>, TransportError> {
-        match self.receive(peer, doing)? {
-            Message::Words(words) => Ok(words),
-            Message::Values(_) => {
-                panic!("rank {} got values from rank {peer} while {doing}: the ranks disagree", self.rank)
-            }
-        }
-    }
-
-    fn values(&self, peer: usize, doing: &'static str) -> Result<Vec<f64>, TransportError> {
-        match self.receive(peer, doing)? {
-            Message::Values(values) => Ok(values),
-            Message::Words(_) => {
-                panic!("rank {} got words from rank {peer} while {doing}: the ranks disagree", self.rank)
-            }
-        }
-    }
 }
 
 #[cfg(test)]
@@ -133,49 +141,31 @@ impl Transport for Threads {
         self.to.len()
     }
 
+    fn send(&self, peer: usize, words: Vec<u32>, doing: &'static str) -> Result<(), TransportError> {
+        self.to[peer].send(words).map_err(|_| TransportError::Gone { peer, doing })
+    }
+
+    fn receive(&self, peer: usize, doing: &'static str) -> Result<Vec<u32>, TransportError> {
+        use std::sync::mpsc::RecvTimeoutError;
+        self.from[peer].recv_timeout(self.patience).map_err(|e| match e {
+            RecvTimeoutError::Timeout => TransportError::Timeout { peer, doing, seconds: self.patience.as_secs_f64() },
+            RecvTimeoutError::Disconnected => TransportError::Gone { peer, doing },
+        })
+    }
+
+    /// Channels never wait for their receiver: send both, then receive.
     fn swap(&self, to_lower: Vec<u32>, to_upper: Vec<u32>) -> Result<(Vec<u32>, Vec<u32>), TransportError> {
         let doing = "swapping particles with their neighbours";
         let (lower, upper) = (self.rank.checked_sub(1), Some(self.rank + 1).filter(|&r| r < self.size()));
         if let Some(peer) = lower {
-            self.send(peer, Message::Words(to_lower), doing)?;
+            self.send(peer, to_lower, doing)?;
         }
         if let Some(peer) = upper {
-            self.send(peer, Message::Words(to_upper), doing)?;
+            self.send(peer, to_upper, doing)?;
         }
-        let from_lower = lower.map(|peer| self.words(peer, doing)).transpose()?.unwrap_or_default();
-        let from_upper = upper.map(|peer| self.words(peer, doing)).transpose()?.unwrap_or_default();
+        let from_lower = lower.map(|peer| self.receive(peer, doing)).transpose()?.unwrap_or_default();
+        let from_upper = upper.map(|peer| self.receive(peer, doing)).transpose()?.unwrap_or_default();
         Ok((from_lower, from_upper))
-    }
-
-    fn all_reduce(&self, values: &[f64], op: Reduce) -> Result<Vec<f64>, TransportError> {
-        let doing = "reducing the step's health";
-        if self.rank != 0 {
-            self.send(0, Message::Values(values.to_vec()), doing)?;
-            return self.values(0, doing);
-        }
-        let mut total = values.to_vec();
-        for peer in 1..self.size() {
-            for (t, v) in total.iter_mut().zip(self.values(peer, doing)?) {
-                *t = op.apply(*t, v);
-            }
-        }
-        for peer in 1..self.size() {
-            self.send(peer, Message::Values(total.clone()), doing)?;
-        }
-        Ok(total)
-    }
-
-    fn gather(&self, words: Vec<u32>) -> Result<Option<Vec<Vec<u32>>>, TransportError> {
-        let doing = "gathering particles";
-        if self.rank != 0 {
-            self.send(0, Message::Words(words), doing)?;
-            return Ok(None);
-        }
-        let mut all = vec![words];
-        for peer in 1..self.size() {
-            all.push(self.words(peer, doing)?);
-        }
-        Ok(Some(all))
     }
 }
 
