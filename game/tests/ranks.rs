@@ -30,10 +30,12 @@ const RUN: [&str; 9] =
 fn options_a_distributed_run_does_not_offer_are_refused_with_the_reason() {
     // as mpirun starts a rank (the launcher's world size in the environment)
     let dir = out_dir("refused");
-    let out = sph().args(RUN).arg("--walls").arg("--out").arg(&dir).env("OMPI_COMM_WORLD_SIZE", "2").output().unwrap();
+    let mut command = sph();
+    command.args(RUN).args(["--checkpoint-every", "0.01", "--out"]).arg(&dir).env("OMPI_COMM_WORLD_SIZE", "2");
+    let out = command.output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("--walls is not offered by a distributed run yet"), "{stderr}");
+    assert!(stderr.contains("--checkpoint-every (checkpoints hold one device's state) is not offered"), "{stderr}");
 }
 
 #[cfg(not(feature = "mpi"))]
@@ -112,6 +114,24 @@ mod with_mpi {
             );
             assert!(dir.join("preview.png").exists() && dir.join("probes.csv").exists());
         }
+    }
+
+    #[test]
+    fn rank_0_writes_the_walls_once_and_films_the_run() {
+        let dir = out_dir("walls-movie");
+        let movie = dir.with_extension("mp4");
+        let out = mpirun(2).args(RUN).args(["--walls", "--movie"]).arg(&movie).arg("--out").arg(&dir).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let walls = std::fs::read_to_string(dir.join("walls.csv")).unwrap();
+        assert!(walls.lines().count() > 100, "walls.csv: {} lines", walls.lines().count());
+        // H.264 where ffmpeg is installed, else the movie's frames as PNGs
+        let frames = movie.with_file_name(format!("{}_frames", movie.file_stem().unwrap().to_string_lossy()));
+        assert!(
+            movie.exists() || frames.is_dir(),
+            "no movie at {} nor frames in {}",
+            movie.display(),
+            frames.display()
+        );
     }
 
     /// The ranks mpirun started: the children of `parent` running `sph`.

@@ -24,11 +24,18 @@ pub(super) struct MovieWriter {
 const MOVIE_FPS: f64 = 25.0;
 
 impl MovieWriter {
-    pub(super) fn start(path: &Path, scene: &Scene, every: Option<f64>) -> Result<Self, GameError> {
+    /// Simulated seconds between two pictures: `--movie-every`, or real
+    /// time at the movie's frame rate.
+    pub(super) fn interval(every: Option<f64>) -> Result<f64, GameError> {
         let every = every.unwrap_or(1.0 / MOVIE_FPS);
         if !(every.is_finite() && every > 0.0) {
             return Err(GameError::Usage(format!("--movie-every must be a positive number of seconds, found {every}")));
         }
+        Ok(every)
+    }
+
+    pub(super) fn start(path: &Path, scene: &Scene, every: Option<f64>) -> Result<Self, GameError> {
+        let every = Self::interval(every)?;
         let camera = Snapshotter::new(scene, &WaterRenderDef::default(), SNAPSHOT_SIZE)?;
         let movie = Movie::start(path, SNAPSHOT_SIZE, MOVIE_FPS)?;
         if !movie.encodes() {

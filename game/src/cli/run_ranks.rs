@@ -35,8 +35,6 @@ fn refused_options(args: &RunArgs) -> Option<&'static str> {
     [
         (args.resume, "--resume (checkpoints hold one device's state)"),
         (args.checkpoint_every.is_some(), "--checkpoint-every (checkpoints hold one device's state)"),
-        (args.movie.is_some(), "--movie"),
-        (args.walls, "--walls"),
     ]
     .into_iter()
     .find_map(|(given, option)| given.then_some(option))
@@ -52,6 +50,7 @@ mod with_mpi {
 
     use engine::compute::OpenCLSystem;
 
+    use super::super::film::MovieWriter;
     use super::super::progress::progress_bar;
     use super::super::run::{DensityFigures, FrameWriter, RunArgs, write_preview_png};
     use super::super::verbosity::say;
@@ -62,7 +61,7 @@ mod with_mpi {
     use crate::scene::Scene;
     use crate::sph::distributed::mpi_transport::{Mpi, local_rank};
     use crate::sph::distributed::{DistributedError, Rank, Transport};
-    use crate::sph::{End, Sampler, SimulationError, Stop, Tuning, drive, interrupt};
+    use crate::sph::{End, Frame, Sampler, SimulationError, Stop, Tuning, drive, interrupt};
 
     /// Errors every rank meets alike (the scene's): rank 0 says them and
     /// every rank stops. Any other error on one rank aborts the job, so
@@ -131,18 +130,35 @@ mod with_mpi {
                 cl.device().label()
             );
         }
+        if args.walls && root {
+            let walls = rank.boundary_frame()?;
+            let path = args.format.write_named(&args.out, "walls", &walls)?;
+            say!("wrote {} ({} boundary particles)", path.display(), walls.position.len());
+        }
         let progress = if root { progress_bar(stop) } else { ProgressBar::hidden() };
         interrupt::stop_on_signals();
         let started = Instant::now();
         let frames = RefCell::new(FrameWriter::new(&args.out, args.format, args.every));
         let probes = RefCell::new(ProbeRecorder::new(scene));
         let (mut frame_sampler, mut probe_sampler) = (Shared(&frames), Shared(&probes));
+        // rank 0 films; the others keep its schedule, as every rank must gather each frame
+        let mut movie = match (&args.movie, root) {
+            (Some(path), true) => Some(Filming::Movie(MovieWriter::start(path, scene, args.movie_every)?)),
+            (Some(_), false) => Some(Filming::Mirror(MovieWriter::interval(args.movie_every)?)),
+            (None, _) => None,
+        };
         let mut samplers: Vec<&mut dyn Sampler<GameError, Rank<Mpi>>> = vec![&mut frame_sampler];
         if !probes.borrow().set.is_empty() {
             samplers.push(&mut probe_sampler);
         }
+        if let Some(movie) = &mut movie {
+            samplers.push(movie);
+        }
         let end = drive(rank, stop, &mut samplers, &progress)?;
         drop(samplers);
+        if let Some(Filming::Movie(writer)) = movie {
+            writer.finish()?;
+        }
         progress.finish_and_clear();
         let wall = started.elapsed().as_secs_f64();
         let reports = reports(rank, &cl)?;
@@ -205,6 +221,29 @@ mod with_mpi {
             eprintln!("{instability}");
         }
         Ok(code(&end))
+    }
+
+    /// The movie on rank 0; on the others, its schedule alone (they are
+    /// never handed a frame to film).
+    enum Filming {
+        Movie(MovieWriter),
+        Mirror(f64),
+    }
+
+    impl Sampler<GameError, Rank<Mpi>> for Filming {
+        fn interval(&self) -> f64 {
+            match self {
+                Filming::Movie(writer) => Sampler::<GameError, Rank<Mpi>>::interval(writer),
+                Filming::Mirror(every) => *every,
+            }
+        }
+
+        fn sample(&mut self, rank: &Rank<Mpi>, frame: &Frame) -> Result<(), GameError> {
+            match self {
+                Filming::Movie(writer) => writer.sample(rank, frame),
+                Filming::Mirror(_) => Ok(()),
+            }
+        }
     }
 
     /// Every rank's particles, ghosts and exchange time, on rank 0.

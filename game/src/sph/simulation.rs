@@ -455,14 +455,7 @@ impl Simulation {
         if !self.model.moving_bodies {
             return Ok(None);
         }
-        Ok(Some(self.stored_boundary()?.iter().map(|p| [p[0], p[1], p[2]]).collect()))
-    }
-
-    /// The boundary particles as the device stores them now (position, weight).
-    fn stored_boundary(&self) -> Result<Vec<Float4>, SimulationError> {
-        let mut stored = self.pipeline.read(|b| &b.boundary_position)?;
-        stored.truncate(self.pipeline.boundary_count());
-        Ok(stored)
+        Ok(Some(stored_boundary(&self.pipeline)?.iter().map(|p| [p[0], p[1], p[2]]).collect()))
     }
 
     /// Where the boundary particles (walls, obstacles) started; only moving
@@ -540,17 +533,29 @@ impl Simulation {
     /// pressure of their own, each with the mass its neighbours see
     /// (Akinci's weight with summation density).
     pub fn boundary_frame(&self) -> Result<Frame, SimulationError> {
-        let stored = self.stored_boundary()?;
-        let points = &stored[..];
-        Ok(Frame {
-            time: self.time,
-            position: points.iter().map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect(),
-            velocity: vec![[0.0; 3]; points.len()],
-            density: vec![self.model.rest_density; points.len()],
-            pressure: vec![0.0; points.len()],
-            mass: points.iter().map(|&p| mass_of(p.into()) as f64).collect(),
-        })
+        boundary_frame(&self.pipeline, self.time)
     }
+}
+
+/// The boundary particles of `pipeline` as a frame at `time` (see
+/// [`Simulation::boundary_frame`]).
+pub(super) fn boundary_frame(pipeline: &Pipeline, time: f64) -> Result<Frame, SimulationError> {
+    let points = stored_boundary(pipeline)?;
+    Ok(Frame {
+        time,
+        position: points.iter().map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect(),
+        velocity: vec![[0.0; 3]; points.len()],
+        density: vec![pipeline.model().rest_density; points.len()],
+        pressure: vec![0.0; points.len()],
+        mass: points.iter().map(|&p| mass_of(p.into()) as f64).collect(),
+    })
+}
+
+/// The boundary particles as the device stores them now (position, weight).
+fn stored_boundary(pipeline: &Pipeline) -> Result<Vec<Float4>, SimulationError> {
+    let mut stored = pipeline.read(|b| &b.boundary_position)?;
+    stored.truncate(pipeline.boundary_count());
+    Ok(stored)
 }
 
 /// A scene laid out on the host, before any device work: its model, its

@@ -28,7 +28,7 @@ use super::slabs::{SlabError, Slabs, split_axis};
 use super::transport::{Reduce, Transport, TransportError};
 use crate::scene::Scene;
 use crate::sph::interrupt::stop_requested;
-use crate::sph::simulation::{LaidOut, examine};
+use crate::sph::simulation::{LaidOut, boundary_frame, examine};
 use crate::sph::{
     Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, StepRecord, Tuning, Watch, elastic_energy,
     mass_of,
@@ -221,6 +221,12 @@ impl<T: Transport> Rank<T> {
     /// ghosts, with room to grow), and the device bytes of its buffers.
     pub fn capacity(&self) -> (usize, u64) {
         (self.pipeline.capacity(), self.pipeline.device_bytes(None))
+    }
+
+    /// The boundary particles as a frame (every rank holds them all; see
+    /// `Simulation::boundary_frame`).
+    pub fn boundary_frame(&self) -> Result<Frame, SimulationError> {
+        boundary_frame(&self.pipeline, self.time)
     }
 
     /// Fluid particles over all ranks.
