@@ -143,7 +143,7 @@ mod with_mpi {
         let (mut frame_sampler, mut probe_sampler) = (Shared(&frames), Shared(&probes));
         // rank 0 films; the others keep its schedule, as every rank must gather each frame
         let mut movie = match (&args.movie, root) {
-            (Some(path), true) => Some(Filming::Movie(MovieWriter::start(path, scene, args.movie_every)?)),
+            (Some(path), true) => Some(Filming::Movie(Box::new(MovieWriter::start(path, scene, args.movie_every)?))),
             (Some(_), false) => Some(Filming::Mirror(MovieWriter::interval(args.movie_every)?)),
             (None, _) => None,
         };
@@ -226,21 +226,21 @@ mod with_mpi {
     /// The movie on rank 0; on the others, its schedule alone (they are
     /// never handed a frame to film).
     enum Filming {
-        Movie(MovieWriter),
+        Movie(Box<MovieWriter>),
         Mirror(f64),
     }
 
     impl Sampler<GameError, Rank<Mpi>> for Filming {
         fn interval(&self) -> f64 {
             match self {
-                Filming::Movie(writer) => Sampler::<GameError, Rank<Mpi>>::interval(writer),
+                Filming::Movie(writer) => Sampler::<GameError, Rank<Mpi>>::interval(writer.as_ref()),
                 Filming::Mirror(every) => *every,
             }
         }
 
         fn sample(&mut self, rank: &Rank<Mpi>, frame: &Frame) -> Result<(), GameError> {
             match self {
-                Filming::Movie(writer) => writer.sample(rank, frame),
+                Filming::Movie(writer) => writer.as_mut().sample(rank, frame),
                 Filming::Mirror(_) => Ok(()),
             }
         }
