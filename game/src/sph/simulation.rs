@@ -53,6 +53,29 @@ pub struct Frame {
     pub mass: Vec<f64>,
 }
 
+impl Frame {
+    /// `n` particles at `time`, all zero, to be filled by id ([`Frame::set`]).
+    pub(super) fn zeroed(time: f64, n: usize) -> Self {
+        Frame {
+            time,
+            position: vec![[0.0; 3]; n],
+            velocity: vec![[0.0; 3]; n],
+            density: vec![0.0; n],
+            pressure: vec![0.0; n],
+            mass: vec![0.0; n],
+        }
+    }
+
+    /// Particle `id` as the device holds it (the mass in the position's w).
+    pub(super) fn set(&mut self, id: usize, position: [f32; 4], velocity: [f32; 4], density: f32, pressure: f32) {
+        self.position[id] = [position[0], position[1], position[2]].map(f64::from);
+        self.velocity[id] = [velocity[0], velocity[1], velocity[2]].map(f64::from);
+        self.density[id] = density as f64;
+        self.pressure[id] = pressure as f64;
+        self.mass[id] = mass_of(position) as f64;
+    }
+}
+
 /// Where a run stood at a check its state passed the watch.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Passed {
@@ -507,23 +530,9 @@ impl Simulation {
         let state = self.pipeline.read_state()?;
         let density = self.pipeline.read_fluid(|b| &b.state.density)?;
         let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
-        let n = self.fluid_count;
-        let mut frame = Frame {
-            time: self.time,
-            position: vec![[0.0; 3]; n],
-            velocity: vec![[0.0; 3]; n],
-            density: vec![0.0; n],
-            pressure: vec![0.0; n],
-            mass: vec![0.0; n],
-        };
+        let mut frame = Frame::zeroed(self.time, self.fluid_count);
         for (i, &id) in state.particle_id.iter().enumerate() {
-            let id = id as usize;
-            let (p, v) = (state.position[i], state.velocity[i]);
-            frame.position[id] = [p[0] as f64, p[1] as f64, p[2] as f64];
-            frame.velocity[id] = [v[0] as f64, v[1] as f64, v[2] as f64];
-            frame.density[id] = density[i] as f64;
-            frame.pressure[id] = pressure[i] as f64;
-            frame.mass[id] = mass_of(p) as f64;
+            frame.set(id as usize, state.position[i], state.velocity[i], density[i], pressure[i]);
         }
         Ok(frame)
     }

@@ -31,7 +31,6 @@ use crate::sph::interrupt::stop_requested;
 use crate::sph::simulation::{LaidOut, boundary_frame, examine};
 use crate::sph::{
     Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, StepRecord, Tuning, Watch, elastic_energy,
-    mass_of,
 };
 
 #[derive(Debug, Error)]
@@ -260,22 +259,9 @@ impl<T: Transport> Rank<T> {
         let Some(parts) = self.transport.gather(encode(&own))? else {
             return Ok(None);
         };
-        let n = self.fluid_total;
-        let mut frame = Frame {
-            time: self.time,
-            position: vec![[0.0; 3]; n],
-            velocity: vec![[0.0; 3]; n],
-            density: vec![0.0; n],
-            pressure: vec![0.0; n],
-            mass: vec![0.0; n],
-        };
+        let mut frame = Frame::zeroed(self.time, self.fluid_total);
         for p in parts.iter().flat_map(|words| decode(words)) {
-            let id = p.id as usize;
-            frame.position[id] = xyz(&p).map(f64::from);
-            frame.velocity[id] = [p.velocity[0], p.velocity[1], p.velocity[2]].map(f64::from);
-            frame.density[id] = p.density as f64;
-            frame.pressure[id] = p.pressure as f64;
-            frame.mass[id] = mass_of(p.position) as f64;
+            frame.set(p.id as usize, p.position, p.velocity, p.density, p.pressure);
         }
         Ok(Some(frame))
     }

@@ -24,22 +24,32 @@ struct RankRun {
     steps: u64,
 }
 
-fn run_ranks(scene: &Scene, ranks: usize, steps: u64) -> Vec<RankRun> {
+/// `f` of each of `ranks` ranks of `scene`, each on a thread of its own.
+fn on_ranks<R: Send + 'static>(
+    scene: &Scene,
+    ranks: usize,
+    f: impl Fn(Rank<Threads>) -> R + Send + Copy + 'static,
+) -> Vec<R> {
     let handles: Vec<_> = Threads::ranks(ranks, Duration::from_secs(60))
         .into_iter()
         .map(|transport| {
             let scene = scene.clone();
             std::thread::spawn(move || {
                 let cl = opencl();
-                let mut rank = Rank::new(cl, &scene, Tuning::for_device(cl.device()), transport, None).unwrap();
-                let first_counts = rank.counts();
-                rank.advance(steps, f64::INFINITY).unwrap();
-                let frame = rank.frame().unwrap();
-                RankRun { frame, counts: rank.counts(), first_counts, time: rank.time(), steps: rank.steps() }
+                f(Rank::new(cl, &scene, Tuning::for_device(cl.device()), transport, None).unwrap())
             })
         })
         .collect();
     handles.into_iter().map(|h| h.join().expect("a rank panicked")).collect()
+}
+
+fn run_ranks(scene: &Scene, ranks: usize, steps: u64) -> Vec<RankRun> {
+    on_ranks(scene, ranks, move |mut rank| {
+        let first_counts = rank.counts();
+        rank.advance(steps, f64::INFINITY).unwrap();
+        let frame = rank.frame().unwrap();
+        RankRun { frame, counts: rank.counts(), first_counts, time: rank.time(), steps: rank.steps() }
+    })
 }
 
 /// Runs `scene` on one device and on 2 and 3 ranks, and compares.
@@ -111,20 +121,11 @@ fn ranks_step_a_summation_density_scene_as_one_device_does() {
 fn each_rank_holds_buffers_for_its_share_not_for_all_the_fluid() {
     // 5,000 particles: a slab of the column a third of them, its halos two support radii each side
     let scene = dam_break(0.01);
-    let handles: Vec<_> = Threads::ranks(3, Duration::from_secs(60))
-        .into_iter()
-        .map(|transport| {
-            let scene = scene.clone();
-            std::thread::spawn(move || {
-                let cl = opencl();
-                let mut rank = Rank::new(cl, &scene, Tuning::for_device(cl.device()), transport, None).unwrap();
-                rank.advance(5, f64::INFINITY).unwrap();
-                (rank.capacity().0, rank.counts(), rank.fluid_count())
-            })
-        })
-        .collect();
-    for handle in handles {
-        let (capacity, (own, ghosts), total) = handle.join().unwrap();
+    let ranks = on_ranks(&scene, 3, |mut rank| {
+        rank.advance(5, f64::INFINITY).unwrap();
+        (rank.capacity().0, rank.counts(), rank.fluid_count())
+    });
+    for (capacity, (own, ghosts), total) in ranks {
         assert!(own + ghosts <= capacity && capacity < total, "{capacity} for {own} + {ghosts} of {total}");
     }
 }
