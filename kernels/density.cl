@@ -64,7 +64,7 @@ inline float rate_term(float m_j, float3 v_ij, float3 grad) {
 inline float diffusion_term(float m_j, float rho_i, float rho_j, float3 d, float3 grad) {
 #if DENSITY_DIFFUSION
     float hydrostatic = REST_DENSITY * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d)
-                        / (SPEED_OF_SOUND * SPEED_OF_SOUND);
+                        / (SPEED_OF_SOUND * SPEED_OF_SOUND) * hydrostatic_stiffening(0.5f * (rho_i + rho_j));
     return DIFFUSION_DELTA * SMOOTHING_LENGTH * SPEED_OF_SOUND * 2.0f * (rho_j - rho_i - hydrostatic) * dot(-d, grad)
            / (dot(d, d) + 0.01f * SMOOTHING_LENGTH * SMOOTHING_LENGTH) * m_j / rho_j;
 #else

@@ -33,3 +33,16 @@ inline float equation_of_state(float rho) {
 #endif
 }
 #endif
+
+// The hydrostatic density gradient at density rho against its value at
+// rest density: d rho / dz = rho g / c(rho)^2, c^2 = dp/d rho, relative to
+// rho0 g / c0^2. For Tait c^2 = c0^2 (rho/rho0)^(gamma - 1), so the
+// factor is (rho/rho0)^(2 - gamma); a linear EOS has one sound speed.
+inline float hydrostatic_stiffening(float rho) {
+#if EOS_TAIT
+    float x = rho / REST_DENSITY;
+    return x * x / tait_power(x);
+#else
+    return 1.0f;
+#endif
+}

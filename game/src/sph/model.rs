@@ -303,6 +303,21 @@ impl Model {
         }
     }
 
+    /// The hydrostatic density gradient at density `rho` against its value at
+    /// rest density, rho g / c(rho)^2 over rho0 g / c0^2 (the CPU twin of
+    /// `hydrostatic_stiffening` in kernels/equation_of_state.cl): with
+    /// Tait's c^2 = c0^2 (rho/rho0)^(gamma - 1) it is (rho/rho0)^(2 - gamma);
+    /// a linear equation of state has one sound speed, and the factor is 1.
+    /// The density diffusion leaves this part of a density difference
+    /// alone, so that it keeps the column's own hydrostatic profile
+    /// ([`Model::hydrostatic_density`]) rather than the linearised one.
+    pub fn hydrostatic_stiffening(&self, rho: f64) -> f64 {
+        match self.equation_of_state {
+            Some(EquationOfState::Tait { gamma, .. }) => (rho / self.rest_density).powf(2.0 - gamma),
+            _ => 1.0,
+        }
+    }
+
     /// Fickian shifting's D = A h |v|max dt for a step of `dt` from a state
     /// whose largest fluid speed is `max_speed` (kernels/shifting.cl), or
     /// `None` without shifting.

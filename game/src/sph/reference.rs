@@ -309,7 +309,8 @@ pub fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> 
                 .map(|&j| {
                     let d = model.grid.displacement(p.position[i], p.position[j]);
                     let grad = k.gradient(d);
-                    let hydrostatic = -model.rest_density * dot(model.gravity, d) / (c0 * c0);
+                    let stiffening = model.hydrostatic_stiffening(0.5 * (density[i] + density[j]));
+                    let hydrostatic = -model.rest_density * dot(model.gravity, d) / (c0 * c0) * stiffening;
                     diffusion * h * c0 * 2.0 * (density[j] - density[i] - hydrostatic) * -dot(d, grad)
                         / (dot(d, d) + 0.01 * h * h)
                         * p.mass[j]
@@ -443,4 +444,47 @@ pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 
 pub fn length(d: [f64; 3]) -> f64 {
     dot(d, d).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::load_scene;
+
+    #[test]
+    fn the_density_diffusion_leaves_a_column_in_its_own_hydrostatic_profile_alone() {
+        // the tank's model, a 24 x 40 lattice column at rest at the Tait
+        // profile it starts from (Model::hydrostatic_density)
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/hydrostatic_tank.ron");
+        let model = Model::new(&load_scene(&path).unwrap());
+        let DensityMethod::Continuity { diffusion } = model.density else { panic!("a continuity scene") };
+        let (dp, g, c0) = (0.0125, 9.81, model.speed_of_sound());
+        let (columns, rows) = (24, 40);
+        let top = rows as f64 * dp;
+        let mut p = Particles::default();
+        for row in 0..rows {
+            for column in 0..columns {
+                let y = (row as f64 + 0.5) * dp;
+                p.position.push([(column as f64 + 0.5) * dp, y, 0.0]);
+                p.velocity.push([0.0; 3]);
+                p.mass.push(model.particle_mass);
+                p.boundary.push(false);
+                p.wall.push([0.0; 4]);
+                p.density.push(model.hydrostatic_density(g, top - y));
+            }
+        }
+        let radius = model.kernel.support_radius;
+        let rate = density_rate(&model, &p, &neighbours(&model.grid, &p.position, radius));
+        // the diffusion is a Laplacian of the density, delta h c0 d2rho/dz2 at most
+        // where the part of a difference it leaves alone is linear: for Tait's
+        // profile d2rho/dz2 = (2 - gamma) rho0 (g / c0^2)^2 (rho/rho0)^(3 - 2 gamma)
+        let linearised =
+            diffusion * model.kernel.smoothing_length * c0 * 5.0 * model.rest_density * (g / (c0 * c0)).powi(2);
+        let interior = |i: &usize| {
+            let [x, y, _] = p.position[*i];
+            x > radius && x < columns as f64 * dp - radius && y > radius && y < top - radius
+        };
+        let worst = (0..p.position.len()).filter(interior).map(|i| rate[i].abs()).fold(0.0, f64::max);
+        assert!(worst < 0.05 * linearised, "interior rates up to {worst:e} kg/m^3/s, against {linearised:e}");
+    }
 }
