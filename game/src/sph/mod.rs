@@ -34,7 +34,9 @@ pub use front::surge_front;
 pub use health::{GHOST_ID, Health};
 pub use kernel::SmoothingKernel;
 pub use model::{Model, SearchSizes};
-pub use pipeline::{BoundarySet, Carried, DeviceParticles, Pipeline, SOURCES, ViewField, mass_of, packed_position};
+pub use pipeline::{
+    BoundarySet, Carried, DeviceParticles, Moved, Pipeline, SOURCES, ViewField, mass_of, packed_position,
+};
 pub use simulation::{Frame, MemoryEstimate, Passed, Simulation, SimulationError};
 pub use stage::{Stage, StageTimings};
 pub use step_record::{STEP_RECORD_SOURCE, StepRecord, StepStatus};

@@ -283,6 +283,22 @@ pub struct Carried {
     pub record: StepRecord,
 }
 
+/// What the fluid carries from one step's `integrate` into the next
+/// step's `examine`: the state and, with the fused interaction, the density
+/// rate its pressure prediction extrapolates with. The rest (forces,
+/// pressures, the shift) `examine` makes anew; the record stays on the
+/// device. A rank of a distributed run reads this back, trades particles
+/// and halos, and puts it back ([`Pipeline::restore_moved`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Moved {
+    pub position: Vec<Float4>,
+    pub velocity: Vec<Float4>,
+    pub particle_id: Vec<u32>,
+    pub density: Vec<f32>,
+    /// One entry without the fused interaction.
+    pub density_rate: Vec<f32>,
+}
+
 /// The boundary particles given to [`Pipeline::new`]: each one's position
 /// and weight (xyz, w), its wall site (the wall's normal into the fluid,
 /// xyz, and the particle's depth below the wall's surface, w; `WallSite`)
@@ -704,6 +720,30 @@ impl Pipeline {
             carried_stiffness: self.read(|b| &b.carried_stiffness)?,
             record: self.read(|b| &b.record)?.first().copied().unwrap_or_else(StepRecord::start),
         })
+    }
+
+    /// The active particles' [`Moved`] state.
+    pub fn moved(&self) -> Result<Moved, ComputeError> {
+        Ok(Moved {
+            position: self.read_fluid(|b| &b.state.position)?,
+            velocity: self.read_fluid(|b| &b.state.velocity)?,
+            particle_id: self.read_fluid(|b| &b.state.particle_id)?,
+            density: self.read_fluid(|b| &b.state.density)?,
+            density_rate: self.read_fluid(|b| &b.density_rate)?,
+        })
+    }
+
+    /// Puts a [`Moved`] state of the active count in place, between an
+    /// `integrate` and the `examine` after it.
+    pub fn restore_moved(&mut self, m: &Moved) -> Result<(), ComputeError> {
+        let b = &self.buffers;
+        let fluid = (self.capacity(), self.particle_count());
+        put_fluid(&b.state.position, &m.position, fluid, "restoring positions")?;
+        put_fluid(&b.state.velocity, &m.velocity, fluid, "restoring velocities")?;
+        put_fluid(&b.state.particle_id, &m.particle_id, fluid, "restoring particle ids")?;
+        put_fluid(&b.state.density, &m.density, fluid, "restoring densities")?;
+        put_fluid(&b.density_rate, &m.density_rate, fluid, "restoring the density rate")?;
+        self.cl.finish()
     }
 
     /// Puts a [`Pipeline::carried`] state back: the next step goes on as

@@ -1,30 +1,29 @@
-//! One fluid particle's share of the state a step carries ([`Carried`]),
-//! bit for bit, as the ranks send it to each other: the particles that
-//! cross a slab face and the ghosts of a halo.
+//! One fluid particle's share of the state a step carries past its
+//! `integrate` ([`Moved`]), bit for bit, as the ranks send it to each
+//! other: the particles that cross a slab face, the ghosts of a halo, and
+//! (with its pressure) the particles rank 0 gathers for a frame.
 
 use ocl::prm::Float4;
 
-use crate::sph::{Carried, GHOST_ID, Model, StepRecord};
+use crate::sph::{GHOST_ID, Model, Moved};
 
-/// Everything the next step needs of one fluid particle.
+/// What the next step needs of one fluid particle, and its pressure for a frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Particle {
+    /// xyz and, in w, the mass its neighbours see.
     pub position: [f32; 4],
     pub velocity: [f32; 4],
     /// With the `GHOST_ID` bit for another rank's particle.
     pub id: u32,
     pub density: f32,
-    pub acceleration: [f32; 4],
-    pub pressure: f32,
     /// The fused interaction's (0 otherwise).
     pub density_rate: f32,
-    pub predicted_pressure: f32,
-    /// Particle shifting's (0 otherwise).
-    pub shift: [f32; 4],
+    /// For a frame only (0 in an exchange: the next step makes it anew).
+    pub pressure: f32,
 }
 
 /// 32-bit words of one [`Particle`] on the wire.
-pub const WORDS: usize = 21;
+pub const WORDS: usize = 12;
 
 impl Particle {
     pub fn is_ghost(&self) -> bool {
@@ -42,31 +41,17 @@ impl Particle {
     }
 
     pub fn write_words(&self, out: &mut Vec<u32>) {
-        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        out.extend(bits(&self.position));
-        out.extend(bits(&self.velocity));
+        out.extend(self.position.map(f32::to_bits));
+        out.extend(self.velocity.map(f32::to_bits));
         out.push(self.id);
-        out.push(self.density.to_bits());
-        out.extend(bits(&self.acceleration));
-        out.extend([self.pressure, self.density_rate, self.predicted_pressure].map(f32::to_bits));
-        out.extend(bits(&self.shift));
+        out.extend([self.density, self.density_rate, self.pressure].map(f32::to_bits));
     }
 
     /// The particle of `WORDS` words.
     pub fn from_words(w: &[u32]) -> Self {
         let f = |i: usize| f32::from_bits(w[i]);
         let f4 = |i: usize| [f(i), f(i + 1), f(i + 2), f(i + 3)];
-        Self {
-            position: f4(0),
-            velocity: f4(4),
-            id: w[8],
-            density: f(9),
-            acceleration: f4(10),
-            pressure: f(14),
-            density_rate: f(15),
-            predicted_pressure: f(16),
-            shift: f4(17),
-        }
+        Self { position: f4(0), velocity: f4(4), id: w[8], density: f(9), density_rate: f(10), pressure: f(11) }
     }
 }
 
@@ -83,57 +68,44 @@ pub fn encode<'a>(particles: impl IntoIterator<Item = &'a Particle>) -> Vec<u32>
     words
 }
 
-/// Which of the per-particle arrays the model carries (the others are
-/// one-entry placeholders).
+/// Whether the model carries a density rate per particle (the fused
+/// interaction), or a one-entry placeholder.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CarriedFields {
     pub fused: bool,
-    pub shifting: bool,
 }
 
 impl CarriedFields {
     pub fn of(model: &Model) -> Self {
-        Self { fused: model.fused(), shifting: model.shifting.is_on() }
+        Self { fused: model.fused() }
     }
 
-    /// The particles of a carried state (all of them, ghosts too).
-    pub fn split(&self, c: &Carried) -> Vec<Particle> {
+    /// The particles of a moved state (all of them, ghosts too), with
+    /// their pressures when given.
+    pub fn split(&self, m: &Moved, pressure: Option<&[f32]>) -> Vec<Particle> {
         let f4 = |v: &Float4| [v[0], v[1], v[2], v[3]];
-        (0..c.position.len())
+        (0..m.position.len())
             .map(|i| Particle {
-                position: f4(&c.position[i]),
-                velocity: f4(&c.velocity[i]),
-                id: c.particle_id[i],
-                density: c.density[i],
-                acceleration: f4(&c.acceleration[i]),
-                pressure: c.pressure[i],
-                density_rate: if self.fused { c.density_rate[i] } else { 0.0 },
-                predicted_pressure: if self.fused { c.predicted_pressure[i] } else { 0.0 },
-                shift: if self.shifting { f4(&c.shift[i]) } else { [0.0; 4] },
+                position: f4(&m.position[i]),
+                velocity: f4(&m.velocity[i]),
+                id: m.particle_id[i],
+                density: m.density[i],
+                density_rate: if self.fused { m.density_rate[i] } else { 0.0 },
+                pressure: pressure.map_or(0.0, |p| p[i]),
             })
             .collect()
     }
 
-    /// The carried state of `particles` with `record`: the arrays the
-    /// model does not use are one-entry placeholders, as its buffers are
-    /// (DFSPH, which carries its stiffness by id, does not run distributed).
-    pub fn join(&self, particles: &[Particle], record: StepRecord) -> Carried {
+    /// The moved state of `particles` (the density rate a placeholder
+    /// without the fused interaction, as its buffer is).
+    pub fn join(&self, particles: &[Particle]) -> Moved {
         let f4 = |v: [f32; 4]| Float4::new(v[0], v[1], v[2], v[3]);
-        let per = |on: bool, value: &dyn Fn(&Particle) -> f32| {
-            if on { particles.iter().map(value).collect() } else { vec![0.0] }
-        };
-        Carried {
+        Moved {
             position: particles.iter().map(|p| f4(p.position)).collect(),
             velocity: particles.iter().map(|p| f4(p.velocity)).collect(),
             particle_id: particles.iter().map(|p| p.id).collect(),
             density: particles.iter().map(|p| p.density).collect(),
-            acceleration: particles.iter().map(|p| f4(p.acceleration)).collect(),
-            pressure: particles.iter().map(|p| p.pressure).collect(),
-            density_rate: per(self.fused, &|p| p.density_rate),
-            predicted_pressure: per(self.fused, &|p| p.predicted_pressure),
-            shift: if self.shifting { particles.iter().map(|p| f4(p.shift)).collect() } else { vec![f4([0.0; 4])] },
-            carried_stiffness: vec![0.0],
-            record,
+            density_rate: if self.fused { particles.iter().map(|p| p.density_rate).collect() } else { vec![0.0] },
         }
     }
 }
@@ -146,14 +118,11 @@ mod tests {
         let x = i as f32;
         Particle {
             position: [x, -x, 0.5 * x, 0.027],
-            velocity: [1.0 / (x + 1.0), 2.0, -3.0, 0.0],
+            velocity: [1.0 / (x + 1.0), 2.0, f32::MIN_POSITIVE, 0.0],
             id: i,
             density: 1000.0 + x,
-            acceleration: [f32::MIN_POSITIVE, -9.81, x * 1e-9, 0.0],
-            pressure: -x,
             density_rate: x * 3.0,
-            predicted_pressure: x * 7.0,
-            shift: [x, x, x, 1.0],
+            pressure: -x,
         }
     }
 
@@ -169,27 +138,19 @@ mod tests {
     }
 
     #[test]
-    fn a_carried_state_splits_into_particles_and_joins_back() {
-        for (fused, shifting) in [(false, false), (true, false), (true, true), (false, true)] {
-            let fields = CarriedFields { fused, shifting };
+    fn a_moved_state_splits_into_particles_and_joins_back() {
+        for fused in [false, true] {
+            let fields = CarriedFields { fused };
             let ps: Vec<Particle> = (0..4)
                 .map(particle)
-                .map(|mut p| {
-                    if !fused {
-                        (p.density_rate, p.predicted_pressure) = (0.0, 0.0);
-                    }
-                    if !shifting {
-                        p.shift = [0.0; 4];
-                    }
-                    p
-                })
+                .map(|p| Particle { density_rate: if fused { p.density_rate } else { 0.0 }, pressure: 0.0, ..p })
                 .collect();
-            let joined = fields.join(&ps, StepRecord { steps: 3, ..StepRecord::start() });
+            let joined = fields.join(&ps);
             assert_eq!(joined.position.len(), 4);
             assert_eq!(joined.density_rate.len(), if fused { 4 } else { 1 });
-            assert_eq!(joined.shift.len(), if shifting { 4 } else { 1 });
-            assert_eq!(joined.record.steps, 3);
-            assert_eq!(fields.split(&joined), ps, "fused {fused}, shifting {shifting}");
+            assert_eq!(fields.split(&joined, None), ps, "fused {fused}");
+            let pressure = [1.0, 2.0, 3.0, 4.0];
+            assert_eq!(fields.split(&joined, Some(&pressure))[2].pressure, 3.0);
         }
     }
 }

@@ -29,9 +29,7 @@ use super::transport::{Reduce, Transport, TransportError};
 use crate::scene::Scene;
 use crate::sph::interrupt::stop_requested;
 use crate::sph::simulation::{LaidOut, boundary_frame, examine};
-use crate::sph::{
-    Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, StepRecord, Tuning, Watch, elastic_energy,
-};
+use crate::sph::{Driven, Frame, Health, Instability, Model, Pipeline, SimulationError, Tuning, Watch, elastic_energy};
 
 #[derive(Debug, Error)]
 pub enum DistributedError {
@@ -160,7 +158,7 @@ impl<T: Transport> Rank<T> {
             exchange_seconds: 0.0,
             rebuilds: 0,
         };
-        rank.put(own, with_ghosts, StepRecord::start())?;
+        rank.put(own, with_ghosts)?;
         examine(&mut rank.pipeline, false)?;
         rank.gather_health()?;
         rank.watch = Watch::new(scene, &rank.laid.model, fluid, &rank.health, elastic);
@@ -254,8 +252,9 @@ impl<T: Transport> Rank<T> {
 
     /// All ranks' particles, ordered by particle id, on rank 0 (`None` on the others).
     pub fn frame(&self) -> Result<Option<Frame>, DistributedError> {
-        let own: Vec<Particle> =
-            self.fields.split(&self.pipeline.carried()?).into_iter().filter(|p| !p.is_ghost()).collect();
+        let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
+        let all = self.fields.split(&self.pipeline.moved()?, Some(&pressure));
+        let own: Vec<Particle> = all.into_iter().filter(|p| !p.is_ghost()).collect();
         let Some(parts) = self.transport.gather(encode(&own))? else {
             return Ok(None);
         };
@@ -270,8 +269,8 @@ impl<T: Transport> Rank<T> {
     /// [`REBALANCE_STEPS`], and the halos swapped anew.
     fn exchange(&mut self) -> Result<(), DistributedError> {
         let started = Instant::now();
-        let state = self.pipeline.carried()?;
-        let mine: Vec<Particle> = self.fields.split(&state).into_iter().filter(|p| !p.is_ghost()).collect();
+        let mine: Vec<Particle> =
+            self.fields.split(&self.pipeline.moved()?, None).into_iter().filter(|p| !p.is_ghost()).collect();
         if (self.steps + 1).is_multiple_of(REBALANCE_STEPS) {
             let axis = self.slabs.axis();
             let local: Vec<f64> = histogram(&self.laid.model, axis, &mine).iter().map(|&c| c as f64).collect();
@@ -295,23 +294,25 @@ impl<T: Transport> Rank<T> {
         stay.extend(decode(&from_lower));
         stay.extend(decode(&from_upper));
         let (own, with_ghosts) = with_ghosts(&self.transport, &self.slabs, self.halo, stay)?;
-        self.put(own, with_ghosts, state.record)?;
+        self.put(own, with_ghosts)?;
         self.exchange_seconds += started.elapsed().as_secs_f64();
         Ok(())
     }
 
     /// Puts the rank's particles on the device: its `own` first ones and
-    /// the ghosts after them, with `record`, in buffers made larger first
-    /// when they do not fit ([`capacity_for`]).
-    fn put(&mut self, own: usize, particles: Vec<Particle>, record: StepRecord) -> Result<(), DistributedError> {
+    /// the ghosts after them, in buffers made larger first (the record
+    /// moved over) when they do not fit ([`capacity_for`]).
+    fn put(&mut self, own: usize, particles: Vec<Particle>) -> Result<(), DistributedError> {
         if particles.len() > self.pipeline.capacity() {
+            let record = self.pipeline.read_record()?;
             let capacity = capacity_for(particles.len(), self.fluid_total);
             self.pipeline = rank_pipeline(&self.laid, &self.cl, capacity, self.tuning, self.max_compression)?;
+            self.pipeline.write_record(&record)?;
             self.rebuilds += 1;
         }
         self.own = own;
         self.pipeline.set_particle_count(particles.len())?;
-        self.pipeline.restore_carried(&self.fields.join(&particles, record))?;
+        self.pipeline.restore_moved(&self.fields.join(&particles))?;
         Ok(())
     }
 
@@ -451,11 +452,8 @@ fn initial_particles(laid: &mut LaidOut) -> Vec<Particle> {
             velocity: f4(&velocity[i]),
             id: i as u32,
             density: density[i],
-            acceleration: [0.0; 4],
-            pressure: 0.0,
             density_rate: 0.0,
-            predicted_pressure: 0.0,
-            shift: [0.0; 4],
+            pressure: 0.0,
         })
         .collect()
 }
@@ -496,7 +494,7 @@ mod tests {
         let cl = opencl();
         let transport = Threads::ranks(1, Duration::from_secs(5)).pop().unwrap();
         let mut rank = Rank::new(cl, &scene, Tuning::for_device(cl.device()), transport, None).unwrap();
-        let own = rank.fields.split(&rank.pipeline.carried().unwrap());
+        let own = rank.fields.split(&rank.pipeline.moved().unwrap(), None);
         assert_eq!(rank.pipeline.capacity(), capacity_for(own.len(), own.len()));
         // the rank's own particles and as many ghosts again (copies moved up by a metre)
         let mut more = own.clone();
@@ -507,9 +505,10 @@ mod tests {
         );
         let record = rank.pipeline.read_record().unwrap();
         rank.fluid_total = more.len();
-        rank.put(own.len(), more.clone(), record).unwrap();
+        rank.put(own.len(), more.clone()).unwrap();
+        assert_eq!(rank.pipeline.read_record().unwrap(), record, "the record moves to the larger buffers");
         assert_eq!((rank.rebuilds, rank.counts()), (1, (own.len(), own.len())));
         assert!(rank.pipeline.capacity() >= more.len());
-        assert_eq!(rank.fields.split(&rank.pipeline.carried().unwrap()), more);
+        assert_eq!(rank.fields.split(&rank.pipeline.moved().unwrap(), None), more);
     }
 }
