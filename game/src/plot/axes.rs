@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+use super::canvas::{Area, fit};
 use super::{ChartText, DrawError, font::FAMILY};
 
 /// The fraction of the data's span left free at each end of an axis.
@@ -88,6 +89,23 @@ impl Axis {
     }
 }
 
+/// Pixels around a chart's frame.
+const FRAME_MARGIN: u32 = 20;
+
+/// A title and its font size: the largest of 28 down to 16 px in which it
+/// fits the area's width inside the margins (plotters centres a caption and
+/// cuts what overflows), cut short with "..." where even 16 px is too wide.
+fn caption(area: &Area, title: &str) -> Result<(String, u32), DrawError> {
+    let room = area.dim_in_pixel().0 as i32 - 2 * FRAME_MARGIN as i32;
+    let style = |size: u32| TextStyle::from((FAMILY, size).into_font());
+    for size in (16..=28).rev().step_by(2) {
+        if area.estimate_text_size(title, &style(size))?.0 as i32 <= room {
+            return Ok((title.to_string(), size));
+        }
+    }
+    Ok((fit(area, title, &style(16), room)?, 16))
+}
+
 /// A chart whose coordinates are axis positions.
 pub(crate) type XyChart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -101,11 +119,15 @@ pub(crate) fn frame<'a, 'b>(
     y: &Axis,
 ) -> Result<XyChart<'a, 'b>, DrawError> {
     let mut builder = ChartBuilder::on(area);
-    builder.margin(20);
-    if let Some(text) = text {
-        if !text.title.is_empty() {
-            builder.caption(&text.title, (FAMILY, 28));
-        }
+    builder.margin(FRAME_MARGIN);
+    let caption = match text {
+        Some(text) if !text.title.is_empty() => Some(caption(area, &text.title)?),
+        _ => None,
+    };
+    if let Some((title, size)) = &caption {
+        builder.caption(title, (FAMILY, *size));
+    }
+    if text.is_some() {
         builder.x_label_area_size(60).y_label_area_size(90);
     }
     let mut chart = builder.build_cartesian_2d(x.range.clone(), y.range.clone())?;

@@ -155,6 +155,20 @@ mod tests {
     }
 
     #[test]
+    fn a_title_wider_than_the_plot_is_drawn_smaller_and_whole_inside_the_image() {
+        let long = "dam_break_3d: wall time per step (NVIDIA CUDA / NVIDIA H100 80GB HBM3), both searches, every size";
+        let path = temp_path("line_long_title.png");
+        let text = ChartText { title: long.into(), ..text() };
+        line_chart(&path, &text, &rising_and_falling(), Axes::Linear).unwrap();
+        let image = read_chart(&path);
+        // the title's row: dark text pixels, none in the left margin (a cut title overflows there)
+        let dark = |x: u32, y: u32| image.get_pixel(x, y).0.iter().take(3).all(|&c| c < 100);
+        let in_title = |x: u32| (5..45).any(|y| dark(x, y));
+        assert!((0..PLOT_WIDTH).any(in_title), "no title drawn");
+        assert!(!(0..15).any(in_title), "the title runs into the left margin");
+    }
+
+    #[test]
     fn without_a_font_the_chart_is_drawn_without_text() {
         let path = temp_path("line_no_font.png");
         draw(&path, None, &rising_and_falling(), Axes::Linear).unwrap();
