@@ -15,6 +15,7 @@ use std::process::ExitCode;
 use engine::compute::ComputeError;
 
 use crate::error::GameError;
+use crate::sph::End;
 
 pub const DONE: u8 = 0;
 pub const ERROR: u8 = 1;
@@ -22,6 +23,15 @@ pub const USAGE: u8 = 2;
 pub const UNSTABLE: u8 = 3;
 pub const INTERRUPTED: u8 = 4;
 pub const NO_PLATFORM: u8 = 5;
+
+/// The code a driven run ends with: done, unstable or interrupted.
+pub fn ended(end: &End) -> ExitCode {
+    ExitCode::from(match end {
+        End::Finished => DONE,
+        End::Unstable(_) => UNSTABLE,
+        End::Interrupted => INTERRUPTED,
+    })
+}
 
 /// The code a run that finished ends with: `UNSTABLE` unless every run was stable.
 pub fn finished(stable: bool) -> ExitCode {

@@ -227,17 +227,11 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     if let Some(writer) = movie {
         writer.finish()?;
     }
-    let probes = probes.into_inner();
-    if !probes.set.is_empty() {
-        probes.series.write_csv(&args.out.join("probes.csv"))?;
-        if let Some(window) = scene.probes.filter {
-            probes.series.filtered(window).write_csv(&args.out.join("probes_filtered.csv"))?;
-        }
-    }
+    write_probes(&args.out, &probes.into_inner(), &scene)?;
     let frames = frames.into_inner().written;
     progress.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let outcome = Outcome::ended(&end, sim);
+    let outcome = Outcome::ended(&end, sim.retries(), sim.steps(), sim.time());
     let summary = summarise(sim, &cl, wall, outcome)?;
     summary.write(&args.out.join("summary.json"))?;
     if !matches!(end, End::Unstable(_)) {
@@ -276,21 +270,16 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     if sim.retries() > 0 {
         say!("recovered: {} retries of a failed step with a halved time step", sim.retries());
     }
-    match end {
-        End::Finished => Ok(ExitCode::from(exit::DONE)),
-        End::Unstable(instability) => {
-            eprintln!("{instability}");
-            Ok(ExitCode::from(exit::UNSTABLE))
-        }
-        End::Interrupted => {
-            eprintln!(
-                "interrupted at step {} (t = {:.6} s): the outputs hold the state reached",
-                sim.steps(),
-                sim.time()
-            );
-            Ok(ExitCode::from(exit::INTERRUPTED))
-        }
+    match &end {
+        End::Finished => {}
+        End::Unstable(instability) => eprintln!("{instability}"),
+        End::Interrupted => eprintln!(
+            "interrupted at step {} (t = {:.6} s): the outputs hold the state reached",
+            sim.steps(),
+            sim.time()
+        ),
     }
+    Ok(exit::ended(&end))
 }
 
 /// Writes a frame file every `every` simulated seconds (0: first and last).
@@ -320,6 +309,18 @@ impl<D: Driven + ?Sized> Sampler<GameError, D> for FrameWriter<'_> {
         self.written += 1;
         Ok(())
     }
+}
+
+/// `DIR/probes.csv` and, with the scene's filter, `probes_filtered.csv`
+/// (nothing for a scene without probes).
+pub(super) fn write_probes(dir: &Path, probes: &ProbeRecorder, scene: &Scene) -> Result<(), GameError> {
+    if !probes.set.is_empty() {
+        probes.series.write_csv(&dir.join("probes.csv"))?;
+        if let Some(window) = scene.probes.filter {
+            probes.series.filtered(window).write_csv(&dir.join("probes_filtered.csv"))?;
+        }
+    }
+    Ok(())
 }
 
 /// `preview.png`: the fluid rendered by OpenGL (headless EGL, as the app's

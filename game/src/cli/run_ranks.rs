@@ -52,7 +52,7 @@ mod with_mpi {
 
     use super::super::film::MovieWriter;
     use super::super::progress::progress_bar;
-    use super::super::run::{DensityFigures, FrameWriter, RunArgs, write_preview_png};
+    use super::super::run::{DensityFigures, FrameWriter, RunArgs, write_preview_png, write_probes};
     use super::super::verbosity::say;
     use super::super::{exit, resume::Shared, run_folder};
     use crate::error::GameError;
@@ -60,7 +60,7 @@ mod with_mpi {
     use crate::probe::ProbeRecorder;
     use crate::scene::Scene;
     use crate::sph::distributed::mpi_transport::{Mpi, local_rank};
-    use crate::sph::distributed::{DistributedError, Rank, Transport};
+    use crate::sph::distributed::{DistributedError, Rank, Transport, u64_of, u64_words};
     use crate::sph::{End, Frame, Sampler, SimulationError, Stop, Tuning, drive, interrupt};
 
     /// Errors every rank meets alike (the scene's): rank 0 says them and
@@ -164,22 +164,13 @@ mod with_mpi {
         let reports = reports(rank, &cl)?;
         let frame = rank.frame().map_err(SimulationError::from)?;
         let (Some(frame), Some(reports)) = (frame, reports) else {
-            return Ok(code(&end));
+            return Ok(exit::ended(&end));
         };
-        let probes = probes.into_inner();
-        if !probes.set.is_empty() {
-            probes.series.write_csv(&args.out.join("probes.csv"))?;
-            if let Some(window) = scene.probes.filter {
-                probes.series.filtered(window).write_csv(&args.out.join("probes_filtered.csv"))?;
-            }
-        }
+        write_probes(&args.out, &probes.into_inner(), scene)?;
         let figures = DensityFigures::of(&frame, scene.physics.rest_density);
         let unstable = matches!(end, End::Unstable(_));
-        let outcome = match &end {
-            End::Unstable(instability) => Outcome::new(Some(instability), 0),
-            End::Interrupted => Outcome::Interrupted { step: rank.steps(), time: rank.time() },
-            End::Finished => Outcome::Stable,
-        };
+        // no retries: a failed step stops every rank
+        let outcome = Outcome::ended(&end, 0, rank.steps(), rank.time());
         let particles = frame.mass.len();
         let summary = Summary {
             scene: scene.name.clone(),
@@ -220,7 +211,7 @@ mod with_mpi {
         if let End::Unstable(instability) = &end {
             eprintln!("{instability}");
         }
-        Ok(code(&end))
+        Ok(exit::ended(&end))
     }
 
     /// The movie on rank 0; on the others, its schedule alone (they are
@@ -250,8 +241,8 @@ mod with_mpi {
     fn reports(rank: &Rank<Mpi>, cl: &OpenCLSystem) -> Result<Option<Vec<RankReport>>, GameError> {
         let ((own, ghosts), (capacity, bytes)) = (rank.counts(), rank.capacity());
         let per_step = rank.exchange_seconds() * 1e3 / rank.steps().max(1) as f64;
-        let mut words = vec![own as u32, ghosts as u32, capacity as u32, bytes as u32, (bytes >> 32) as u32];
-        words.extend(per_step.to_bits().to_le_bytes().chunks(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])));
+        let mut words = vec![own as u32, ghosts as u32, capacity as u32];
+        words.extend(u64_words(bytes).into_iter().chain(u64_words(per_step.to_bits())));
         words.extend(cl.device().label().bytes().map(u32::from));
         let gathered = rank.transport().gather(words).map_err(DistributedError::from).map_err(SimulationError::from)?;
         Ok(gathered.map(|all| {
@@ -262,19 +253,11 @@ mod with_mpi {
                     particles: w[0] as usize,
                     ghosts: w[1] as usize,
                     capacity: w[2] as usize,
-                    device_bytes: u64::from(w[3]) | (u64::from(w[4]) << 32),
-                    exchange_ms_per_step: f64::from_bits(u64::from(w[5]) | (u64::from(w[6]) << 32)),
+                    device_bytes: u64_of(w[3], w[4]),
+                    exchange_ms_per_step: f64::from_bits(u64_of(w[5], w[6])),
                     device: String::from_utf8_lossy(&w[7..].iter().map(|&b| b as u8).collect::<Vec<_>>()).into_owned(),
                 })
                 .collect()
         }))
-    }
-
-    fn code(end: &End) -> ExitCode {
-        ExitCode::from(match end {
-            End::Finished => exit::DONE,
-            End::Unstable(_) => exit::UNSTABLE,
-            End::Interrupted => exit::INTERRUPTED,
-        })
     }
 }

@@ -4,7 +4,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::OutputError;
-use crate::sph::{End, Instability, Simulation, SolverStats, WorstParticle};
+use crate::sph::{End, Instability, SolverStats, WorstParticle};
 
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -34,12 +34,13 @@ pub enum Outcome {
 }
 
 impl Outcome {
-    /// The outcome of a driven run that ended with `end`.
-    pub fn ended(end: &End, sim: &Simulation) -> Self {
+    /// The outcome of a driven run that ended with `end` at `steps` and
+    /// `time` s, after `retries` retries of a failed step.
+    pub fn ended(end: &End, retries: u32, steps: u64, time: f64) -> Self {
         match end {
-            End::Finished => Self::new(None, sim.retries()),
-            End::Unstable(instability) => Self::new(Some(instability), sim.retries()),
-            End::Interrupted => Outcome::Interrupted { step: sim.steps(), time: sim.time() },
+            End::Finished => Self::new(None, retries),
+            End::Unstable(instability) => Self::new(Some(instability), retries),
+            End::Interrupted => Outcome::Interrupted { step: steps, time },
         }
     }
 

@@ -31,18 +31,4 @@ impl Health {
     pub fn mechanical_energy(&self) -> f64 {
         self.kinetic_energy + self.potential_energy
     }
-
-    /// The health of two parts of the fluid together (two ranks' own
-    /// particles): the larger maxima, the counts and sums added.
-    pub fn combine(&self, other: &Health) -> Health {
-        Health {
-            max_speed: self.max_speed.max(other.max_speed),
-            max_acceleration: self.max_acceleration.max(other.max_acceleration),
-            max_compression: self.max_compression.max(other.max_compression),
-            non_finite: self.non_finite + other.non_finite,
-            escaped: self.escaped + other.escaped,
-            kinetic_energy: self.kinetic_energy + other.kinetic_energy,
-            potential_energy: self.potential_energy + other.potential_energy,
-        }
-    }
 }

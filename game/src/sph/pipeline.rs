@@ -707,14 +707,15 @@ impl Pipeline {
     /// Everything of the device's state that a step carries into the next,
     /// of the active particles.
     pub fn carried(&self) -> Result<Carried, ComputeError> {
+        let Moved { position, velocity, particle_id, density, density_rate } = self.moved()?;
         Ok(Carried {
-            position: self.read_fluid(|b| &b.state.position)?,
-            velocity: self.read_fluid(|b| &b.state.velocity)?,
-            particle_id: self.read_fluid(|b| &b.state.particle_id)?,
-            density: self.read_fluid(|b| &b.state.density)?,
+            position,
+            velocity,
+            particle_id,
+            density,
             acceleration: self.read_fluid(|b| &b.acceleration)?,
             pressure: self.read_fluid(|b| &b.pressure)?,
-            density_rate: self.read_fluid(|b| &b.density_rate)?,
+            density_rate,
             predicted_pressure: self.read_fluid(|b| &b.predicted_pressure)?,
             shift: self.read_fluid(|b| &b.shift)?,
             carried_stiffness: self.read(|b| &b.carried_stiffness)?,
@@ -736,14 +737,26 @@ impl Pipeline {
     /// Puts a [`Moved`] state of the active count in place, between an
     /// `integrate` and the `examine` after it.
     pub fn restore_moved(&mut self, m: &Moved) -> Result<(), ComputeError> {
+        self.put_state(&m.position, &m.velocity, &m.particle_id, &m.density, &m.density_rate)?;
+        self.cl.finish()
+    }
+
+    /// Writes the [`Moved`] part of the state (not waiting for it).
+    fn put_state(
+        &self,
+        position: &[Float4],
+        velocity: &[Float4],
+        particle_id: &[u32],
+        density: &[f32],
+        density_rate: &[f32],
+    ) -> Result<(), ComputeError> {
         let b = &self.buffers;
         let fluid = (self.capacity(), self.particle_count());
-        put_fluid(&b.state.position, &m.position, fluid, "restoring positions")?;
-        put_fluid(&b.state.velocity, &m.velocity, fluid, "restoring velocities")?;
-        put_fluid(&b.state.particle_id, &m.particle_id, fluid, "restoring particle ids")?;
-        put_fluid(&b.state.density, &m.density, fluid, "restoring densities")?;
-        put_fluid(&b.density_rate, &m.density_rate, fluid, "restoring the density rate")?;
-        self.cl.finish()
+        put_fluid(&b.state.position, position, fluid, "restoring positions")?;
+        put_fluid(&b.state.velocity, velocity, fluid, "restoring velocities")?;
+        put_fluid(&b.state.particle_id, particle_id, fluid, "restoring particle ids")?;
+        put_fluid(&b.state.density, density, fluid, "restoring densities")?;
+        put_fluid(&b.density_rate, density_rate, fluid, "restoring the density rate")
     }
 
     /// Puts a [`Pipeline::carried`] state back: the next step goes on as
@@ -751,15 +764,11 @@ impl Pipeline {
     /// [`Pipeline::read_fluid`] reads of its buffer (a checkpoint of this
     /// scene, or a rank's particles after [`Pipeline::set_particle_count`]).
     pub fn restore_carried(&mut self, c: &Carried) -> Result<(), ComputeError> {
+        self.put_state(&c.position, &c.velocity, &c.particle_id, &c.density, &c.density_rate)?;
         let b = &self.buffers;
         let fluid = (self.capacity(), self.particle_count());
-        put_fluid(&b.state.position, &c.position, fluid, "restoring positions")?;
-        put_fluid(&b.state.velocity, &c.velocity, fluid, "restoring velocities")?;
-        put_fluid(&b.state.particle_id, &c.particle_id, fluid, "restoring particle ids")?;
-        put_fluid(&b.state.density, &c.density, fluid, "restoring densities")?;
         put_fluid(&b.acceleration, &c.acceleration, fluid, "restoring accelerations")?;
         put_fluid(&b.pressure, &c.pressure, fluid, "restoring pressures")?;
-        put_fluid(&b.density_rate, &c.density_rate, fluid, "restoring the density rate")?;
         put_fluid(&b.predicted_pressure, &c.predicted_pressure, fluid, "restoring the predicted pressure")?;
         put_fluid(&b.shift, &c.shift, fluid, "restoring the shift")?;
         let whole = (b.carried_stiffness.len(), b.carried_stiffness.len());

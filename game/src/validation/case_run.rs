@@ -105,7 +105,7 @@ fn run(
     progress.set_position(0);
     let started = Instant::now();
     let end = drive::<ValidationError, _>(&mut sim, Stop::Time(until), &mut [&mut recorder, &mut extremes], progress)?;
-    let outcome = Outcome::ended(&end, &sim);
+    let outcome = Outcome::ended(&end, sim.retries(), sim.steps(), sim.time());
     let run = CaseRun {
         scene: scene.name.clone(),
         spacing: scene.spacing,

@@ -13,7 +13,7 @@ mod transport;
 pub use particles::{CarriedFields, Particle};
 pub use rank::{DistributedError, REBALANCE_STEPS, Rank, halo_needed};
 pub use slabs::{SlabError, Slabs, split_axis};
-pub use transport::{PATIENCE, Reduce, Transport, TransportError};
+pub use transport::{PATIENCE, Reduce, Transport, TransportError, u64_of, u64_words};
 
 /// The ranks a launcher started this process among, if it was: `mpirun`
 /// (Open MPI) or another PMI launcher sets the world size in the environment.

@@ -122,7 +122,8 @@ impl<T: Transport> Rank<T> {
         }
         let grid = &model.grid;
         let axis = split_axis(grid.size, grid.periodic, grid.dimensions)?;
-        Slabs::even(axis, (grid.min[axis], grid.min[axis] + grid.size[axis]), transport.size(), halo)?;
+        // too many ranks for the domain: refused before the layout
+        Slabs::even(axis, axis_range(&model, axis), transport.size(), halo)?;
         let mut laid = LaidOut::new(scene);
         let fluid = laid.fluid_count();
         let all = initial_particles(&mut laid);

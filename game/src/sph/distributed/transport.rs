@@ -40,6 +40,15 @@ impl Reduce {
 /// How long a rank waits for another before it says that one has stopped.
 pub const PATIENCE: Duration = Duration::from_secs(120);
 
+/// A 64-bit value as two words, low first ([`u64_of`] puts it back).
+pub fn u64_words(value: u64) -> [u32; 2] {
+    [value as u32, (value >> 32) as u32]
+}
+
+pub fn u64_of(low: u32, high: u32) -> u64 {
+    u64::from(low) | (u64::from(high) << 32)
+}
+
 /// The ranks of one run and what they exchange. Every rank calls the same
 /// methods in the same order, so the messages between two ranks arrive in
 /// the order they were sent and need no names.
@@ -61,11 +70,9 @@ pub trait Transport {
     /// through rank 0, in rank order, so every run combines them alike.
     fn all_reduce(&self, values: &[f64], op: Reduce) -> Result<Vec<f64>, TransportError> {
         let doing = "reducing the step's health";
-        let words = |values: &[f64]| -> Vec<u32> {
-            values.iter().flat_map(|v| [v.to_bits() as u32, (v.to_bits() >> 32) as u32]).collect()
-        };
+        let words = |values: &[f64]| -> Vec<u32> { values.iter().flat_map(|v| u64_words(v.to_bits())).collect() };
         let values_of = |words: Vec<u32>| -> Vec<f64> {
-            words.chunks_exact(2).map(|w| f64::from_bits(u64::from(w[0]) | (u64::from(w[1]) << 32))).collect()
+            words.chunks_exact(2).map(|w| f64::from_bits(u64_of(w[0], w[1]))).collect()
         };
         if self.rank() != 0 {
             self.send(0, words(values), doing)?;
