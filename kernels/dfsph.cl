@@ -12,7 +12,8 @@
 // Each solve is a Jacobi iteration on the stiffness kappa_i (kappa_i =
 // p_i / rho_i: the pressure acceleration is -sum_j m_j (kappa_i / rho_i +
 // kappa_j / rho_j) grad W_ij):
-//   dfsph_begin_solve  warm start: kappa from half the last step's solve's
+//   dfsph_begin_solve  warm start: kappa from half the last step's solve's total (the divergence
+//                      solve's only where the flow compresses now)
 //   dfsph_velocity     applies it:  v_i -= dt sum_j m_j (kappa_i / rho_i + kappa_j / rho_j) grad W_ij
 //                                          + dt sum_b Psi_b kappa_i / rho_i grad W_ib   (Akinci et al. 2012)
 //   then up to MAX_ITERATIONS times:
@@ -57,6 +58,23 @@ inline int solving(__global const StepRecord* record) {
         rate += mass_of(p_b) * dot(v_i - WALL_VELOCITY(b), kernel_grad(d, r));                                \
         count++;                                                                                              \
     END_FOR_EACH_NEIGHBOUR
+
+// The error of particle i at the velocities of the moment (see dfsph_stiffness):
+//   density solve:    e_i = max(rho_i + dt D rho_i/Dt - rho0, 0)   (the predicted density's excess;
+//                     a free surface's deficit is not pulled in)
+//   divergence solve: e_i = max(dt D rho_i/Dt, 0)                 (the compression the divergence
+//                     makes over one step; 0 for a particle with fewer than DFSPH_MIN_NEIGHBOURS
+//                     neighbours, a splash or a free surface's: sph::Model::dfsph_min_neighbours)
+#define SOLVE_ERROR(i, error, dt)                                                                             \
+    {                                                                                                         \
+        float4 p_i = position[i];                                                                             \
+        float3 v_i = velocity[i].xyz;                                                                         \
+        float rate = 0.0f;                                                                                    \
+        uint count = 0;                                                                                       \
+        DENSITY_RATE(i, p_i, v_i, rate, count)                                                                \
+        float source = divergence ? 0.0f : density[i] - REST_DENSITY;                                         \
+        error = divergence && count < DFSPH_MIN_NEIGHBOURS ? 0.0f : fmax(source + (dt) * rate, 0.0f);         \
+    }
 
 // rho_i = m_i W(0) + sum_j m_j W_ij + sum_b Psi_b W_ib, and Bender &
 // Koschier's (2015, eq. 8; 2017, eq. 11) factor
@@ -104,28 +122,34 @@ __kernel void compute_dfsph_factor(__global const float4* position, __global flo
 // the whole of the last total it could never come down, and any excess
 // ratchets up step by step; from half, the total settles where the
 // increments make up the other half.
-__kernel void dfsph_begin_solve(__global const uint* particle_id, __global const float* carried_stiffness,
-                                __global float* stiffness, __global float* stiffness_total,
-                                __global StepRecord* record, uint divergence, uint particle_count) {
+// The divergence solve warm-starts only the particles its flow compresses
+// now (their error before the warm start is over 0). Its stiffness answers
+// a compression rate, not the weight of the fluid above as the density
+// solve's does: where the flow no longer compresses, the last step's would
+// push the fluid apart. Applied everywhere, it did: the 3D dam break at
+// dp = 3 cm spread to a mean density 7% under its start by t = 0.3 s, and
+// at dp = 6.3 mm particles flew off at 2e4 m/s by step 28 (BENCHMARKS.md).
+__kernel void dfsph_begin_solve(__global const float4* position, __global const float4* velocity,
+                                __global const float* density, __global const uint* particle_id,
+                                __global const float* carried_stiffness, __global float* stiffness,
+                                __global float* stiffness_total, __global StepRecord* record, uint divergence,
+                                NEIGHBOUR_SEARCH_ARGS, uint particle_count) {
     uint i = get_global_id(0);
     if (i == 0) {
         record->solve_iterations = 0;
         record->solve_done = 0;
     }
     if (i >= particle_count) return;
-    float kappa = 0.5f * carried_stiffness[2 * particle_id[i] + divergence];
+    float error = 0.0f;
+    if (divergence && step_running(record)) SOLVE_ERROR(i, error, step_dt(record))
+    float kappa = divergence && error == 0.0f ? 0.0f : 0.5f * carried_stiffness[2 * particle_id[i] + divergence];
     stiffness[i] = kappa;
     stiffness_total[i] = kappa;
 }
 
 #define SOLVER_GROUP 64
 
-// The error of particle i and the stiffness that removes it:
-//   density solve:    e_i = max(rho_i + dt D rho_i/Dt - rho0, 0)   (the predicted density's excess;
-//                     a free surface's deficit is not pulled in)
-//   divergence solve: e_i = max(dt D rho_i/Dt, 0)                 (the compression the divergence
-//                     makes over one step; 0 for a particle with fewer than DFSPH_MIN_NEIGHBOURS
-//                     neighbours, a splash or a free surface's: sph::Model::dfsph_min_neighbours)
+// The error e_i of particle i (SOLVE_ERROR) and the stiffness that removes it:
 // kappa_i = e_i alpha_i / dt^2 (Bender & Koschier 2017, eq. 12 and 9), added
 // to the solve's total; each group's sum of e_i / rho0 goes to solver_partial.
 __kernel __attribute__((reqd_work_group_size(SOLVER_GROUP, 1, 1)))
@@ -141,14 +165,8 @@ void dfsph_stiffness(__global const float4* position, __global const float4* vel
     uint l = get_local_id(0);
     float error = 0.0f;
     if (i < particle_count) {
-        float4 p_i = position[i];
-        float3 v_i = velocity[i].xyz;
-        float rate = 0.0f;
-        uint count = 0;
-        DENSITY_RATE(i, p_i, v_i, rate, count)
         float dt = step_dt(record);
-        float source = divergence ? 0.0f : density[i] - REST_DENSITY;
-        error = divergence && count < DFSPH_MIN_NEIGHBOURS ? 0.0f : fmax(source + dt * rate, 0.0f);
+        SOLVE_ERROR(i, error, dt)
         float kappa = error * factor[i] / (dt * dt);
         stiffness[i] = kappa;
         stiffness_total[i] += kappa;

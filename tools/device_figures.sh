@@ -17,6 +17,9 @@
 #   their front errors; the DFSPH bench with its iterations per step.
 # PART `bodies`: the cost of moving boundary particles each step (the
 #   `bodies` column of sph bench) on the wave maker at about 1M particles.
+# PART `dfsph-onset`: the 3D DFSPH dam break at four spacings down to 1M
+#   fluid particles, and at 1M with a tighter tolerance, more iterations or a
+#   smaller CFL number (issue 18: where it goes unstable).
 # PART `moving`: sph validate sloshing and wave-maker, piston and flap (the moving tank, the
 #   paddle and its sponge layer) at their full plans.
 # PART `ranks`: mpirun over 1, 2, 4 and 8 GPUs (strong and weak scaling;
@@ -79,6 +82,21 @@ dfsph)
     step bench_dfsph bench --device "$device" --scene data/scenes/dam_break_3d_dfsph.ron --sizes 130000,1000000 \
         --steps 20 --warmup 5 --searches cell-list,octant-map --csv "$out/bench_dfsph.csv"
     ;;
+dfsph-onset)
+    # Where the 3D DFSPH dam break stops being stable as the spacing falls,
+    # and whether a tighter tolerance, more iterations or a smaller step
+    # moves it (scene variants written beside OUT).
+    scene=data/scenes/dam_break_3d_dfsph.ron
+    for s in 0.01 0.0085 0.0075 0.0063; do
+        step "onset_$s" run $scene --device "$device" --spacing $s --steps 80 --overwrite --out "$out/onset_$s"
+    done
+    sed 's/density_tolerance: 0.001/density_tolerance: 0.0001/' $scene > "$out/tight.ron"
+    sed 's/max_iterations: 100/max_iterations: 1000/' $scene > "$out/iterations.ron"
+    for v in tight iterations; do
+        step "onset_$v" run "$out/$v.ron" --device "$device" --spacing 0.0063 --steps 80 --overwrite --out "$out/onset_$v"
+    done
+    step onset_cfl run $scene --device "$device" --spacing 0.0063 --cfl 0.05 --steps 160 --overwrite --out "$out/onset_cfl"
+    ;;
 moving)
     step validate_sloshing validate sloshing --device "$device" --out "$out/validate"
     step validate_wave_maker validate wave-maker --device "$device" --out "$out/validate"
@@ -121,7 +139,7 @@ ranks)
     done
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, bodies, moving, ranks or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-onset, bodies, moving, ranks or baseline" >&2
     exit 1
     ;;
 esac

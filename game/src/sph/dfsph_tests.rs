@@ -1,6 +1,7 @@
 //! DFSPH's whole steps on PoCL (kernels/dfsph.cl): a tank at rest at ten
 //! times the weakly compressible model's time step, a falling block's
-//! volume, and an unconverged solve reported by the watch.
+//! volume, a 3D dam break's mean density, and an unconverged solve reported
+//! by the watch.
 
 use super::pipeline_tests::opencl;
 use super::{Cause, Simulation, SimulationError};
@@ -76,6 +77,26 @@ fn a_falling_block_keeps_its_volume() {
         "the block settled {:+.2}% off its height",
         100.0 * (settled / 0.2 - 1.0)
     );
+}
+
+#[test]
+fn a_3d_dam_break_does_not_spread_apart() {
+    // the 3D DFSPH dam break of data/scenes at 0.03 m (4,600 fluid
+    // particles) for 0.3 s: the fluid's mean density stays where it
+    // started. Measured +0.5%; with the divergence solve's warm start
+    // applied where the flow no longer compressed (before 2026-12-22) it
+    // fell 7.3%, and at finer spacings the run blew up
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_3d_dfsph.ron");
+    let scene = load_scene(&path).unwrap().at_spacing(0.03).unwrap();
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    let mean_density = |sim: &Simulation| {
+        let frame = sim.frame().unwrap();
+        frame.density.iter().sum::<f64>() / frame.density.len() as f64
+    };
+    let start = mean_density(&sim);
+    sim.advance(u64::MAX, 0.3).unwrap();
+    let change = mean_density(&sim) / start - 1.0;
+    assert!(change.abs() < 0.01, "the mean density changed {:+.2}% by t = 0.3 s", 100.0 * change);
 }
 
 #[test]

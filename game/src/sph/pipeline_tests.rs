@@ -1143,35 +1143,59 @@ fn dfsph_cases(rng: &mut StdRng, seed: u64) -> Vec<DfsphCase> {
 }
 
 #[test]
-fn dfsph_divergence_solve_leaves_particles_short_of_neighbours_alone() {
+fn dfsph_divergence_solve_warm_starts_where_the_flow_compresses_and_leaves_particles_short_of_neighbours_alone() {
     let (mut rng, seed) = seeded();
     for case in dfsph_cases(&mut rng, seed) {
         let DfsphCase { label, model, mut placed, sorted, neighbours, density, alpha, .. } = case;
         let nf = placed.fluid_count();
-        // one iteration of the divergence solve over dt, on the lattice's random velocities
+        // the last step's totals: random, of the size of one iteration's stiffness
         let dt = 2e-3;
+        let (error, kappa) = reference::dfsph::stiffness(&model, &sorted, &neighbours, (&density, &alpha), dt, true);
+        let scale = kappa[..nf].iter().sum::<f64>() / nf as f64;
+        let carried: Vec<f64> = (0..sorted.position.len())
+            .map(|i| if sorted.boundary[i] { 0.0 } else { scale * rng.random_range(0.0..2.0) })
+            .collect();
+        let mut state = placed.pipeline.carried().unwrap();
+        for (i, &id) in state.particle_id.iter().enumerate() {
+            state.carried_stiffness[2 * id as usize + 1] = carried[i] as f32;
+        }
+        placed.pipeline.restore_carried(&state).unwrap();
+        // the warm start, then one iteration, on the lattice's random velocities
+        let warm = reference::dfsph::warm_start(&model, &sorted, &neighbours, (&density, &alpha), &carried, dt, true);
+        let mut started = sorted.clone();
+        started.velocity = reference::dfsph::velocity(&model, &sorted, &neighbours, &density, &warm, dt);
+        let (error1, kappa1) = reference::dfsph::stiffness(&model, &started, &neighbours, (&density, &alpha), dt, true);
         placed.pipeline.write_record(&record_with_dt(dt)).unwrap();
         placed.pipeline.set_solver_budget(Some(1));
         placed.pipeline.compute_forces(true).unwrap();
-        let (error, kappa) = reference::dfsph::stiffness(&model, &sorted, &neighbours, (&density, &alpha), dt, true);
-        let got: Vec<f64> = placed.pipeline.read(|b| &b.stiffness).unwrap().iter().map(|&k| k as f64).collect();
-        let rate = reference::continuity_rate(&model, &sorted, &neighbours);
+        let wide = |v: Vec<f32>| -> Vec<f64> { v.iter().map(|&k| k as f64).collect() };
+        let got = wide(placed.pipeline.read(|b| &b.stiffness).unwrap());
+        let got_total = wide(placed.pipeline.read(|b| &b.stiffness_total).unwrap());
+        let rate = reference::continuity_rate(&model, &started, &neighbours);
         let least = model.dfsph_min_neighbours() as usize;
-        let (mut deficient, mut solved) = (0, 0);
+        let (mut deficient, mut solved, mut left_cold) = (0, 0, 0);
         for i in 0..nf {
             let slack = 2e-3 * dt * rate[i].abs() + 1e-6;
-            let tolerance = slack * alpha[i] / (dt * dt) + 1e-3 * kappa[i];
-            assert!((got[i] - kappa[i]).abs() <= tolerance, "{label}: stiffness {i}: {} vs {}", got[i], kappa[i]);
+            let tolerance = slack * alpha[i] / (dt * dt) + 1e-3 * kappa1[i];
+            assert!((got[i] - kappa1[i]).abs() <= tolerance, "{label}: stiffness {i}: {} vs {}", got[i], kappa1[i]);
+            let total = warm[i] + kappa1[i];
+            assert!(
+                (got_total[i] - total).abs() <= tolerance + 1e-6 * warm[i],
+                "{label}: total {i}: {} vs {total} (warm start {})",
+                got_total[i],
+                warm[i]
+            );
             if neighbours[i].len() < least {
                 assert_eq!(got[i], 0.0, "{label}: particle {i} has {} neighbours", neighbours[i].len());
                 deficient += (dt * rate[i] > 0.0) as usize;
             } else {
-                solved += (error[i] > 0.0) as usize;
+                solved += (error1[i] > 0.0) as usize;
             }
+            left_cold += (error[i] == 0.0 && carried[i] > 0.0) as usize;
         }
         assert!(
-            deficient > 0 && solved > nf / 10,
-            "{label}: {deficient} deficient, {solved} solved: a test of nothing"
+            deficient > 0 && solved > nf / 10 && left_cold > nf / 10,
+            "{label}: {deficient} deficient, {solved} solved, {left_cold} not warm-started: a test of nothing"
         );
     }
 }

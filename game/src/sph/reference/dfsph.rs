@@ -1,6 +1,6 @@
 //! The CPU reference of DFSPH's solver kernels (kernels/dfsph.cl; Bender &
-//! Koschier 2017), in f64: the factor, one iteration's stiffness and the
-//! velocity change it makes.
+//! Koschier 2017), in f64: the factor, the warm start, one iteration's
+//! stiffness and the velocity change it makes.
 
 use super::{Particles, dot, length};
 use crate::sph::Model;
@@ -58,6 +58,25 @@ pub fn stiffness(
             (error, error * alpha[i] / (dt * dt))
         })
         .unzip()
+}
+
+/// `dfsph_begin_solve`: the stiffness a solve starts from, half of each
+/// particle's `carried` total of the last step, but in the divergence
+/// solve none for a particle the flow does not compress now (its error at
+/// the velocities in `p` is 0).
+pub fn warm_start(
+    model: &Model,
+    p: &Particles,
+    neighbours: &[Vec<usize>],
+    (density, alpha): (&[f64], &[f64]),
+    carried: &[f64],
+    dt: f64,
+    divergence: bool,
+) -> Vec<f64> {
+    let (error, _) = stiffness(model, p, neighbours, (density, alpha), dt, divergence);
+    (0..p.position.len())
+        .map(|i| if p.boundary[i] || (divergence && error[i] == 0.0) { 0.0 } else { 0.5 * carried[i] })
+        .collect()
 }
 
 /// `dfsph_velocity`: the velocities after the stiffness `kappa` acted for dt.
