@@ -15,7 +15,7 @@
 //   dfsph_begin_solve  warm start: kappa from half the last step's solve's total (the divergence
 //                      solve's only where the flow compresses now)
 //   dfsph_velocity     applies it:  v_i -= dt sum_j m_j (kappa_i / rho_i + kappa_j / rho_j) grad W_ij
-//                                          + dt sum_b Psi_b kappa_i / rho_i grad W_ib   (Akinci et al. 2012)
+//                                          + dt sum_b Psi_b 2 kappa_i / rho_i grad W_ib (the wall mirrored)
 //   then up to MAX_ITERATIONS times:
 //   dfsph_stiffness    the error e_i and the stiffness that removes it, kappa_i = e_i alpha_i / dt^2,
 //                      and the group's sum of e_i / rho0
@@ -27,16 +27,30 @@
 // more (sph::dfsph::budget), not always MAX_ITERATIONS.
 // The iterations after the solve is done return at once: the host reads
 // nothing between them. Boundary particles enter as Akinci et al.'s (2012)
-// weights Psi_b (in mass_of(boundary_position)), at rest, with Akinci's
-// single boundary term: with walls as deep as the support (validated), Psi_b
-// is rho0 times the particle's lattice volume, scaled as the fluid's
-// (sph::Model::volume_scale), which sums to rest density as the bulk does
-// (Akinci's own Psi_b = rho0 / sum_k W_bk over-weights the faces of a wall of
-// several layers, and the fluid at it started 10% compressed). The single
-// term is half what a mirrored pressure would push with: the first row of a
-// tank at rest settles a third of a spacing closer to the floor (measured,
-// docs/VALIDATION.md); mirroring it (twice the term, with alpha to match)
-// left the particles by the walls agitated at 0.5 m/s.
+// weights Psi_b (in mass_of(boundary_position)), with walls as deep as the
+// support (validated): Psi_b is rho0 times the particle's lattice volume,
+// scaled as the fluid's (sph::Model::volume_scale), which sums to rest
+// density as the bulk does (Akinci's own Psi_b = rho0 / sum_k W_bk
+// over-weights the faces of a wall of several layers, and the fluid at it
+// started 10% compressed). The wall is the fluid particle's mirror image:
+//   its pressure is the particle's own, extrapolated along gravity (p_b =
+//   p_i + rho_i g . (x_b - x_i), Adami, Hu & Adams 2012, eq. 27), in the
+//   symmetric form (Band et al. 2018): the solver applies the mirrored part
+//   2 kappa_i (dfsph_velocity), compute_acceleration the hydrostatic rest
+//   (dfsph_wall_hydrostatic_term);
+//   its velocity is the particle's mirrored along the wall's normal n_b
+//   (boundary_wall), so in the continuity rate (DENSITY_RATE) the wall sees
+//   twice the particle's approach along n_b and nothing of its sliding.
+// Akinci's single term (kappa_i alone, the wall at rest) could not hold the
+// fluid: by a wall as deep as the support, a particle's own stiffness pushes
+// it from the fluid as hard as from the wall, and its approach to the wall
+// changes its summed density as little (the wall's share grows as the
+// fluid's falls), so neither the push nor the error saw it. The solves
+// converged on rows moving alternately (the odd and even rows at 0.06 and
+// 0.01 m/s after one step of 5 ms: a mode the linearised density does not
+// see) while the column fell; a 3D tank at rest stirred at 0.3-0.6 m/s at
+// any dt and tolerance, a 2D one 100 particles deep boiled, and the 3D dam
+// break blew up at dp = 6.3 mm (docs/VALIDATION.md section 8).
 
 #if PRESSURE_DFSPH
 
@@ -46,16 +60,19 @@ inline int solving(__global const StepRecord* record) {
 }
 
 // The density change rate the velocities make at particle i (the
-// continuity equation, Monaghan 1992): D rho_i / Dt = sum_j m_j (v_i - v_j)
-// . grad W_ij + sum_b Psi_b (v_i - v_b) . grad W_ib; `count` counts the
-// neighbours, fluid and boundary.
+// continuity equation, Monaghan 1992), the wall's velocity the particle's
+// mirror image along the wall's normal n_b: D rho_i / Dt = sum_j m_j (v_i -
+// v_j) . grad W_ij + sum_b 2 Psi_b ((v_i - v_b) . n_b) (n_b . grad W_ib),
+// v_b the wall's own (a moving body's); `count` counts the neighbours,
+// fluid and boundary.
 #define DENSITY_RATE(i, p_i, v_i, rate, count)                                                                \
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)                                                            \
         rate += mass_of(p_j) * dot(v_i - velocity[j].xyz, kernel_grad(d, r));                                 \
         count++;                                                                                              \
     END_FOR_EACH_NEIGHBOUR                                                                                    \
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)                                                         \
-        rate += mass_of(p_b) * dot(v_i - WALL_VELOCITY(b), kernel_grad(d, r));                                \
+        float3 n_b = boundary_wall[b].xyz;                                                                    \
+        rate += 2.0f * mass_of(p_b) * dot(v_i - WALL_VELOCITY(b), n_b) * dot(n_b, kernel_grad(d, r));         \
         count++;                                                                                              \
     END_FOR_EACH_NEIGHBOUR
 
@@ -77,8 +94,11 @@ inline int solving(__global const StepRecord* record) {
     }
 
 // rho_i = m_i W(0) + sum_j m_j W_ij + sum_b Psi_b W_ib, and Bender &
-// Koschier's (2015, eq. 8; 2017, eq. 11) factor
-//   alpha_i = rho_i / (|sum_j m_j grad W_ij + sum_b Psi_b grad W_ib|^2 + m_i sum_j m_j |grad W_ij|^2),
+// Koschier's (2015, eq. 8; 2017, eq. 11) factor, with the fluid's gradient
+// sum F = sum_j m_j grad W_ij and the wall's B = sum_b Psi_b grad W_ib, the
+// wall mirrored (its push 2 B, dfsph_velocity; the rate's M = sum_b 2 Psi_b
+// (n_b . grad W_ib) n_b, DENSITY_RATE; M = 2 B by a flat wall):
+//   alpha_i = rho_i / ((F + 2 B) . (F + M) + m_i sum_j m_j |grad W_ij|^2),
 // the Jacobi step of kappa: the stiffness kappa_i changes the density at i
 // by -dt^2 kappa_i / alpha_i. alpha_i = 0 where the denominator is under a
 // hundredth of a bulk particle's (DFSPH_DENOMINATOR_FLOOR, sph::Model): a
@@ -96,19 +116,24 @@ __kernel void compute_dfsph_factor(__global const float4* position, __global flo
     float4 p_i = position[i];
     float m_i = mass_of(p_i);
     float rho = m_i * kernel_w(0.0f);
-    float3 sum_grad = (float3)(0.0f);
+    float3 fluid_grad = (float3)(0.0f);
+    float3 wall_grad = (float3)(0.0f);
     float sum_square = 0.0f;
     FOR_EACH_FLUID_NEIGHBOUR(i, p_i, j, p_j, d, r)
         float3 grad = kernel_grad(d, r);
         rho += mass_of(p_j) * kernel_w(r);
-        sum_grad += mass_of(p_j) * grad;
+        fluid_grad += mass_of(p_j) * grad;
         sum_square += m_i * mass_of(p_j) * dot(grad, grad);
     END_FOR_EACH_NEIGHBOUR
+    float3 mirrored_grad = (float3)(0.0f);
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
         rho += mass_of(p_b) * kernel_w(r);
-        sum_grad += mass_of(p_b) * kernel_grad(d, r);
+        float3 grad = kernel_grad(d, r);
+        float3 n_b = boundary_wall[b].xyz;
+        wall_grad += mass_of(p_b) * grad;
+        mirrored_grad += 2.0f * mass_of(p_b) * dot(n_b, grad) * n_b;
     END_FOR_EACH_NEIGHBOUR
-    float denominator = dot(sum_grad, sum_grad) + sum_square;
+    float denominator = dot(fluid_grad + 2.0f * wall_grad, fluid_grad + mirrored_grad) + sum_square;
     density[i] = rho;
     factor[i] = denominator > DFSPH_DENOMINATOR_FLOOR ? rho / denominator : 0.0f;
     pressure[i] = carried_stiffness[2 * particle_id[i]] * rho;
@@ -193,7 +218,7 @@ __kernel void dfsph_velocity(__global const float4* position, __global float4* v
         change += mass_of(p_j) * (k_i + stiffness[j] / density[j]) * kernel_grad(d, r);
     END_FOR_EACH_NEIGHBOUR
     FOR_EACH_BOUNDARY_NEIGHBOUR(i, p_i, b, p_b, d, r)
-        change += mass_of(p_b) * k_i * kernel_grad(d, r);
+        change += 2.0f * mass_of(p_b) * k_i * kernel_grad(d, r);
     END_FOR_EACH_NEIGHBOUR
     velocity[i].xyz -= step_dt(record) * change;
 }

@@ -26,7 +26,9 @@ __kernel void compute_acceleration(__global const float4* position, __global con
         float3 grad = kernel_grad(d, r);
         float4 wall = boundary_wall[b];
         float3 v_ib = v_i - WALL_VELOCITY(b);
-#if !PRESSURE_DFSPH
+#if PRESSURE_DFSPH
+        a += dfsph_wall_hydrostatic_term(mass_of(p_b), pressure_i, rho_i, d) * grad;
+#else
         a += wall_pressure_term(mass_of(p_b), pressure_i, rho_i, v_ib, d, wall.xyz) * grad;
 #endif
         a += wall_viscosity_term(mass_of(p_b), rho_i, v_ib, d, r, grad, wall);

@@ -43,11 +43,17 @@ inline float pressure_term(float m_j, float p_i, float rho_i, float p_j, float r
 //   meets no resistance (taken along each pair's direction instead, the
 //   boundary particles ahead pushed back harder than those behind: a
 //   numerical friction that grew with speed and shrank with dp).
+// The wall's pressure over fluid particle i's, p_b - p_i = rho_i g . (x_b -
+// x_i) (Adami, Hu & Adams 2012, eq. 27), for d = x_i - x_b.
+inline float wall_hydrostatic_pressure(float rho_i, float3 d) {
+    return rho_i * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d);
+}
+
 inline float wall_pressure_term(float w_b, float p_i, float rho_i, float3 v_i, float3 d, float3 normal) {
 #if DENSITY_SUMMATION
     return -w_b * p_i / (rho_i * rho_i);
 #else
-    float p_b = p_i + rho_i * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d);
+    float p_b = p_i + wall_hydrostatic_pressure(rho_i, d);
 #if CLAMP_NEGATIVE_PRESSURE
     p_b = fmax(p_b, 0.0f);
 #endif
@@ -59,4 +65,15 @@ inline float wall_pressure_term(float w_b, float p_i, float rho_i, float3 v_i, f
     return -w_b / REST_DENSITY * p_pair / rho_i;
 #endif
 #endif
+}
+
+// DFSPH's wall (dfsph.cl) in the symmetric form with the wall's pressure
+// mirrored and extrapolated as above: -Psi_b (p_i + p_b) / rho_i^2 grad W.
+// Its solver applies the mirrored 2 p_i (dfsph_velocity); this is the
+// rest, the hydrostatic difference, with the other accelerations
+// (compute_acceleration), for p_i the last solve's pressure: the wall's
+// pressure is held at or above 0 (above a free surface it would pull the
+// fluid up the wall).
+inline float dfsph_wall_hydrostatic_term(float w_b, float p_i, float rho_i, float3 d) {
+    return -w_b * fmax(wall_hydrostatic_pressure(rho_i, d), -p_i) / (rho_i * rho_i);
 }

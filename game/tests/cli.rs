@@ -131,6 +131,16 @@ fn a_bad_scene_is_refused_with_exit_1_and_its_location() {
 }
 
 #[test]
+fn run_says_the_scenes_warning_before_it_starts() {
+    let (_, mut command) = run_into("warned", &["data/scenes/hydrostatic_tank_thesis.ron", "--steps", "1"]);
+    let out = command.output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stderr);
+    let first = text.lines().next().unwrap_or_default();
+    assert!(first.starts_with("warning: goes unstable at t = 0.19 s"), "{text}");
+}
+
+#[test]
 fn a_time_step_far_too_long_is_reported_unstable_with_exit_3() {
     let (dir, mut command) = run_into("unstable", &["data/scenes/dam_break_2d.ron", "--dt", "0.004", "--until", "0.5"]);
     let out = command.output().unwrap();

@@ -159,6 +159,9 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
     } else {
         run_folder::prepare_out(&args.out, args.overwrite)?;
     }
+    if let Some(warning) = &scene.warning {
+        say!("warning: {warning}");
+    }
     let cl = OpenCLSystem::new(args.device.as_deref())?;
     if let Some(notice) = cl.notice() {
         say!("note: {notice}");

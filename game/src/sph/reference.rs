@@ -163,7 +163,12 @@ pub fn acceleration(
                     }
                 }
                 let scale = if p.boundary[j] {
-                    if model.density == DensityMethod::Summation {
+                    if model.pressure_solver.is_dfsph() {
+                        // DFSPH's wall: the hydrostatic part of its mirrored pressure,
+                        // p_b - p_i = -rho_i g . d, the wall's pressure held at or above 0
+                        // (the mirrored rest is the solver's)
+                        -m_j * (-rho_i * dot(model.gravity, d)).max(-p_i) / (rho_i * rho_i)
+                    } else if model.density == DensityMethod::Summation {
                         // Akinci's term, m_j = Psi_b
                         -m_j * p_i / (rho_i * rho_i)
                     } else {

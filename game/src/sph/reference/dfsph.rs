@@ -2,7 +2,7 @@
 //! Koschier 2017), in f64: the factor, the warm start, one iteration's
 //! stiffness and the velocity change it makes.
 
-use super::{Particles, dot, length};
+use super::{Particles, dot, length, sub};
 use crate::sph::Model;
 
 /// `compute_dfsph_factor`: the summed density and the factor alpha of each
@@ -15,20 +15,28 @@ pub fn factor(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> (Vec<f
                 return (model.rest_density, 0.0);
             }
             let mut rho = p.mass[i] * k.w(0.0);
-            let mut gradient = [0.0; 3];
+            let (mut fluid, mut wall, mut mirrored) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             let mut squares = 0.0;
             for &j in &neighbours[i] {
                 let d = model.grid.displacement(p.position[i], p.position[j]);
                 let grad = k.gradient(d);
                 rho += p.mass[j] * k.w(length(d));
-                for a in 0..3 {
-                    gradient[a] += p.mass[j] * grad[a];
-                }
-                if !p.boundary[j] {
+                if p.boundary[j] {
+                    let n = normal(p, j);
+                    for a in 0..3 {
+                        wall[a] += p.mass[j] * grad[a];
+                        mirrored[a] += 2.0 * p.mass[j] * dot(n, grad) * n[a];
+                    }
+                } else {
+                    for a in 0..3 {
+                        fluid[a] += p.mass[j] * grad[a];
+                    }
                     squares += p.mass[i] * p.mass[j] * dot(grad, grad);
                 }
             }
-            let denominator = dot(gradient, gradient) + squares;
+            let pushed = [0, 1, 2].map(|a| fluid[a] + 2.0 * wall[a]);
+            let seen = [0, 1, 2].map(|a| fluid[a] + mirrored[a]);
+            let denominator = dot(pushed, seen) + squares;
             (rho, if denominator > model.dfsph_denominator_floor() { rho / denominator } else { 0.0 })
         })
         .unzip()
@@ -46,7 +54,7 @@ pub fn stiffness(
     dt: f64,
     divergence: bool,
 ) -> (Vec<f64>, Vec<f64>) {
-    let rate = super::continuity_rate(model, p, neighbours);
+    let rate = density_rate(model, p, neighbours);
     (0..p.position.len())
         .map(|i| {
             if p.boundary[i] {
@@ -58,6 +66,37 @@ pub fn stiffness(
             (error, error * alpha[i] / (dt * dt))
         })
         .unzip()
+}
+
+/// The wall normal of boundary particle `b` (its wall site, into the fluid).
+fn normal(p: &Particles, b: usize) -> [f64; 3] {
+    [p.wall[b][0], p.wall[b][1], p.wall[b][2]]
+}
+
+/// DENSITY_RATE: the continuity equation's rate at each fluid particle, the
+/// walls' part with the particle's velocity relative to the wall mirrored
+/// along the wall's normal, 2 Psi_b ((v_i - v_b) . n) (n . grad W_ib).
+fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
+    (0..p.position.len())
+        .map(|i| {
+            if p.boundary[i] {
+                return 0.0;
+            }
+            neighbours[i]
+                .iter()
+                .map(|&j| {
+                    let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
+                    let v_ij = sub(p.velocity[i], p.velocity[j]);
+                    if p.boundary[j] {
+                        let n = normal(p, j);
+                        2.0 * p.mass[j] * dot(v_ij, n) * dot(n, grad)
+                    } else {
+                        p.mass[j] * dot(v_ij, grad)
+                    }
+                })
+                .sum()
+        })
+        .collect()
 }
 
 /// `dfsph_begin_solve`: the stiffness a solve starts from, half of each
@@ -97,7 +136,7 @@ pub fn velocity(
             let mut v = p.velocity[i];
             for &j in &neighbours[i] {
                 let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
-                let s = if p.boundary[j] { k_i } else { k_i + kappa[j] / density[j] };
+                let s = if p.boundary[j] { 2.0 * k_i } else { k_i + kappa[j] / density[j] };
                 for a in 0..3 {
                     v[a] -= dt * p.mass[j] * s * grad[a];
                 }
