@@ -254,6 +254,15 @@ fn random_particles(rng: &mut StdRng, scene: &Scene, model: &Model, n: usize) ->
     // leave the upper part of the box empty so the grid has runs of empty cells
     for x in &mut p.position {
         x[1] = d.min[1] + (x[1] - d.min[1]) * 0.6;
+        // and no coordinate within 1e-5 of a cell face, where the device's f32
+        // cell and the reference's f64 cell may differ (a tie, not an error)
+        // (moved further from the face on the side it is on)
+        for a in 0..scene.dimensions as usize {
+            let f = (x[a] - model.grid.min[a]) / cell[a];
+            if (f - f.round()).abs() < 1e-5 {
+                x[a] += if f < f.round() { -2e-5 } else { 2e-5 } * cell[a];
+            }
+        }
     }
     p
 }
