@@ -14,6 +14,12 @@ inline float pressure_term(float m_j, float p_i, float rho_i, float p_j, float r
 #endif
 }
 
+// The wall's pressure over fluid particle i's, p_b - p_i = rho_i g . (x_b -
+// x_i) (Adami, Hu & Adams 2012, eq. 27), for d = x_i - x_b.
+inline float wall_hydrostatic_pressure(float rho_i, float3 d) {
+    return rho_i * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d);
+}
+
 // From boundary particle b (weight w_b) at d = x_i - x_b, for fluid
 // particle i with velocity v_i relative to the wall (its obstacle may move).
 //   Summation density: Akinci et al.'s (2012) term -w_b p_i / rho_i^2 grad W,
@@ -43,12 +49,6 @@ inline float pressure_term(float m_j, float p_i, float rho_i, float p_j, float r
 //   meets no resistance (taken along each pair's direction instead, the
 //   boundary particles ahead pushed back harder than those behind: a
 //   numerical friction that grew with speed and shrank with dp).
-// The wall's pressure over fluid particle i's, p_b - p_i = rho_i g . (x_b -
-// x_i) (Adami, Hu & Adams 2012, eq. 27), for d = x_i - x_b.
-inline float wall_hydrostatic_pressure(float rho_i, float3 d) {
-    return rho_i * dot((float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z), -d);
-}
-
 inline float wall_pressure_term(float w_b, float p_i, float rho_i, float3 v_i, float3 d, float3 normal) {
 #if DENSITY_SUMMATION
     return -w_b * p_i / (rho_i * rho_i);

@@ -167,7 +167,7 @@ pub fn acceleration(
                         // DFSPH's wall: the hydrostatic part of its mirrored pressure,
                         // p_b - p_i = -rho_i g . d, the wall's pressure held at or above 0
                         // (the mirrored rest is the solver's)
-                        -m_j * (-rho_i * dot(model.gravity, d)).max(-p_i) / (rho_i * rho_i)
+                        -m_j * (wall_pressure(model, p_i, rho_i, d).max(0.0) - p_i) / (rho_i * rho_i)
                     } else if model.density == DensityMethod::Summation {
                         // Akinci's term, m_j = Psi_b
                         -m_j * p_i / (rho_i * rho_i)
@@ -275,6 +275,17 @@ fn wall_viscosity(
 /// (Monaghan 1992), a boundary particle's v_j its obstacle's (zero for walls
 /// at rest); 0 for boundary particles.
 pub fn continuity_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
+    pair_sums(model, p, neighbours, |i, j, grad| p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad))
+}
+
+/// Each fluid particle's sum over its neighbours j of `term(i, j, grad
+/// W_ij)`; 0 for boundary particles.
+pub(crate) fn pair_sums(
+    model: &Model,
+    p: &Particles,
+    neighbours: &[Vec<usize>],
+    term: impl Fn(usize, usize, [f64; 3]) -> f64,
+) -> Vec<f64> {
     (0..p.position.len())
         .map(|i| {
             if p.boundary[i] {
@@ -282,10 +293,7 @@ pub fn continuity_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) 
             }
             neighbours[i]
                 .iter()
-                .map(|&j| {
-                    let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
-                    p.mass[j] * dot(sub(p.velocity[i], p.velocity[j]), grad)
-                })
+                .map(|&j| term(i, j, model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]))))
                 .sum()
         })
         .collect()

@@ -77,26 +77,15 @@ fn normal(p: &Particles, b: usize) -> [f64; 3] {
 /// walls' part with the particle's velocity relative to the wall mirrored
 /// along the wall's normal, 2 Psi_b ((v_i - v_b) . n) (n . grad W_ib).
 fn density_rate(model: &Model, p: &Particles, neighbours: &[Vec<usize>]) -> Vec<f64> {
-    (0..p.position.len())
-        .map(|i| {
-            if p.boundary[i] {
-                return 0.0;
-            }
-            neighbours[i]
-                .iter()
-                .map(|&j| {
-                    let grad = model.kernel.gradient(model.grid.displacement(p.position[i], p.position[j]));
-                    let v_ij = sub(p.velocity[i], p.velocity[j]);
-                    if p.boundary[j] {
-                        let n = normal(p, j);
-                        2.0 * p.mass[j] * dot(v_ij, n) * dot(n, grad)
-                    } else {
-                        p.mass[j] * dot(v_ij, grad)
-                    }
-                })
-                .sum()
-        })
-        .collect()
+    super::pair_sums(model, p, neighbours, |i, j, grad| {
+        let v_ij = sub(p.velocity[i], p.velocity[j]);
+        if p.boundary[j] {
+            let n = normal(p, j);
+            2.0 * p.mass[j] * dot(v_ij, n) * dot(n, grad)
+        } else {
+            p.mass[j] * dot(v_ij, grad)
+        }
+    })
 }
 
 /// `dfsph_begin_solve`: the stiffness a solve starts from, half of each
