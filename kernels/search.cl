@@ -16,9 +16,10 @@
 // NEIGHBOUR_SEARCH_OCTANT_MAP (the thesis): the lists neighbour_map stored,
 //   fluid neighbours in slots [0, count.x), boundary ones in [count.x, count.y).
 // NEIGHBOUR_SEARCH_CELL_LIST: no stored list. Cells are at least the support
-//   radius wide, so the neighbours lie in the 3^D cells around the
-//   particle's; with the cells numbered x fastest the three cells of an
-//   x-row are one range of sorted particles, so a particle scans 3^(D-1)
+//   radius wide (CELL_REACH 1), or half of it (CELL_REACH 2), so the
+//   neighbours lie in the (2 CELL_REACH + 1)^D cells around the particle's;
+//   with the cells numbered x fastest the cells of an x-row are one range
+//   of sorted particles, so a particle scans (2 CELL_REACH + 1)^(D-1)
 //   ranges (as DualSPHysics does), one per cell with the Morton order.
 
 #define NEIGHBOUR_SEARCH_ARGS                                                                                 \
@@ -45,22 +46,26 @@
 #define NEIGHBOUR_SLOT(i, k) ((i) * NEIGHBOURS_TO_FIND + (k))
 #endif
 
-// The cell `offset` (-1, 0, 1) cells from c along an axis of n cells, or -1
-// where the grid ends on a wall axis. A periodic axis wraps; on one of
-// fewer than three cells each distinct cell is visited once.
+// Cells scanned along each axis: the particle's and CELL_REACH each side.
+#define CELL_SPAN (2 * CELL_REACH + 1)
+
+// The cell `offset` (-CELL_REACH .. CELL_REACH) cells from c along an axis
+// of n cells, or -1 where the grid ends on a wall axis. A periodic axis
+// wraps; on one of fewer than CELL_SPAN cells each distinct cell is visited
+// once (the offsets from -CELL_REACH up to n - 1 - CELL_REACH).
 inline int neighbour_cell(int c, int offset, int n, int periodic) {
     if (periodic) {
-        if ((n == 1 && offset != 0) || (n == 2 && offset == 1)) return -1;
-        return (c + offset + n) % n;
+        if (n < CELL_SPAN && offset + CELL_REACH >= n) return -1;
+        return ((c + offset) % n + n) % n;
     }
     int v = c + offset;
     return (v >= 0 && v < n) ? v : -1;
 }
 
 #if CELL_ORDER_MORTON
-#define SEARCH_ROWS (DIMENSIONS == 3 ? 27 : 9)
+#define SEARCH_ROWS (DIMENSIONS == 3 ? CELL_SPAN * CELL_SPAN * CELL_SPAN : CELL_SPAN * CELL_SPAN)
 #else
-#define SEARCH_ROWS (DIMENSIONS == 3 ? 9 : 3)
+#define SEARCH_ROWS (DIMENSIONS == 3 ? CELL_SPAN * CELL_SPAN : CELL_SPAN)
 #endif
 // A scene without walls of boundary particles scans no boundary cells.
 #define BOUNDARY_ROWS (BOUNDARY_PARTICLES ? SEARCH_ROWS : 0)
@@ -70,14 +75,14 @@ inline int neighbour_cell(int c, int offset, int n, int periodic) {
 
 // The particle ranges (x..y and z..w) of row `row` of the cells around
 // cell c in the cell table `starts`. With the cell index order a row is
-// the x-row (c.x - 1 .. c.x + 1) at one (dy, dz), one range of keys, split
-// in two where it wraps across a periodic x face; with the Morton order a
-// row is a single cell.
+// the x-row (c.x - CELL_REACH .. c.x + CELL_REACH) at one (dy, dz), one
+// range of keys, split in two where it wraps across a periodic x face;
+// with the Morton order a row is a single cell.
 inline uint4 row_ranges(__global const uint* starts, int4 c, int row) {
 #if CELL_ORDER_MORTON
-    int dx = row % 3 - 1;
-    int dy = (row / 3) % 3 - 1;
-    int dz = DIMENSIONS == 3 ? row / 9 - 1 : 0;
+    int dx = row % CELL_SPAN - CELL_REACH;
+    int dy = (row / CELL_SPAN) % CELL_SPAN - CELL_REACH;
+    int dz = DIMENSIONS == 3 ? row / (CELL_SPAN * CELL_SPAN) - CELL_REACH : 0;
     int x = neighbour_cell(c.x, dx, GRID_CELLS_X, PERIODIC_X);
     int y = neighbour_cell(c.y, dy, GRID_CELLS_Y, PERIODIC_Y);
     int z = neighbour_cell(c.z, dz, GRID_CELLS_Z, PERIODIC_Z);
@@ -85,24 +90,26 @@ inline uint4 row_ranges(__global const uint* starts, int4 c, int row) {
     uint key = cell_key((int4)(x, y, z, 0));
     return (uint4)(starts[key], starts[key + 1], 0, 0);
 #else
-    int dy = row % 3 - 1;
-    int dz = DIMENSIONS == 3 ? row / 3 - 1 : 0;
+    int dy = row % CELL_SPAN - CELL_REACH;
+    int dz = DIMENSIONS == 3 ? row / CELL_SPAN - CELL_REACH : 0;
     int y = neighbour_cell(c.y, dy, GRID_CELLS_Y, PERIODIC_Y);
     int z = neighbour_cell(c.z, dz, GRID_CELLS_Z, PERIODIC_Z);
     if (y < 0 || z < 0) return (uint4)(0);
     uint base = GRID_CELLS_X * (y + GRID_CELLS_Y * z);
-    int lo = c.x - 1, hi = c.x + 1;
+    int lo = c.x - CELL_REACH, hi = c.x + CELL_REACH;
     uint4 out = (uint4)(0);
 #if PERIODIC_X
-    if (GRID_CELLS_X <= 3) {
-        // the row's three cells are the whole row
+    if (GRID_CELLS_X <= CELL_SPAN) {
+        // the row's cells are the whole row
         lo = 0;
         hi = GRID_CELLS_X - 1;
     } else if (lo < 0) {
-        out.zw = (uint2)(starts[base + GRID_CELLS_X - 1], starts[base + GRID_CELLS_X]);
+        // cells GRID_CELLS_X + lo .. GRID_CELLS_X - 1 across the low face
+        out.zw = (uint2)(starts[base + GRID_CELLS_X + lo], starts[base + GRID_CELLS_X]);
         lo = 0;
     } else if (hi >= GRID_CELLS_X) {
-        out.zw = (uint2)(starts[base], starts[base + 1]);
+        // cells 0 .. hi - GRID_CELLS_X across the high face
+        out.zw = (uint2)(starts[base], starts[base + hi - GRID_CELLS_X + 1]);
         hi = GRID_CELLS_X - 1;
     }
 #else
@@ -115,7 +122,7 @@ inline uint4 row_ranges(__global const uint* starts, int4 c, int row) {
 }
 
 // Every point of `points` (cell table `starts`) within the support radius of
-// p_i in the 3^D cells around its cell, but those for which `skip` holds
+// p_i in the CELL_SPAN^D cells around its cell, but those for which `skip` holds
 // (`rows`: SEARCH_ROWS, or 0 for a set known to be empty). Used by the
 // cell-list search, and by compute_boundary_volume with either search.
 #define FOR_EACH_IN_CELLS(starts, points, p_i, j, p_j, d, r, skip, rows)                                     \

@@ -49,12 +49,12 @@ spheric=(--scene data/scenes/spheric_test2.ron --sizes 675400,3126000 --steps 20
 case $part in
 speed)
     step devices devices
-    step bench bench --device "$device" --searches cell-list,cell-list-fused,octant-map,cell-list-morton --csv "$out/bench.csv"
+    step bench bench --device "$device" --searches cell-list,cell-list-fused,cell-list-half,cell-list-fused-half,octant-map,cell-list-morton --csv "$out/bench.csv"
     step bench_2d bench --device "$device" --scene data/scenes/dam_break_2d.ron --sizes 1250 --steps 2000 --warmup 100 \
-        --searches cell-list,cell-list-fused,octant-map
-    step bench_spheric bench --device "$device" "${spheric[@]}" --searches cell-list,cell-list-fused,octant-map \
+        --searches cell-list,cell-list-fused,cell-list-fused-half,octant-map
+    step bench_spheric bench --device "$device" "${spheric[@]}" --searches cell-list,cell-list-fused,cell-list-half,cell-list-fused-half,octant-map \
         --csv "$out/bench_spheric.csv"
-    step bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --searches cell-list,cell-list-fused,octant-map \
+    step bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --searches cell-list,cell-list-fused,cell-list-half,cell-list-fused-half,octant-map \
         --csv "$out/bench_spheric_h2.csv"
     ;;
 scaling)
@@ -64,7 +64,7 @@ scaling)
 render)
     # headless EGL on the GPU (see the device tool's README: the glvnd loaders unpacked first)
     step render bench --device "$device" --render --sizes 130000,1000000 --frames 30 --warmup 5 \
-        --searches cell-list,cell-list-fused
+        --searches cell-list,cell-list-fused,cell-list-fused-half
     ;;
 studies)
     step speed_accuracy study speed-accuracy --device "$device" --resolutions 25,50,100 --peer --out "$out/speed_accuracy"

@@ -58,6 +58,9 @@ fn choices_that_do_not_go_together() {
     assert_eq!((line, col), (19, 9));
     assert!(message.starts_with("physics.neighbours_to_find: the cell-list search"), "{message}");
     assert!(message.contains("neighbour_search: OctantMap"), "{message}");
+    let (line, col, message) = refused("octant_half_cells");
+    assert_eq!((line, col), (19, 38));
+    assert!(message.starts_with("physics.cell_width: the octant search's cells"), "{message}");
     let (line, col, message) = refused("fused_summation");
     assert_eq!((line, col), (19, 9));
     assert!(message.starts_with("physics.interaction: Fused") && message.contains("Continuity"), "{message}");

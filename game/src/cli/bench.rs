@@ -10,7 +10,7 @@ use crate::error::GameError;
 use crate::output::OutputError;
 use crate::plot::{Axes, ChartText, Series, line_chart};
 use crate::scene::load_scene_at;
-use crate::scene::{CellOrder, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
+use crate::scene::{CellOrder, CellWidth, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
 use crate::sph::{Simulation, SolverStats, Stage, StageTimings, Tuning};
 
 /// A neighbour search (and, for the cell list, how the passes are made) to time.
@@ -25,28 +25,42 @@ pub enum SearchChoice {
     /// The cell list with the density rate and forces in one pass
     /// (`interaction: Fused`; continuity density).
     CellListFused,
+    /// The cell list, cells half the support radius wide (`cell_width: HalfSupportRadius`).
+    CellListHalf,
+    /// The fused pass over half-width cells.
+    CellListFusedHalf,
 }
 
 impl SearchChoice {
     fn apply(self, scene: &mut Scene) {
         let (search, order, interaction) = match self {
             SearchChoice::OctantMap => (NeighbourSearch::OctantMap, CellOrder::Index, Interaction::Separate),
-            SearchChoice::CellList => (NeighbourSearch::CellList, CellOrder::Index, Interaction::Separate),
+            SearchChoice::CellList | SearchChoice::CellListHalf => {
+                (NeighbourSearch::CellList, CellOrder::Index, Interaction::Separate)
+            }
             SearchChoice::CellListMorton => (NeighbourSearch::CellList, CellOrder::Morton, Interaction::Separate),
-            SearchChoice::CellListFused => (NeighbourSearch::CellList, CellOrder::Index, Interaction::Fused),
+            SearchChoice::CellListFused | SearchChoice::CellListFusedHalf => {
+                (NeighbourSearch::CellList, CellOrder::Index, Interaction::Fused)
+            }
         };
+        let half = matches!(self, SearchChoice::CellListHalf | SearchChoice::CellListFusedHalf);
         scene.physics.neighbour_search = search;
         scene.physics.cell_order = order;
         scene.physics.interaction = interaction;
+        scene.physics.cell_width = if half { CellWidth::HalfSupportRadius } else { CellWidth::SupportRadius };
     }
 
     fn of(scene: &Scene) -> Self {
         let physics = &scene.physics;
-        match (physics.neighbour_search, physics.cell_order, physics.interaction) {
+        let half = physics.cell_width == CellWidth::HalfSupportRadius;
+        match (physics.neighbour_search, physics.cell_order, physics.interaction, half) {
             (NeighbourSearch::OctantMap, ..) => SearchChoice::OctantMap,
-            (NeighbourSearch::CellList, _, Interaction::Fused) => SearchChoice::CellListFused,
-            (NeighbourSearch::CellList, CellOrder::Index, _) => SearchChoice::CellList,
-            (NeighbourSearch::CellList, CellOrder::Morton, _) => SearchChoice::CellListMorton,
+            (NeighbourSearch::CellList, _, Interaction::Fused, false) => SearchChoice::CellListFused,
+            (NeighbourSearch::CellList, _, Interaction::Fused, true) => SearchChoice::CellListFusedHalf,
+            (NeighbourSearch::CellList, CellOrder::Index, _, false) => SearchChoice::CellList,
+            (NeighbourSearch::CellList, CellOrder::Index, _, true) => SearchChoice::CellListHalf,
+            // the bench's Morton order is over cells of the support radius
+            (NeighbourSearch::CellList, CellOrder::Morton, ..) => SearchChoice::CellListMorton,
         }
     }
 
@@ -56,6 +70,8 @@ impl SearchChoice {
             SearchChoice::CellList => "cell-list",
             SearchChoice::CellListMorton => "cell-list-morton",
             SearchChoice::CellListFused => "cell-list-fused",
+            SearchChoice::CellListHalf => "cell-list-half",
+            SearchChoice::CellListFusedHalf => "cell-list-fused-half",
         }
     }
 }
@@ -167,7 +183,7 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, GameError> {
     let searches = if args.searches.is_empty() { vec![SearchChoice::of(&base)] } else { args.searches.clone() };
     if args.render {
         println!("frames: {} SPH steps each, {} timed after {} (medians)", args.substeps, args.frames, args.warmup);
-        println!("{:<16} {}", "search", FrameTimes::header());
+        println!("{:<20} {}", "search", FrameTimes::header());
     } else {
         println!("{}", header());
     }
@@ -182,7 +198,7 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, GameError> {
                 .map_err(|issue| GameError::Usage(format!("{}: {}", issue.path.join("."), issue.message)))?;
             if args.render {
                 let frames = time_frames(&cl, &scene, tuning, args.substeps, args.warmup, args.frames)?;
-                println!("{:<16} {}", search.name(), frames.line());
+                println!("{:<20} {}", search.name(), frames.line());
                 continue;
             }
             let row = time(&cl, &scene, search, spacing, tuning, args)?;
@@ -237,7 +253,11 @@ fn configure(scene: &mut Scene, search: SearchChoice, args: &BenchArgs) {
             // room for the compression of an impact (1.2 times the lattice overflowed in SPHERIC test 2)
             Some(args.neighbours.unwrap_or(((1.6 * lattice / 8.0).ceil() * 8.0) as u32))
         }
-        SearchChoice::CellList | SearchChoice::CellListMorton | SearchChoice::CellListFused => None,
+        SearchChoice::CellList
+        | SearchChoice::CellListMorton
+        | SearchChoice::CellListFused
+        | SearchChoice::CellListHalf
+        | SearchChoice::CellListFusedHalf => None,
     };
 }
 
@@ -280,7 +300,7 @@ fn time(
 }
 
 fn header() -> String {
-    let mut header = format!("{:<16} {:>9} {:>9} {:>9}", "search", "fluid", "boundary", "spacing");
+    let mut header = format!("{:<20} {:>9} {:>9} {:>9}", "search", "fluid", "boundary", "spacing");
     for stage in Stage::ALL {
         header += &format!(" {:>9}", short(stage));
     }
@@ -288,7 +308,7 @@ fn header() -> String {
 }
 
 fn line(row: &Row) -> String {
-    let mut line = format!("{:<16} {:>9} {:>9} {:>9.5}", row.search.name(), row.fluid, row.boundary, row.spacing);
+    let mut line = format!("{:<20} {:>9} {:>9} {:>9.5}", row.search.name(), row.fluid, row.boundary, row.spacing);
     for stage in Stage::ALL {
         line += &format!(" {:>9.3}", row.timings.per_step(stage));
     }

@@ -5,8 +5,9 @@ use super::{CellOrder, NeighbourSearch, Scene, Walls};
 
 /// Cells covering the domain and, with boundary-particle walls, the
 /// boundary layers behind it: at least twice the support radius wide for
-/// the octant search, at least the support radius for the cell list. A 2D
-/// grid has one layer of cells around the plane z = 0.
+/// the octant search, at least the support radius (or half of it, as the
+/// scene's `cell_width` says) for the cell list. A 2D grid has one layer of
+/// cells around the plane z = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
     pub dimensions: usize,
@@ -16,6 +17,9 @@ pub struct Grid {
     pub cell_size: [f64; 3],
     pub periodic: [bool; 3],
     pub order: CellOrder,
+    /// Cells on each side of a particle's own that hold its neighbours (the
+    /// cell list: 1, or 2 with half-width cells; the octant map: 1).
+    pub reach: usize,
 }
 
 impl Grid {
@@ -25,9 +29,13 @@ impl Grid {
             Walls::BoundaryParticles { layers, .. } => layers as f64 * scene.spacing,
             Walls::Reflect { .. } => 0.0,
         };
+        let reach = match scene.physics.neighbour_search {
+            NeighbourSearch::OctantMap => 1,
+            NeighbourSearch::CellList => scene.physics.cell_width.reach(),
+        };
         let width = match scene.physics.neighbour_search {
             NeighbourSearch::OctantMap => 2.0,
-            NeighbourSearch::CellList => 1.0,
+            NeighbourSearch::CellList => 1.0 / reach as f64,
         } * scene.support_radius();
         let dimensions = scene.dimensions as usize;
         let mut grid = Grid {
@@ -38,6 +46,7 @@ impl Grid {
             cell_size: [1.0; 3],
             periodic,
             order: scene.physics.cell_order,
+            reach,
         };
         for a in 0..dimensions {
             let pad = if periodic[a] { 0.0 } else { pad };
@@ -141,6 +150,10 @@ mod tests {
     use crate::scene::parse_scene;
 
     fn grid(search: &str, order: &str) -> Grid {
+        grid_with(search, order, "SupportRadius")
+    }
+
+    fn grid_with(search: &str, order: &str, width: &str) -> Grid {
         let text = format!(
             r#"Scene(
                 name: "grid",
@@ -148,16 +161,20 @@ mod tests {
                 spacing: 0.01,
                 fluid: [(min: (0.0, 0.0, 0.0), max: (0.2, 0.2, 0.2))],
                 physics: (smoothing_length: Metres(0.01), kernel: Wendland, equation_of_state: Tait(speed_of_sound: 20.0),
-                          time_step: Fixed(0.001), neighbour_search: {search}, cell_order: {order}),
+                          time_step: Fixed(0.001), neighbour_search: {search}, cell_order: {order},
+                          cell_width: {width}),
             )"#
         );
         Grid::new(&parse_scene(std::path::Path::new("inline"), &text).unwrap())
     }
 
     #[test]
-    fn cell_list_cells_are_one_support_radius_and_octant_cells_two() {
+    fn cell_list_cells_are_one_support_radius_or_half_and_octant_cells_two() {
         // support 0.02 m
         assert_eq!(grid("CellList", "Index").cells, [50, 25, 16]);
+        assert_eq!(grid("CellList", "Index").reach, 1);
+        let half = grid_with("CellList", "Index", "HalfSupportRadius");
+        assert_eq!((half.cells, half.reach), ([100, 50, 32], 2));
         assert_eq!(grid("OctantMap", "Index").cells, [25, 12, 8]);
     }
 

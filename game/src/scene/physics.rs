@@ -40,6 +40,9 @@ pub struct Physics {
     /// How the cells of the search are numbered, which is the order particles are sorted in.
     #[serde(default)]
     pub cell_order: CellOrder,
+    /// How wide the cell list's cells are: the support radius, or half of it.
+    #[serde(default)]
+    pub cell_width: CellWidth,
     /// How many neighbour passes a step makes with the continuity density.
     #[serde(default)]
     pub interaction: Interaction,
@@ -128,6 +131,32 @@ pub enum CellOrder {
     /// memory in all directions, at the price of one range per cell in the
     /// cell-list search.
     Morton,
+}
+
+/// How wide the cells of the cell-list search are. Narrower cells cover the
+/// support sphere more tightly: in 3D a particle scans 27 cells of width s
+/// (27 s^3) with `SupportRadius` and 125 of width s/2 (15.6 s^3) with
+/// `HalfSupportRadius`, for a sphere of 4.2 s^3, at the price of 25 ranges
+/// (5 in 2D) instead of 9 (3) and 8 times the cells (4 in 2D) in the table.
+/// DualSPHysics offers both (its `CellMode` 2h and h).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub enum CellWidth {
+    /// Cells at least the support radius wide; the 3^D around a particle are scanned.
+    #[default]
+    SupportRadius,
+    /// Cells at least half the support radius wide; the 5^D around a particle are scanned.
+    HalfSupportRadius,
+}
+
+impl CellWidth {
+    /// Cells on each side of a particle's own that the cell list scans.
+    pub fn reach(self) -> usize {
+        match self {
+            CellWidth::SupportRadius => 1,
+            CellWidth::HalfSupportRadius => 2,
+        }
+    }
 }
 
 /// The smoothing length, absolute or as a multiple of the spacing.

@@ -459,6 +459,13 @@ impl Physics {
     /// The octant map's list length, between 1 and 1024 and with room for
     /// the neighbours of the initial lattice; the cell list stores none.
     fn validate_neighbour_list(&self, spacing: f64, dimensions: usize, h: f64) -> Result<(), SceneIssue> {
+        if self.neighbour_search == NeighbourSearch::OctantMap && self.cell_width != CellWidth::SupportRadius {
+            return Err(issue(
+                &["physics", "cell_width"],
+                "the octant search's cells are twice the support radius wide: cell_width is for the cell list \
+                 (neighbour_search: CellList)",
+            ));
+        }
         let Some(length) = self.neighbour_list_length() else {
             if self.neighbours_to_find.is_some() {
                 return Err(issue(

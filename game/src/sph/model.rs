@@ -460,6 +460,7 @@ impl Model {
             }
         }
         d.set("CELL_ORDER_MORTON", (g.order == CellOrder::Morton) as u32);
+        d.set("CELL_REACH", g.reach);
         d.set("INTERACTION_FUSED", self.fused() as u32);
         let bits = g.axis_key_bits();
         d.set("KEY_BITS_X", bits[0]).set("KEY_BITS_Y", bits[1]).set("KEY_BITS_Z", bits[2]);

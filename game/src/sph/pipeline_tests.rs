@@ -47,6 +47,7 @@ fn scene(kernel: KernelChoice, eos: EquationOfState, viscosity: Viscosity, perio
             time_step: TimeStep::Fixed(1e-3),
             neighbour_search: NeighbourSearch::OctantMap,
             cell_order: CellOrder::Index,
+            cell_width: CellWidth::SupportRadius,
             interaction: Interaction::Separate,
             neighbours_to_find: Some(512),
             max_compression: 1.0,
@@ -66,20 +67,22 @@ fn planar(mut scene: Scene) -> Scene {
 }
 
 /// The searches every kernel is tested over: the thesis's octant map, and
-/// the cell list with either cell order.
-const SEARCHES: [(NeighbourSearch, CellOrder); 3] = [
-    (NeighbourSearch::OctantMap, CellOrder::Index),
-    (NeighbourSearch::CellList, CellOrder::Index),
-    (NeighbourSearch::CellList, CellOrder::Morton),
+/// the cell list with either cell order and, in index order, either cell width.
+const SEARCHES: [(NeighbourSearch, CellOrder, CellWidth); 4] = [
+    (NeighbourSearch::OctantMap, CellOrder::Index, CellWidth::SupportRadius),
+    (NeighbourSearch::CellList, CellOrder::Index, CellWidth::SupportRadius),
+    (NeighbourSearch::CellList, CellOrder::Morton, CellWidth::SupportRadius),
+    (NeighbourSearch::CellList, CellOrder::Index, CellWidth::HalfSupportRadius),
 ];
 
 /// `scene` with a search (the cell list stores no lists, so it has no cap).
-fn with_search(mut scene: Scene, (search, order): (NeighbourSearch, CellOrder)) -> Scene {
+fn with_search(mut scene: Scene, (search, order, width): (NeighbourSearch, CellOrder, CellWidth)) -> Scene {
     if search == NeighbourSearch::CellList {
         scene.physics.neighbours_to_find = None;
     }
     scene.physics.neighbour_search = search;
     scene.physics.cell_order = order;
+    scene.physics.cell_width = width;
     scene
 }
 
@@ -91,7 +94,7 @@ fn models_and_searches() -> Vec<(Scene, String)> {
             SEARCHES.into_iter().map(move |search| {
                 let scene = with_search(scene.clone(), search);
                 let label = format!(
-                    "{}D {:?} {:?} {:?} {:?} {:?}, {:?} {:?}",
+                    "{}D {:?} {:?} {:?} {:?} {:?}, {:?} {:?} {:?}",
                     scene.dimensions,
                     scene.physics.walls,
                     scene.physics.kernel,
@@ -99,7 +102,8 @@ fn models_and_searches() -> Vec<(Scene, String)> {
                     scene.physics.interaction,
                     scene.periodic,
                     search.0,
-                    search.1
+                    search.1,
+                    search.2
                 );
                 (scene, label)
             })
@@ -377,7 +381,7 @@ fn record_with_dt(dt: f64) -> StepRecord {
 fn voxel_neighbours_match_the_reference() {
     for scene in models() {
         for order in [CellOrder::Index, CellOrder::Morton] {
-            let scene = with_search(scene.clone(), (NeighbourSearch::OctantMap, order));
+            let scene = with_search(scene.clone(), (NeighbourSearch::OctantMap, order, CellWidth::SupportRadius));
             let model = Model::new(&scene);
             let pipeline = Pipeline::new(opencl(), &model, 10, BoundarySet::default(), tuning()).unwrap();
             let device = pipeline.read(|b| &b.voxel_neighbours).unwrap();
@@ -773,7 +777,9 @@ fn particle_shifting_matches_the_reference_and_wraps_across_periodic_faces() {
         EquationOfState::Tait { speed_of_sound: 10.0, gamma: 7.0, clamp_negative: false, background_pressure: 0.0 };
     for (index, (dimensions, search)) in [2, 3].into_iter().flat_map(|d| SEARCHES.map(|s| (d, s))).enumerate() {
         let tuning = Tuning { interleaved_neighbours: index % 2 == 1, ..tuning() };
-        let cells = if dimensions == 2 { 20 } else { 10 };
+        // in 3D 2.33 support radii a side: 2 cells of the support radius and 4
+        // of half of it, fewer than a particle's span of 3 (5) cells
+        let cells = if dimensions == 2 { 20 } else { 7 };
         let mut scene = scene(KernelChoice::Wendland, tait, Viscosity::None, Periodic { x: true, y: true, z: true });
         scene.dimensions = dimensions;
         scene.periodic.z = dimensions == 3;
