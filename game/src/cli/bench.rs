@@ -10,7 +10,9 @@ use crate::error::GameError;
 use crate::output::OutputError;
 use crate::plot::{Axes, ChartText, Series, line_chart};
 use crate::scene::load_scene_at;
-use crate::scene::{CellOrder, CellWidth, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours};
+use crate::scene::{
+    CellOrder, CellWidth, Grid, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours,
+};
 use crate::sph::{Simulation, SolverStats, Stage, StageTimings, Tuning};
 
 /// A neighbour search (and, for the cell list, how the passes are made) to time.
@@ -52,7 +54,7 @@ impl SearchChoice {
 
     fn of(scene: &Scene) -> Self {
         let physics = &scene.physics;
-        let half = physics.cell_width == CellWidth::HalfSupportRadius;
+        let half = Grid::new(scene).reach == 2;
         match (physics.neighbour_search, physics.cell_order, physics.interaction, half) {
             (NeighbourSearch::OctantMap, ..) => SearchChoice::OctantMap,
             (NeighbourSearch::CellList, _, Interaction::Fused, false) => SearchChoice::CellListFused,

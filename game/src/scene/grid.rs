@@ -1,7 +1,8 @@
 //! The uniform grid of the neighbour search a scene asks for, shared by the
 //! host and (as `-D` options, `sph::Model::defines`) the kernels.
 
-use super::{CellOrder, NeighbourSearch, Scene, Walls};
+use super::validate::MAX_GRID_CELLS;
+use super::{CellOrder, CellWidth, NeighbourSearch, Scene, Walls};
 
 /// Cells covering the domain and, with boundary-particle walls, the
 /// boundary layers behind it: at least twice the support radius wide for
@@ -23,15 +24,32 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// The scene's grid. `cell_width: Auto` takes half-width cells in 3D
+    /// unless their grid would be too large to build (over
+    /// `MAX_GRID_CELLS` cells or keys), and then whole ones.
     pub fn new(scene: &Scene) -> Self {
+        match scene.physics.neighbour_search {
+            NeighbourSearch::OctantMap => Self::with_reach(scene, 1),
+            NeighbourSearch::CellList => {
+                let grid = Self::with_reach(scene, scene.physics.cell_width.reach(scene.dimensions));
+                let too_large =
+                    |g: &Grid| g.cell_count() as u64 > MAX_GRID_CELLS || g.key_count() as u64 > MAX_GRID_CELLS;
+                if scene.physics.cell_width == CellWidth::Auto && grid.reach > 1 && too_large(&grid) {
+                    Self::with_reach(scene, 1)
+                } else {
+                    grid
+                }
+            }
+        }
+    }
+
+    /// The grid with cells `reach` to a support radius (the octant map's are
+    /// two support radii wide whatever `reach`).
+    fn with_reach(scene: &Scene, reach: usize) -> Self {
         let periodic = scene.periodic.axes();
         let pad = match scene.physics.walls {
             Walls::BoundaryParticles { layers, .. } => layers as f64 * scene.spacing,
             Walls::Reflect { .. } => 0.0,
-        };
-        let reach = match scene.physics.neighbour_search {
-            NeighbourSearch::OctantMap => 1,
-            NeighbourSearch::CellList => scene.physics.cell_width.reach(),
         };
         let width = match scene.physics.neighbour_search {
             NeighbourSearch::OctantMap => 2.0,
@@ -154,18 +172,26 @@ mod tests {
     }
 
     fn grid_with(search: &str, order: &str, width: &str) -> Grid {
-        let text = format!(
+        grid_at(search, order, width, 0.01)
+    }
+
+    /// The grid of a 1 x 0.5 x 0.32 m box with smoothing length `h` (Wendland: support 2h).
+    fn grid_at(search: &str, order: &str, width: &str, h: f64) -> Grid {
+        Grid::new(&parse_scene(std::path::Path::new("inline"), &box_scene(search, order, width, h)).unwrap())
+    }
+
+    fn box_scene(search: &str, order: &str, width: &str, h: f64) -> String {
+        format!(
             r#"Scene(
                 name: "grid",
                 domain: (min: (0.0, 0.0, 0.0), max: (1.0, 0.5, 0.32)),
-                spacing: 0.01,
-                fluid: [(min: (0.0, 0.0, 0.0), max: (0.2, 0.2, 0.2))],
-                physics: (smoothing_length: Metres(0.01), kernel: Wendland, equation_of_state: Tait(speed_of_sound: 20.0),
+                spacing: {h},
+                fluid: [(min: (0.0, 0.0, 0.0), max: (0.01, 0.01, 0.01))],
+                physics: (smoothing_length: Metres({h}), kernel: Wendland, equation_of_state: Tait(speed_of_sound: 20.0),
                           time_step: Fixed(0.001), neighbour_search: {search}, cell_order: {order},
                           cell_width: {width}),
             )"#
-        );
-        Grid::new(&parse_scene(std::path::Path::new("inline"), &text).unwrap())
+        )
     }
 
     #[test]
@@ -175,6 +201,15 @@ mod tests {
         assert_eq!(grid("CellList", "Index").reach, 1);
         let half = grid_with("CellList", "Index", "HalfSupportRadius");
         assert_eq!((half.cells, half.reach), ([100, 50, 32], 2));
+        // the default: half cells in 3D, whole ones in 2D
+        assert_eq!(grid_with("CellList", "Index", "Auto"), half);
+        assert_eq!((CellWidth::Auto.reach(3), CellWidth::Auto.reach(2)), (2, 1));
+        // support 1.5 mm: 47M whole cells, 378M half ones, over MAX_GRID_CELLS
+        let auto = grid_at("CellList", "Index", "Auto", 0.00075);
+        assert_eq!((auto.cells, auto.reach), ([666, 333, 213], 1));
+        let asked =
+            parse_scene(std::path::Path::new("inline"), &box_scene("CellList", "Index", "HalfSupportRadius", 0.00075));
+        assert!(asked.unwrap_err().message.contains("cell_width: SupportRadius makes them twice as wide"));
         assert_eq!(grid("OctantMap", "Index").cells, [25, 12, 8]);
     }
 

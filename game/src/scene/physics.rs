@@ -142,18 +142,27 @@ pub enum CellOrder {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(deny_unknown_fields)]
 pub enum CellWidth {
-    /// Cells at least the support radius wide; the 3^D around a particle are scanned.
+    /// Half the support radius in 3D, the support radius in 2D: in 3D half
+    /// cells took a quarter to a third off the step on an H100 and a sixth
+    /// on PoCL; in 2D they gained nothing (BENCHMARKS.md). Whole cells in
+    /// 3D too where half ones would make a grid too large to build
+    /// (`Grid::new`).
     #[default]
+    Auto,
+    /// Cells at least the support radius wide; the 3^D around a particle are scanned.
     SupportRadius,
     /// Cells at least half the support radius wide; the 5^D around a particle are scanned.
     HalfSupportRadius,
 }
 
 impl CellWidth {
-    /// Cells on each side of a particle's own that the cell list scans.
-    pub fn reach(self) -> usize {
+    /// Cells on each side of a particle's own that the cell list scans in
+    /// a scene of `dimensions`, if the grid allows (`Grid::reach` says
+    /// what a scene's grid has).
+    pub fn reach(self, dimensions: u32) -> usize {
         match self {
-            CellWidth::SupportRadius => 1,
+            CellWidth::Auto if dimensions == 3 => 2,
+            CellWidth::Auto | CellWidth::SupportRadius => 1,
             CellWidth::HalfSupportRadius => 2,
         }
     }

@@ -320,7 +320,12 @@ impl Scene {
             return Err(issue(
                 &["physics", "smoothing_length"],
                 format!(
-                    "the neighbour grid would have {cells} cells (at most {MAX_GRID_CELLS}): smoothing length too small for the domain"
+                    "the neighbour grid would have {cells} cells (at most {MAX_GRID_CELLS}): smoothing length too small for the domain{}",
+                    if grid.reach == 2 {
+                        " (its cells are half the support radius wide: cell_width: SupportRadius makes them twice as wide)"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }
@@ -459,7 +464,7 @@ impl Physics {
     /// The octant map's list length, between 1 and 1024 and with room for
     /// the neighbours of the initial lattice; the cell list stores none.
     fn validate_neighbour_list(&self, spacing: f64, dimensions: usize, h: f64) -> Result<(), SceneIssue> {
-        if self.neighbour_search == NeighbourSearch::OctantMap && self.cell_width != CellWidth::SupportRadius {
+        if self.neighbour_search == NeighbourSearch::OctantMap && self.cell_width == CellWidth::HalfSupportRadius {
             return Err(issue(
                 &["physics", "cell_width"],
                 "the octant search's cells are twice the support radius wide: cell_width is for the cell list \
