@@ -542,7 +542,7 @@ fn a_settling_tank_never_trips_the_energy_watch_but_a_kicked_one_does() {
     for _ in 0..300 {
         sim.step().unwrap();
     }
-    // 100 m/s upwards on all the fluid (110 on its highest particle): 5 times
+    // 220 m/s upwards on all the fluid (230 on its highest particle): 5 times
     // the energy the watch allows (ENERGY_TOLERANCE times the scale), and
     // within one step nothing reaches a wall or is compressed
     let state = sim.pipeline().read_state().unwrap();
@@ -553,7 +553,7 @@ fn a_settling_tank_never_trips_the_energy_watch_but_a_kicked_one_does() {
     let mut velocity: Vec<Float4> = state.velocity.iter().copied().map(f4).collect();
     for (i, v) in velocity.iter_mut().enumerate() {
         if state.velocity[i][3] < 0.5 {
-            *v = Float4::new(0.0, if i == top { 110.0 } else { 100.0 }, 0.0, v[3]);
+            *v = Float4::new(0.0, if i == top { 230.0 } else { 220.0 }, 0.0, v[3]);
         }
     }
     let position: Vec<Float4> = state.position.iter().copied().map(f4).collect();
@@ -563,7 +563,7 @@ fn a_settling_tank_never_trips_the_energy_watch_but_a_kicked_one_does() {
     assert_eq!(failure.retries, MAX_HALVINGS, "halving dt cannot take a kick back: {failure}");
     let worst = failure.worst.unwrap();
     assert_eq!((worst.id, worst.quantity), (state.particle_id[top], Quantity::Speed));
-    assert!(worst.value.unwrap() > 105.0, "{worst}");
+    assert!(worst.value.unwrap() > 225.0, "{worst}");
 }
 
 /// The shipped hydrostatic tank (0.5 m of water, three layers of boundary

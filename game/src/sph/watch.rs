@@ -34,8 +34,11 @@ use crate::scene::{Aabb, PressureSolver, Scene};
 /// steps. So the allowance is that largest bounded gain with the margin of
 /// 2.5 the first value had: the check is the backstop against energy
 /// that grows without a source, and the thesis model's spurious energy is
-/// charted (as its compression) rather than stopped.
-pub const ENERGY_TOLERANCE: f64 = 100.0;
+/// charted (as its compression) rather than stopped. At 100 the H100's
+/// stability study still stopped 2 thesis runs that stayed bounded, with
+/// gains of 1.6 and 1.75 times that allowance (175 times the scale), so it
+/// is 450: that gain with the same margin.
+pub const ENERGY_TOLERANCE: f64 = 450.0;
 
 /// The Mach number weakly compressible SPH keeps the flow below, which
 /// keeps density within about 1% of rest (Monaghan 1994, J. Comput. Phys.
