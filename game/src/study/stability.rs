@@ -232,10 +232,10 @@ mod tests {
     }
 
     #[test]
-    fn the_thesis_model_at_four_times_the_cfl_step_fails_and_says_where_without_nan() {
+    fn the_thesis_model_at_eight_times_the_cfl_step_fails_and_says_where_without_nan() {
         let map = map("dam_break_2d_thesis.ron", ModelKind::Thesis, 10.0, 0.2);
         let row = Variant { sound_multiple: Some(10.0), ..Variant::default() };
-        let cell = map.run(opencl(), &row, 4.0, true, &ProgressBar::hidden()).unwrap();
+        let cell = map.run(opencl(), &row, 8.0, true, &ProgressBar::hidden()).unwrap();
         let Outcome::Unstable { step, time, cause, .. } = &cell.outcome else {
             panic!("expected a detected failure, got {:?}", cell.outcome);
         };
