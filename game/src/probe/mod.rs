@@ -17,6 +17,10 @@ use crate::scene::{Probe, Scene};
 use crate::sph::{Frame, SmoothingKernel, surge_front};
 
 /// What a frame needs to be probed: the scene's kernel and geometry.
+/// Particles times probes below which a sample is taken on one thread
+/// (starting threads costs more than it saves on a small frame).
+const PARALLEL_WORK: usize = 1 << 20;
+
 #[derive(Clone, Debug)]
 pub struct ProbeSet {
     probes: Vec<Probe>,
@@ -60,23 +64,43 @@ impl ProbeSet {
     }
 
     /// Every probe's value in `frame`, in column order. Never NaN: a dry
-    /// point or line reads 0, and non-finite particles are left out.
+    /// point or line reads 0, and non-finite particles are left out. Each
+    /// probe is a pass over every particle, so on a large frame the probes
+    /// share the machine's cores (SPHERIC test 2 at 0.01 m samples 12
+    /// probes over 671k particles every 5 ms of simulated time: 25 ms a
+    /// sample on one core of the development machine); the values do not
+    /// depend on how they are shared.
     pub fn sample(&self, frame: &Frame) -> Vec<f64> {
-        self.probes
-            .iter()
-            .map(|probe| {
-                let value = match probe {
-                    Probe::Pressure { point, .. } => shepard_pressure(frame, &self.kernel, self.planar(*point)),
-                    Probe::WaterHeight { x, z, .. } => {
-                        let z = if self.dimensions == 2 { 0.0 } else { *z };
-                        water_height(frame, &self.kernel, [*x, z], self.vertical, self.spacing)
+        let work = frame.position.len() * self.probes.len();
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(self.probes.len());
+        if work < PARALLEL_WORK || threads < 2 {
+            return self.probes.iter().map(|probe| self.value(probe, frame)).collect();
+        }
+        let mut values = vec![0.0; self.probes.len()];
+        std::thread::scope(|scope| {
+            let chunk = self.probes.len().div_ceil(threads);
+            for (probes, out) in self.probes.chunks(chunk).zip(values.chunks_mut(chunk)) {
+                scope.spawn(move || {
+                    for (probe, value) in probes.iter().zip(out) {
+                        *value = self.value(probe, frame);
                     }
-                    Probe::SurgeFront { .. } => surge_front(frame, self.spacing, self.dimensions),
-                    Probe::KineticEnergy { .. } => kinetic_energy(frame),
-                };
-                if value.is_finite() { value } else { 0.0 }
-            })
-            .collect()
+                });
+            }
+        });
+        values
+    }
+
+    fn value(&self, probe: &Probe, frame: &Frame) -> f64 {
+        let value = match probe {
+            Probe::Pressure { point, .. } => shepard_pressure(frame, &self.kernel, self.planar(*point)),
+            Probe::WaterHeight { x, z, .. } => {
+                let z = if self.dimensions == 2 { 0.0 } else { *z };
+                water_height(frame, &self.kernel, [*x, z], self.vertical, self.spacing)
+            }
+            Probe::SurgeFront { .. } => surge_front(frame, self.spacing, self.dimensions),
+            Probe::KineticEnergy { .. } => kinetic_energy(frame),
+        };
+        if value.is_finite() { value } else { 0.0 }
     }
 
     /// A 2D scene ignores z: its particles all lie at z = 0.

@@ -133,3 +133,27 @@ fn a_series_writes_one_column_per_probe() {
     assert_eq!(series.column("front").unwrap(), vec![(0.0, 2.0), (0.01, 2.5)]);
     assert!(series.column("nope").is_none());
 }
+
+#[test]
+fn a_large_frame_is_sampled_on_several_threads_to_the_same_values() {
+    let (mut rng, seed) = seeded();
+    // 400 x 150 particles, 24 probes: over PARALLEL_WORK, so the probes share threads
+    let frame = tank(&mut rng, 400, 150, DP);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_2d.ron");
+    let scene = crate::scene::load_scene(&path).unwrap();
+    let probes: Vec<Probe> = (0..24)
+        .map(|k| {
+            let x = (k as f64 + 0.5) * 400.0 * DP / 24.0;
+            match k % 3 {
+                0 => Probe::Pressure { name: format!("p{k}"), point: [x, rng.random_range(0.0..150.0 * DP), 0.0] },
+                1 => Probe::WaterHeight { name: format!("h{k}"), x, z: 0.0 },
+                _ => Probe::KineticEnergy { name: format!("e{k}") },
+            }
+        })
+        .collect();
+    let set = ProbeSet::with_probes(&scene, probes.clone());
+    assert!(frame.position.len() * probes.len() >= PARALLEL_WORK);
+    let serial: Vec<f64> = probes.iter().map(|probe| set.value(probe, &frame)).collect();
+    assert_eq!(set.sample(&frame), serial, "seed {seed}");
+    assert!(serial.iter().filter(|v| **v > 0.0).count() >= 20, "seed {seed}: {serial:?}");
+}
