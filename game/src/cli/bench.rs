@@ -20,12 +20,12 @@ use crate::sph::{Simulation, SolverStats, Stage, StageTimings, Tuning};
 pub enum SearchChoice {
     /// The thesis's octant search with stored lists.
     OctantMap,
-    /// The cell list, cells numbered x fastest.
+    /// The cell list, cells one support radius wide (`cell_width: SupportRadius`), numbered x fastest.
     CellList,
-    /// The cell list, cells in Morton order.
+    /// The cell list, cells one support radius wide in Morton order.
     CellListMorton,
-    /// The cell list with the density rate and forces in one pass
-    /// (`interaction: Fused`; continuity density).
+    /// The cell list (cells one support radius wide) with the density rate
+    /// and forces in one pass (`interaction: Fused`; continuity density).
     CellListFused,
     /// The cell list, cells half the support radius wide (`cell_width: HalfSupportRadius`).
     CellListHalf,
