@@ -67,12 +67,13 @@ fn planar(mut scene: Scene) -> Scene {
 }
 
 /// The searches every kernel is tested over: the thesis's octant map, and
-/// the cell list with either cell order and, in index order, either cell width.
-const SEARCHES: [(NeighbourSearch, CellOrder, CellWidth); 4] = [
+/// the cell list with either cell order and either cell width.
+const SEARCHES: [(NeighbourSearch, CellOrder, CellWidth); 5] = [
     (NeighbourSearch::OctantMap, CellOrder::Index, CellWidth::SupportRadius),
     (NeighbourSearch::CellList, CellOrder::Index, CellWidth::SupportRadius),
     (NeighbourSearch::CellList, CellOrder::Morton, CellWidth::SupportRadius),
     (NeighbourSearch::CellList, CellOrder::Index, CellWidth::HalfSupportRadius),
+    (NeighbourSearch::CellList, CellOrder::Morton, CellWidth::HalfSupportRadius),
 ];
 
 /// `scene` with a search (the cell list stores no lists, so it has no cap).
