@@ -143,8 +143,8 @@ pub enum CellOrder {
 #[serde(deny_unknown_fields)]
 pub enum CellWidth {
     /// Half the support radius in 3D, the support radius in 2D: in 3D half
-    /// cells took a quarter to a third off the step on an H100 and a sixth
-    /// on PoCL; in 2D they gained nothing (BENCHMARKS.md). Whole cells in
+    /// cells took 9 to 34% off the step on an H100 from 130k particles up
+    /// and 17% on PoCL at 16k; in 2D they gained nothing (BENCHMARKS.md). Whole cells in
     /// 3D too where half ones would make a grid too large to build
     /// (`Grid::new`).
     #[default]
