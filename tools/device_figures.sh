@@ -24,7 +24,8 @@
 #   one-factor variants, and older binaries (BISECT) on their own scenes.
 # PART `spheric-finest`: SPHERIC test 2 at 0.006 m to t = 1.4 s with its probes.
 # PART `moving`: sph validate sloshing and wave-maker, piston and flap (the moving tank, the
-#   paddle and its sponge layer) at their full plans.
+#   paddle and its sponge layer) at their full plans, and the piston again
+#   with the flume's candidate physics (no viscosity, c0 = 30 m/s).
 # PART `ranks`: mpirun over 1, 2, 4 and 8 GPUs (strong and weak scaling;
 #   a binary built with `--features mpi`, Open MPI on the machine).
 # PART `baseline`: the bench commands an older binary (before `--searches`)
@@ -139,6 +140,13 @@ moving)
     step validate_sloshing validate sloshing --device "$device" --out "$out/validate"
     step validate_wave_maker validate wave-maker --device "$device" --out "$out/validate"
     step validate_wave_maker_flap validate wave-maker --paddle flap --device "$device" --out "$out/validate"
+    # the candidate for the shipped flume (docs/VALIDATION.md 9.2): no
+    # artificial viscosity and c0 = 30 m/s, -0.9 to -4.9% at h/dp 20 on PoCL
+    mkdir -p "$out/inviscid"
+    sed 's/viscosity: Artificial(alpha: 0.02),/viscosity: None,/; s/speed_of_sound: 15.0,/speed_of_sound: 30.0,/' \
+        data/scenes/wave_maker_2d.ron > "$out/inviscid/wave_maker_2d.ron"
+    step validate_wave_maker_inviscid validate wave-maker --scenes "$out/inviscid" --device "$device" \
+        --out "$out/validate_inviscid"
     ;;
 bodies)
     step bench_bodies bench --device "$device" --scene data/scenes/wave_maker_2d.ron --sizes 100000,1000000 \
