@@ -34,22 +34,24 @@ pub enum SearchChoice {
 }
 
 impl SearchChoice {
+    /// The search, cell order, passes and cell width this choice times.
+    fn settings(self) -> (NeighbourSearch, CellOrder, Interaction, CellWidth) {
+        use CellWidth::{HalfSupportRadius as Half, SupportRadius as Whole};
+        use Interaction::{Fused, Separate};
+        use NeighbourSearch::{CellList, OctantMap};
+        match self {
+            SearchChoice::OctantMap => (OctantMap, CellOrder::Index, Separate, Whole),
+            SearchChoice::CellList => (CellList, CellOrder::Index, Separate, Whole),
+            SearchChoice::CellListMorton => (CellList, CellOrder::Morton, Separate, Whole),
+            SearchChoice::CellListFused => (CellList, CellOrder::Index, Fused, Whole),
+            SearchChoice::CellListHalf => (CellList, CellOrder::Index, Separate, Half),
+            SearchChoice::CellListFusedHalf => (CellList, CellOrder::Index, Fused, Half),
+        }
+    }
+
     fn apply(self, scene: &mut Scene) {
-        let (search, order, interaction) = match self {
-            SearchChoice::OctantMap => (NeighbourSearch::OctantMap, CellOrder::Index, Interaction::Separate),
-            SearchChoice::CellList | SearchChoice::CellListHalf => {
-                (NeighbourSearch::CellList, CellOrder::Index, Interaction::Separate)
-            }
-            SearchChoice::CellListMorton => (NeighbourSearch::CellList, CellOrder::Morton, Interaction::Separate),
-            SearchChoice::CellListFused | SearchChoice::CellListFusedHalf => {
-                (NeighbourSearch::CellList, CellOrder::Index, Interaction::Fused)
-            }
-        };
-        let half = matches!(self, SearchChoice::CellListHalf | SearchChoice::CellListFusedHalf);
-        scene.physics.neighbour_search = search;
-        scene.physics.cell_order = order;
-        scene.physics.interaction = interaction;
-        scene.physics.cell_width = if half { CellWidth::HalfSupportRadius } else { CellWidth::SupportRadius };
+        let physics = &mut scene.physics;
+        (physics.neighbour_search, physics.cell_order, physics.interaction, physics.cell_width) = self.settings();
     }
 
     fn of(scene: &Scene) -> Self {
@@ -248,18 +250,14 @@ fn configure(scene: &mut Scene, search: SearchChoice, args: &BenchArgs) {
     if let Some(k) = args.smoothing {
         scene.physics.smoothing_length = SmoothingLength::Spacings(k);
     }
-    scene.physics.neighbours_to_find = match search {
-        SearchChoice::OctantMap => {
+    scene.physics.neighbours_to_find = match search.settings().0 {
+        NeighbourSearch::OctantMap => {
             let support = scene.support_radius() / scene.spacing;
             let lattice = lattice_neighbours(scene.dimensions as usize, support) as f64;
             // room for the compression of an impact (1.2 times the lattice overflowed in SPHERIC test 2)
             Some(args.neighbours.unwrap_or(((1.6 * lattice / 8.0).ceil() * 8.0) as u32))
         }
-        SearchChoice::CellList
-        | SearchChoice::CellListMorton
-        | SearchChoice::CellListFused
-        | SearchChoice::CellListHalf
-        | SearchChoice::CellListFusedHalf => None,
+        NeighbourSearch::CellList => None,
     };
 }
 

@@ -16,11 +16,11 @@ pub use water_height::water_height;
 use crate::scene::{Probe, Scene};
 use crate::sph::{Frame, SmoothingKernel, surge_front};
 
-/// What a frame needs to be probed: the scene's kernel and geometry.
 /// Particles times probes below which a sample is taken on one thread
 /// (starting threads costs more than it saves on a small frame).
 const PARALLEL_WORK: usize = 1 << 20;
 
+/// What a frame needs to be probed: the scene's kernel and geometry.
 #[derive(Clone, Debug)]
 pub struct ProbeSet {
     probes: Vec<Probe>,
