@@ -17,6 +17,8 @@
 #   their front errors; the DFSPH bench with its iterations per step.
 # PART `bodies`: the cost of moving boundary particles each step (the
 #   `bodies` column of sph bench) on the wave maker at about 1M particles.
+# PART `dfsph-front`: the 2D DFSPH dam break at a/dp 100, fresh and in the
+#   validation's sequence (its front, issue 18).
 # PART `dfsph-onset`: the 3D DFSPH dam break at four spacings down to 1M
 #   fluid particles, and at 1M with a tighter tolerance, more iterations or a
 #   smaller CFL number (issue 18: where it goes unstable).
@@ -85,6 +87,14 @@ dfsph)
     step validate_dam_break validate dam-break --device "$device" --out "$out/validate_dfsph"
     step bench_dfsph bench --device "$device" --scene data/scenes/dam_break_3d_dfsph.ron --sizes 130000,1000000 \
         --steps 20 --warmup 5 --searches cell-list,octant-map --csv "$out/bench_dfsph.csv"
+    ;;
+dfsph-front)
+    # The 2D DFSPH dam break at a/dp 100 (issue 18: its front is 36-49% off on
+    # the H100 and 16% on PoCL): a fresh run to T = 6 with its front probe,
+    # then the validation's run of the same rung after the other models'.
+    step dfsph_front_fresh run data/scenes/dam_break_2d_dfsph.ron --device "$device" --spacing 0.005 --until 0.96 \
+        --overwrite --out "$out/dfsph_front_fresh"
+    step dfsph_front_validate validate dam-break --device "$device" --resolutions 100 --out "$out/validate_100"
     ;;
 dfsph-onset)
     # Where the 3D DFSPH dam break stops being stable as the spacing falls,
@@ -185,7 +195,7 @@ ranks)
     done
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, ranks or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, ranks or baseline" >&2
     exit 1
     ;;
 esac
