@@ -43,6 +43,10 @@ pub struct Snapshot {
     pub state: ParticleState,
     pub record: Buffer<StepRecord>,
     pub density_rate: Option<Buffer<f32>>,
+    /// DFSPH's stiffness carried per particle id (its warm start): a
+    /// retried step starts from the last kept step's, not from the failed
+    /// attempt's.
+    pub carried_stiffness: Option<Buffer<f32>>,
 }
 
 /// The names of the arguments bound to the fluid state, which follow it
@@ -125,8 +129,10 @@ impl BufferPlan {
         let shift = if self.shifting { n } else { 1 } * f4;
         // the density rate (and its snapshot) and the predicted pressure
         let fused = if self.fused { n * if self.snapshot { 3 } else { 2 } } else { 2 } * 4;
-        // the factor, the stiffness and its total, two carried per particle id, the groups' errors
-        let dfsph = if self.dfsph { 5 * n + self.health_groups as u64 } else { 5 } * 4;
+        // the factor, the stiffness and its total, two carried per particle id (and their
+        // snapshot), the groups' errors
+        let carried = if self.snapshot { 4 } else { 2 };
+        let dfsph = if self.dfsph { (3 + carried) * n + self.health_groups as u64 } else { 5 } * 4;
         // rest positions, rest wall sites, velocities; bodies, keys, indices; the rest boxes
         let nb = if self.moving { self.counts.boundary.max(1) as u64 } else { 1 };
         let no = if self.moving { (2 * self.counts.obstacles).max(1) as u64 } else { 1 };
@@ -292,6 +298,7 @@ impl Buffers {
             state: ParticleState::new(queue, n)?,
             record: buffer(queue, 1)?,
             density_rate: self.plan.fused.then(|| buffer(queue, n)).transpose()?,
+            carried_stiffness: self.plan.dfsph.then(|| buffer(queue, 2 * n)).transpose()?,
         })
     }
 
@@ -397,7 +404,12 @@ impl Buffers {
             + bytes(&self.motion)
             + bytes(&self.motion_table)
             + bytes(&self.damping)
-            + snapshot.map_or(0, |s| state(&s.state) + bytes(&s.record) + s.density_rate.as_ref().map_or(0, bytes))
+            + snapshot.map_or(0, |s| {
+                state(&s.state)
+                    + bytes(&s.record)
+                    + s.density_rate.as_ref().map_or(0, bytes)
+                    + s.carried_stiffness.as_ref().map_or(0, bytes)
+            })
     }
 }
 

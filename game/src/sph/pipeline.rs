@@ -679,12 +679,16 @@ impl Pipeline {
     /// Copies, on the device, what `integrate` changes and the next sort
     /// permutes: positions, velocities, particle ids and, with the
     /// continuity equation, the carried density (summation recomputes it);
-    /// and the record.
+    /// DFSPH's carried stiffness; and the record.
     pub fn save_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
         copy_state(&mut self.launcher, &self.buffers.state, &snapshot.state, self.model.density)?;
         if let Some(rate) = &snapshot.density_rate {
             let copy = self.buffers.density_rate.copy(rate, None, None);
             self.launcher.buffer(Stage::Snapshot, copy, "saving the density rate")?;
+        }
+        if let Some(stiffness) = &snapshot.carried_stiffness {
+            let copy = self.buffers.carried_stiffness.copy(stiffness, None, None);
+            self.launcher.buffer(Stage::Snapshot, copy, "saving the carried stiffness")?;
         }
         let copy = self.buffers.record.copy(&snapshot.record, None, None);
         self.launcher.buffer(Stage::Snapshot, copy, "saving the record")
@@ -699,6 +703,10 @@ impl Pipeline {
         if let Some(rate) = &snapshot.density_rate {
             let copy = rate.copy(&self.buffers.density_rate, None, None);
             self.launcher.buffer(Stage::Snapshot, copy, "restoring the density rate")?;
+        }
+        if let Some(stiffness) = &snapshot.carried_stiffness {
+            let copy = stiffness.copy(&self.buffers.carried_stiffness, None, None);
+            self.launcher.buffer(Stage::Snapshot, copy, "restoring the carried stiffness")?;
         }
         let copy = snapshot.record.copy(&self.buffers.record, None, None);
         self.launcher.buffer(Stage::Snapshot, copy, "restoring the record")

@@ -1199,6 +1199,33 @@ fn dfsph_cases(rng: &mut StdRng, seed: u64) -> Vec<DfsphCase> {
 }
 
 #[test]
+fn a_restored_snapshot_puts_back_dfsphs_carried_stiffness() {
+    // a retried step warm-starts from the last kept step's stiffness, not
+    // from the failed attempt's (which a diverging solve may have inflated)
+    let (mut rng, seed) = seeded();
+    let case = dfsph_cases(&mut rng, seed).swap_remove(0);
+    let DfsphCase { label, mut placed, .. } = case;
+    let pipeline = &mut placed.pipeline;
+    let mut state = pipeline.carried().unwrap();
+    for k in state.carried_stiffness.iter_mut() {
+        *k = rng.random_range(0.0..50.0);
+    }
+    pipeline.restore_carried(&state).unwrap();
+    pipeline.write_record(&record_with_dt(2e-3)).unwrap();
+    let snapshot = pipeline.new_snapshot().unwrap();
+    pipeline.save_state(&snapshot).unwrap();
+    for _ in 0..2 {
+        pipeline.integrate().unwrap();
+        pipeline.find_neighbours(true).unwrap();
+        pipeline.compute_forces(true).unwrap();
+    }
+    let solved = pipeline.read(|b| &b.carried_stiffness).unwrap();
+    assert_ne!(solved, state.carried_stiffness, "{label}: the solves kept nothing");
+    pipeline.restore_state(&snapshot).unwrap();
+    assert_eq!(pipeline.read(|b| &b.carried_stiffness).unwrap(), state.carried_stiffness, "{label}");
+}
+
+#[test]
 fn dfsph_divergence_solve_warm_starts_where_the_flow_compresses_and_leaves_particles_short_of_neighbours_alone() {
     let (mut rng, seed) = seeded();
     for case in dfsph_cases(&mut rng, seed) {
