@@ -19,6 +19,8 @@
 #   `bodies` column of sph bench) on the wave maker at about 1M particles.
 # PART `dfsph-front`: the 2D DFSPH dam break at a/dp 100, fresh and in the
 #   validation's sequence (its front, issue 18).
+# PART `dfsph-numerics`: the same to T = 1 built three ways (SPH_CL_OPTIONS):
+#   as is, -cl-opt-disable, correctly rounded division and sqrt.
 # PART `dfsph-onset`: the 3D DFSPH dam break at four spacings down to 1M
 #   fluid particles, and at 1M with a tighter tolerance, more iterations or a
 #   smaller CFL number (issue 18: where it goes unstable).
@@ -28,6 +30,8 @@
 # PART `moving`: sph validate sloshing and wave-maker, piston and flap (the moving tank, the
 #   paddle and its sponge layer) at their full plans, and the piston again
 #   with the flume's candidate physics (no viscosity, c0 = 30 m/s).
+# PART `flume`: the piston with the flume's candidate physics at h/dp
+#   40, and the flap at h/dp 40 (the end of `moving`, in a call of its own).
 # PART `ranks`: mpirun over 1, 2, 4 and 8 GPUs (strong and weak scaling;
 #   a binary built with `--features mpi`, Open MPI on the machine).
 # PART `baseline`: the bench commands an older binary (before `--searches`)
@@ -96,6 +100,19 @@ dfsph-front)
         --overwrite --out "$out/dfsph_front_fresh"
     step dfsph_front_validate validate dam-break --device "$device" --resolutions 100 --out "$out/validate_100"
     ;;
+dfsph-numerics)
+    # The 2D DFSPH dam break at a/dp 100 to T = 1 (t = 0.16 s), frames every
+    # 0.04 s, as the device's compiler builds it and without its
+    # optimisations or with correctly rounded division and sqrt (issue 18:
+    # its front leads PoCL's by 0.26 a at T = 0.5, fresh or not).
+    i=0
+    for o in "" -cl-opt-disable -cl-fp32-correctly-rounded-divide-sqrt; do
+        i=$((i + 1))
+        echo "    SPH_CL_OPTIONS=$o"
+        SPH_CL_OPTIONS="$o" step "dfsph_numerics_$i" run data/scenes/dam_break_2d_dfsph.ron --device "$device" \
+            --spacing 0.005 --until 0.16 --every 0.04 --overwrite --out "$out/dfsph_numerics_$i"
+    done
+    ;;
 dfsph-onset)
     # Where the 3D DFSPH dam break stops being stable as the spacing falls,
     # and whether a tighter tolerance, more iterations or a smaller step
@@ -158,6 +175,17 @@ moving)
     step validate_wave_maker_inviscid validate wave-maker --scenes "$out/inviscid" --device "$device" \
         --out "$out/validate_inviscid"
     ;;
+flume)
+    # The flume's candidate physics (as in `moving`) at h/dp 40 (PoCL has 20), and
+    # the flap at h/dp 40: what `moving` leaves when a call cuts it short.
+    mkdir -p "$out/inviscid"
+    sed 's/viscosity: Artificial(alpha: 0.02),/viscosity: None,/; s/speed_of_sound: 15.0,/speed_of_sound: 30.0,/' \
+        data/scenes/wave_maker_2d.ron > "$out/inviscid/wave_maker_2d.ron"
+    step validate_wave_maker_inviscid validate wave-maker --scenes "$out/inviscid" --resolutions 40 \
+        --device "$device" --out "$out/validate_inviscid"
+    step validate_wave_maker_flap_40 validate wave-maker --paddle flap --resolutions 40 --device "$device" \
+        --out "$out/validate"
+    ;;
 bodies)
     step bench_bodies bench --device "$device" --scene data/scenes/wave_maker_2d.ron --sizes 100000,1000000 \
         --steps 20 --warmup 5 --searches cell-list --csv "$out/bench_bodies.csv"
@@ -195,7 +223,7 @@ ranks)
     done
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, ranks or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-numerics, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, flume, ranks or baseline" >&2
     exit 1
     ;;
 esac

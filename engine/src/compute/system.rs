@@ -59,7 +59,9 @@ impl OpenCLSystem {
     /// Builds a program from one or more sources (concatenated in order)
     /// with the given definitions, keeping the kernels' argument names
     /// (`-cl-kernel-arg-info`). A failed build returns the compiler's log
-    /// and the names of the sources.
+    /// and the names of the sources. Options in the environment variable
+    /// `SPH_CL_OPTIONS` are added to every build (e.g. `-cl-opt-disable`, to
+    /// tell a device's compiler from its numerics).
     pub fn build_program(&self, sources: &[KernelSource], defines: &Defines) -> Result<Program, ComputeError> {
         let name = sources.iter().map(|s| s.name).collect::<Vec<_>>().join(" + ");
         let mut builder = Program::builder();
@@ -67,7 +69,8 @@ impl OpenCLSystem {
             // A #line directive keeps the compiler's line numbers those of the file.
             builder.src(format!("#line 1 \"{}\"\n{}\n", source.name, source.text));
         }
-        builder.devices(self.entry.device).cmplr_opt(format!("-cl-kernel-arg-info {}", defines.options()));
+        let extra = std::env::var("SPH_CL_OPTIONS").unwrap_or_default();
+        builder.devices(self.entry.device).cmplr_opt(format!("-cl-kernel-arg-info {} {extra}", defines.options()));
         builder.build(&self.context).map_err(|e| ComputeError::Build {
             program: name,
             device: self.entry.label(),
