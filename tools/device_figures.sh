@@ -32,6 +32,7 @@
 #   with the flume's candidate physics (no viscosity, c0 = 30 m/s).
 # PART `flume`: the piston with the flume's candidate physics at h/dp
 #   40, and the flap at h/dp 40 (the end of `moving`, in a call of its own).
+# PART `flume-flap`: the flap with the candidate physics at h/dp 20 and 40.
 # PART `ranks`: mpirun over 1, 2, 4 and 8 GPUs (strong and weak scaling;
 #   a binary built with `--features mpi`, Open MPI on the machine).
 # PART `baseline`: the bench commands an older binary (before `--searches`)
@@ -186,6 +187,15 @@ flume)
     step validate_wave_maker_flap_40 validate wave-maker --paddle flap --resolutions 40 --device "$device" \
         --out "$out/validate"
     ;;
+flume-flap)
+    # The flap with the flume's candidate physics at h/dp 20 and 40, which
+    # decides whether the shipped flume changes (the piston's ran in `flume`).
+    mkdir -p "$out/inviscid"
+    sed 's/viscosity: Artificial(alpha: 0.02),/viscosity: None,/; s/speed_of_sound: 15.0,/speed_of_sound: 30.0,/' \
+        data/scenes/wave_maker_2d.ron > "$out/inviscid/wave_maker_2d.ron"
+    step validate_wave_maker_flap_inviscid validate wave-maker --paddle flap --scenes "$out/inviscid" \
+        --resolutions 20,40 --device "$device" --out "$out/validate_inviscid"
+    ;;
 bodies)
     step bench_bodies bench --device "$device" --scene data/scenes/wave_maker_2d.ron --sizes 100000,1000000 \
         --steps 20 --warmup 5 --searches cell-list --csv "$out/bench_bodies.csv"
@@ -223,7 +233,7 @@ ranks)
     done
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-numerics, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, flume, ranks or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-numerics, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, flume, flume-flap, ranks or baseline" >&2
     exit 1
     ;;
 esac
