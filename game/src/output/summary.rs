@@ -25,6 +25,10 @@ pub enum Outcome {
         #[serde(skip_serializing_if = "Option::is_none")]
         worst_particle: Option<WorstParticle>,
         retries: u32,
+        /// What failed the batch whose retries led here, where it differs
+        /// (`Instability::halvings_began_with`).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        halvings_began_with: Option<String>,
     },
     /// Stopped by SIGINT or SIGTERM at `step` (`time` s); the outputs hold
     /// the state it reached, which passed the watch.
@@ -65,6 +69,7 @@ impl Outcome {
                 cause: i.cause.to_string(),
                 worst_particle: i.worst.clone(),
                 retries: i.retries,
+                halvings_began_with: i.halvings_began_with.as_ref().map(|c| c.to_string()),
             },
             None if retries > 0 => Outcome::Recovered { retries },
             None => Outcome::Stable,
@@ -197,6 +202,7 @@ mod tests {
             cause: Cause::NonFinite { particles: 4 },
             worst: Some(WorstParticle { id: 7, position: None, quantity: Quantity::Velocity, value: None }),
             retries: 6,
+            halvings_began_with: None,
         };
         assert_eq!(
             json(&Outcome::new(Some(&failure), 6)),
@@ -205,5 +211,18 @@ mod tests {
         // no null where there is no worst particle
         failure.worst = None;
         assert!(!json(&Outcome::new(Some(&failure), 6)).contains("null"));
+        // the cause that began the halvings, where it differs
+        failure.halvings_began_with = Some(Cause::Escaped { particles: 2 });
+        let text = json(&Outcome::new(Some(&failure), 6));
+        assert!(
+            text.ends_with(
+                r#","retries":6,"halvings_began_with":"2 fluid particles left the domain (through a wall)"}"#
+            ),
+            "{text}"
+        );
+        assert!(
+            failure.to_string().ends_with("(after 6 retries with a halved time step, which began with: 2 fluid particles left the domain (through a wall))"),
+            "{failure}"
+        );
     }
 }

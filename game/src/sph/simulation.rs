@@ -137,6 +137,9 @@ pub struct Simulation {
     snapshot: Option<Snapshot>,
     backoff: Backoff,
     retries: u32,
+    /// What failed the batch that began the current halvings (the report of
+    /// a failure they end in names it).
+    halvings_began_with: Option<super::Cause>,
     batching: Batching,
     /// The instability the simulation stopped at: its state is the failed one.
     failure: Option<Box<Instability>>,
@@ -188,6 +191,7 @@ impl Simulation {
             snapshot,
             backoff: Backoff::default(),
             retries: 0,
+            halvings_began_with: None,
             batching,
             failure: None,
             solver: model_dfsph.then(SolverStats::default),
@@ -276,6 +280,7 @@ impl Simulation {
             return Err(self.fail(&record)?);
         };
         // back to the batch's start, to step on one step at a time with dt halved
+        self.halvings_began_with = self.watch.cause_of(&record);
         self.pipeline.restore_state(snapshot)?;
         examine(&mut self.pipeline, false)?;
         self.retries += 1;
@@ -353,7 +358,15 @@ impl Simulation {
         let density = self.pipeline.read_fluid(|b| &b.state.density)?;
         let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
         let worst = self.watch.worst_particle(&cause, &particles, &acceleration, &density, &pressure);
-        Ok(Box::new(Instability { step: self.steps, time: self.time, cause, worst, retries: self.retries }))
+        let halvings_began_with = self.halvings_began_with.clone().filter(|first| *first != cause);
+        Ok(Box::new(Instability {
+            step: self.steps,
+            time: self.time,
+            cause,
+            worst,
+            retries: self.retries,
+            halvings_began_with,
+        }))
     }
 
     pub fn scene(&self) -> &Scene {

@@ -169,6 +169,10 @@ pub struct Instability {
     pub worst: Option<WorstParticle>,
     /// Retries with a halved time step over the whole run, this step's included.
     pub retries: u32,
+    /// What failed the batch whose retries led to this failure, where it is
+    /// not `cause` (an unconverged DFSPH solve, say, whose steps halved
+    /// until the energy grew): the report names where the trouble began.
+    pub halvings_began_with: Option<Cause>,
 }
 
 impl fmt::Display for Instability {
@@ -178,7 +182,11 @@ impl fmt::Display for Instability {
             write!(f, "; worst: {worst}")?;
         }
         if self.retries > 0 {
-            write!(f, " (after {} retries with a halved time step)", self.retries)?;
+            write!(f, " (after {} retries with a halved time step", self.retries)?;
+            if let Some(first) = &self.halvings_began_with {
+                write!(f, ", which began with: {first}")?;
+            }
+            write!(f, ")")?;
         }
         Ok(())
     }

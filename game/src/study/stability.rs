@@ -258,6 +258,7 @@ mod tests {
                     cause: String::new(),
                     worst_particle: None,
                     retries: 0,
+                    halvings_began_with: None,
                 }
             };
             Ok(StabilityCell {

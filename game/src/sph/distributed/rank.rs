@@ -347,7 +347,14 @@ impl<T: Transport> Rank<T> {
         match self.watch.check(&self.health) {
             None => Ok(()),
             Some(cause) => {
-                let instability = Instability { step: self.steps, time: self.time, cause, worst: None, retries: 0 };
+                let instability = Instability {
+                    step: self.steps,
+                    time: self.time,
+                    cause,
+                    worst: None,
+                    retries: 0,
+                    halvings_began_with: None,
+                };
                 Err(SimulationError::Unstable(Box::new(instability)).into())
             }
         }
