@@ -28,11 +28,9 @@
 #   one-factor variants, and older binaries (BISECT) on their own scenes.
 # PART `spheric-finest`: SPHERIC test 2 at 0.006 m to t = 1.4 s with its probes.
 # PART `moving`: sph validate sloshing and wave-maker, piston and flap (the moving tank, the
-#   paddle and its sponge layer) at their full plans, and the piston again
-#   with the flume's candidate physics (no viscosity, c0 = 30 m/s).
-# PART `flume`: the piston with the flume's candidate physics at h/dp
-#   40, and the flap at h/dp 40 (the end of `moving`, in a call of its own).
-# PART `flume-flap`: the flap with the candidate physics at h/dp 20 and 40.
+#   paddle and its sponge layer) at their full plans.
+# PART `flume-flap`: the flap at h/dp 20 and 40 with the flume's physics of
+#   2026-12-25 (no viscosity, c0 = 30 m/s).
 # PART `ranks`: mpirun over 1, 2, 4 and 8 GPUs (strong and weak scaling;
 #   a binary built with `--features mpi`, Open MPI on the machine).
 # PART `baseline`: the bench commands an older binary (before `--searches`)
@@ -168,33 +166,12 @@ moving)
     step validate_sloshing validate sloshing --device "$device" --out "$out/validate"
     step validate_wave_maker validate wave-maker --device "$device" --out "$out/validate"
     step validate_wave_maker_flap validate wave-maker --paddle flap --device "$device" --out "$out/validate"
-    # the candidate for the shipped flume (docs/VALIDATION.md 9.2): no
-    # artificial viscosity and c0 = 30 m/s, -0.9 to -4.9% at h/dp 20 on PoCL
-    mkdir -p "$out/inviscid"
-    sed 's/viscosity: Artificial(alpha: 0.02),/viscosity: None,/; s/speed_of_sound: 15.0,/speed_of_sound: 30.0,/' \
-        data/scenes/wave_maker_2d.ron > "$out/inviscid/wave_maker_2d.ron"
-    step validate_wave_maker_inviscid validate wave-maker --scenes "$out/inviscid" --device "$device" \
-        --out "$out/validate_inviscid"
-    ;;
-flume)
-    # The flume's candidate physics (as in `moving`) at h/dp 40 (PoCL has 20), and
-    # the flap at h/dp 40: what `moving` leaves when a call cuts it short.
-    mkdir -p "$out/inviscid"
-    sed 's/viscosity: Artificial(alpha: 0.02),/viscosity: None,/; s/speed_of_sound: 15.0,/speed_of_sound: 30.0,/' \
-        data/scenes/wave_maker_2d.ron > "$out/inviscid/wave_maker_2d.ron"
-    step validate_wave_maker_inviscid validate wave-maker --scenes "$out/inviscid" --resolutions 40 \
-        --device "$device" --out "$out/validate_inviscid"
-    step validate_wave_maker_flap_40 validate wave-maker --paddle flap --resolutions 40 --device "$device" \
-        --out "$out/validate"
     ;;
 flume-flap)
-    # The flap with the flume's candidate physics at h/dp 20 and 40, which
-    # decides whether the shipped flume changes (the piston's ran in `flume`).
-    mkdir -p "$out/inviscid"
-    sed 's/viscosity: Artificial(alpha: 0.02),/viscosity: None,/; s/speed_of_sound: 15.0,/speed_of_sound: 30.0,/' \
-        data/scenes/wave_maker_2d.ron > "$out/inviscid/wave_maker_2d.ron"
-    step validate_wave_maker_flap_inviscid validate wave-maker --paddle flap --scenes "$out/inviscid" \
-        --resolutions 20,40 --device "$device" --out "$out/validate_inviscid"
+    # The flap at h/dp 20 and 40 with the flume's physics of 2026-12-25 (no
+    # viscosity, c0 = 30 m/s; h/dp 40 with the old physics: VALIDATION 9.4).
+    step validate_wave_maker_flap_inviscid validate wave-maker --paddle flap --resolutions 20,40 \
+        --device "$device" --out "$out/validate_inviscid"
     ;;
 bodies)
     step bench_bodies bench --device "$device" --scene data/scenes/wave_maker_2d.ron --sizes 100000,1000000 \
@@ -233,7 +210,7 @@ ranks)
     done
     ;;
 *)
-    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-numerics, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, flume, flume-flap, ranks or baseline" >&2
+    echo "PART must be speed, scaling, render, studies, validate, convergence, dfsph, dfsph-front, dfsph-numerics, dfsph-onset, spheric-onset, spheric-finest, bodies, moving, flume-flap, ranks or baseline" >&2
     exit 1
     ;;
 esac

@@ -110,9 +110,10 @@ fn a_piston_paddle_makes_waves_of_its_period_near_biesels_height() {
     let w = 2.0 * std::f64::consts::PI / r.period;
     let fitted = metrics::fitted_frequency(&late, 0.8 * w, 1.2 * w);
     assert!((fitted / w - 1.0).abs() < 0.02, "waves at {fitted} rad/s, the paddle at {w}");
-    // H/S is 24% under Biesel at this resolution (4 periods, `sph validate
-    // wave-maker --quick`) and 2.7% under at h/dp = 20 (VALIDATION.md): the
-    // waves are one spacing high here and lose a fifth of it in half a wavelength
+    // H/S is 16% under Biesel at this resolution (4 periods, `sph validate
+    // wave-maker --resolutions 10`) and 0.9% under at h/dp = 20 (VALIDATION.md
+    // 9.2): the waves are one spacing high here and lose an eighth of it in half
+    // a wavelength
     assert!(r.error.abs() < 0.3, "H/S = {} against Biesel's {}", r.ratio, r.biesel);
     assert!(r.heights.iter().all(|h| h.2 > 0.5 * 0.02), "{:?}", r.heights);
 }
