@@ -267,7 +267,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
             scene.physics.neighbour_list_length().unwrap_or(0)
         );
     }
-    if sim.retries() > 0 {
+    // an unstable run's line gives its retries itself
+    if sim.retries() > 0 && !matches!(end, End::Unstable(_)) {
         say!("recovered: {} retries of a failed step with a halved time step", sim.retries());
     }
     match &end {
