@@ -121,7 +121,7 @@ dfsph-onset)
         step "onset_$s" run $scene --device "$device" --spacing $s --steps 80 --overwrite --out "$out/onset_$s"
     done
     sed 's/density_tolerance: 0.001/density_tolerance: 0.0001/' $scene > "$out/tight.ron"
-    sed 's/max_iterations: 100/max_iterations: 1000/' $scene > "$out/iterations.ron"
+    sed 's/max_iterations: [0-9]*)/max_iterations: 10000)/' $scene > "$out/iterations.ron"
     for v in tight iterations; do
         step "onset_$v" run "$out/$v.ron" --device "$device" --spacing 0.0063 --steps 80 --overwrite --out "$out/onset_$v"
     done

@@ -358,7 +358,7 @@ impl Simulation {
         let density = self.pipeline.read_fluid(|b| &b.state.density)?;
         let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
         let worst = self.watch.worst_particle(&cause, &particles, &acceleration, &density, &pressure);
-        let halvings_began_with = self.halvings_began_with.clone().filter(|first| *first != cause);
+        let halvings_began_with = self.halvings_began_with.clone().filter(|first| first.check() != cause.check());
         Ok(Box::new(Instability {
             step: self.steps,
             time: self.time,

@@ -343,6 +343,22 @@ fn the_fluid_view_holds_the_frames_particles_in_device_order() {
 #[test]
 fn the_buffers_allocated_are_the_bytes_planned() {
     // what a scene is refused by before allocation is what it then allocates
+    let planned_is_allocated = |scene: &Scene, label: &str| {
+        let sim = Simulation::new(opencl(), scene).unwrap();
+        let (records, rows) = super::Model::motion_records(scene);
+        let counts = Counts {
+            fluid: sim.fluid_count(),
+            boundary: sim.particle_count() - sim.fluid_count(),
+            obstacles: scene.obstacles.len(),
+            motion_records: records.len(),
+            motion_rows: rows.len(),
+            damping_zones: scene.damping.len(),
+        };
+        let planned = BufferPlan::new(sim.model(), counts).device_bytes();
+        let allocated = sim.device_bytes() - sim.pipeline().sort_bytes();
+        assert_eq!(planned, allocated, "{label}");
+        sim
+    };
     for (search, interaction, time_step) in [
         (NeighbourSearch::CellList, Interaction::Separate, TimeStep::Fixed(0.0002)),
         (NeighbourSearch::CellList, Interaction::Fused, TimeStep::Adaptive { cfl: 0.2, max: 0.001 }),
@@ -370,21 +386,13 @@ fn the_buffers_allocated_are_the_bytes_planned() {
             scene.tank_motion = Some(Motion::Table { file: "shake.csv".into(), rows });
             scene.damping = vec![DampingZone { from: [0.3, 0.0, 0.0], to: [0.4, 0.0, 0.0], rate: 5.0 }];
         }
-        let sim = Simulation::new(opencl(), &scene).unwrap();
+        let sim = planned_is_allocated(&scene, &format!("{search:?} {interaction:?} {time_step:?}"));
         assert_eq!(sim.model().moving_bodies, moves);
-        let (records, rows) = super::Model::motion_records(&scene);
-        let counts = Counts {
-            fluid: sim.fluid_count(),
-            boundary: sim.particle_count() - sim.fluid_count(),
-            obstacles: scene.obstacles.len(),
-            motion_records: records.len(),
-            motion_rows: rows.len(),
-            damping_zones: scene.damping.len(),
-        };
-        let planned = BufferPlan::new(sim.model(), counts).device_bytes();
-        let allocated = sim.device_bytes() - sim.pipeline().sort_bytes();
-        assert_eq!(planned, allocated, "{search:?} {interaction:?} {time_step:?}");
     }
+    // DFSPH's buffers, and their retry snapshot (the carried stiffness)
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_2d_dfsph.ron");
+    let dfsph = load_scene(&path).unwrap().at_spacing(0.04).unwrap();
+    assert!(planned_is_allocated(&dfsph, "DFSPH").model().keeps_snapshot());
 }
 
 /// Two 2D blocks of 10 x 10 particles meeting head-on at 5 m/s each, without

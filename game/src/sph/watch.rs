@@ -169,9 +169,11 @@ pub struct Instability {
     pub worst: Option<WorstParticle>,
     /// Retries with a halved time step over the whole run, this step's included.
     pub retries: u32,
-    /// What failed the batch whose retries led to this failure, where it is
-    /// not `cause` (an unconverged DFSPH solve, say, whose steps halved
-    /// until the energy grew): the report names where the trouble began.
+    /// What failed the batch whose retries led to this failure (the
+    /// halvings since then add up, however many steps passed between),
+    /// where its check is another than `cause`'s (an unconverged DFSPH
+    /// solve, say, whose steps halved until the energy grew): the report
+    /// names where the trouble began.
     pub halvings_began_with: Option<Cause>,
 }
 
