@@ -1214,15 +1214,22 @@ fn a_restored_snapshot_puts_back_dfsphs_carried_stiffness() {
     pipeline.write_record(&record_with_dt(2e-3)).unwrap();
     let snapshot = pipeline.new_snapshot().unwrap();
     pipeline.save_state(&snapshot).unwrap();
-    for _ in 0..2 {
-        pipeline.integrate().unwrap();
-        pipeline.find_neighbours(true).unwrap();
-        pipeline.compute_forces(true).unwrap();
-    }
-    let solved = pipeline.read(|b| &b.carried_stiffness).unwrap();
-    assert_ne!(solved, state.carried_stiffness, "{label}: the solves kept nothing");
+    let two_steps = |pipeline: &mut Pipeline| {
+        for _ in 0..2 {
+            pipeline.integrate().unwrap();
+            pipeline.find_neighbours(true).unwrap();
+            pipeline.compute_forces(true).unwrap();
+        }
+        (pipeline.read(|b| &b.carried_stiffness).unwrap(), pipeline.read_state().unwrap().position)
+    };
+    let first = two_steps(pipeline);
+    assert_ne!(first.0, state.carried_stiffness, "{label}: the solves kept nothing");
     pipeline.restore_state(&snapshot).unwrap();
     assert_eq!(pipeline.read(|b| &b.carried_stiffness).unwrap(), state.carried_stiffness, "{label}");
+    // and the steps from it are the steps taken the first time, to the bit
+    pipeline.find_neighbours(false).unwrap();
+    pipeline.compute_forces(false).unwrap();
+    assert_eq!(two_steps(pipeline), first, "{label}: the retried steps");
 }
 
 #[test]
