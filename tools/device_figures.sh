@@ -168,10 +168,11 @@ moving)
     step validate_wave_maker_flap validate wave-maker --paddle flap --device "$device" --out "$out/validate"
     ;;
 flume-flap)
-    # The flap at h/dp 20 and 40 with the flume's physics of 2026-12-25 (no
-    # viscosity, c0 = 30 m/s; h/dp 40 with the old physics: VALIDATION 9.4).
-    step validate_wave_maker_flap_inviscid validate wave-maker --paddle flap --resolutions 20,40 \
-        --device "$device" --out "$out/validate_inviscid"
+    # The flap's two finer rungs of `moving` alone (that call ran out of
+    # time in them), with the flume's physics of 2026-12-25 (no viscosity,
+    # c0 = 30 m/s; h/dp 40 with the old physics: VALIDATION 9.4).
+    step validate_wave_maker_flap_finer validate wave-maker --paddle flap --resolutions 20,40 \
+        --device "$device" --out "$out/validate"
     ;;
 bodies)
     step bench_bodies bench --device "$device" --scene data/scenes/wave_maker_2d.ron --sizes 100000,1000000 \
