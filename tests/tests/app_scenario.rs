@@ -63,7 +63,11 @@ impl Headless {
     }
 
     fn with_setup(setup: AppSetup) -> Self {
-        let app = WaterGame::load(setup).expect("the shipped actors load on PoCL");
+        let mut app = WaterGame::load(setup).expect("the shipped actors load on PoCL");
+        // every event queued before a frame is delivered in it, however busy
+        // the machine: the 2 ms default may run out between two key events
+        // on a loaded CI runner (the budget's own test sets it to zero)
+        app.set_event_budget(Duration::MAX);
         let gl = OpenGLSystem::headless(SIZE.0, SIZE.1).expect("a headless EGL context (Mesa)");
         Self { app, gl }
     }

@@ -315,7 +315,11 @@ mod tests {
         let mut world = World::new();
         let ticker = Ticker { log: log.clone(), frames: EventReader::default() };
         world.spawn(crate::actor::Actor::new("ticker".into(), "t.ron".into()), vec![("Ticker", Box::new(ticker))]);
-        (App::new(world, EventManager::new(), ControlKeys::default(), Recorder { log: log.clone(), frames }), log)
+        let mut app =
+            App::new(world, EventManager::new(), ControlKeys::default(), Recorder { log: log.clone(), frames });
+        // every queued event in its frame, however busy the machine
+        app.set_event_budget(Duration::MAX);
+        (app, log)
     }
 
     #[test]
