@@ -67,12 +67,17 @@ fn memory(scene: &scene::Scene) -> String {
         .map(|&size| format!("{} a {size:.0} GiB device", if gib <= 0.9 * size { "fits" } else { "does not fit" }))
         .collect();
     let dt = scene.expected_time_step();
+    let mib = |bytes: u64| bytes as f64 / (1u64 << 20) as f64;
+    let host = match estimate.snapshot_bytes {
+        0 => String::new(),
+        bytes => format!(" (and {:.1} MiB of host memory for the retry snapshot)", mib(bytes)),
+    };
     format!(
-        "at most {} fluid + {} boundary particles, {:.1} MiB of device memory; {}; time step {dt:.3e} s ({}), \
+        "at most {} fluid + {} boundary particles, {:.1} MiB of device memory{host}; {}; time step {dt:.3e} s ({}), \
          about {:.0} steps per simulated second",
         estimate.counts.fluid,
         estimate.counts.boundary,
-        estimate.bytes as f64 / (1u64 << 20) as f64,
+        mib(estimate.bytes),
         fits.join(", "),
         match scene.physics.time_step {
             scene::TimeStep::Fixed(_) => "fixed",

@@ -36,19 +36,6 @@ impl ParticleState {
     pub const BYTES_PER_PARTICLE: u64 = 16 + 16 + 4 + 4;
 }
 
-/// A copy of the state and the record to go back to when a step fails
-/// (and, with the fused interaction, of the density rate its next
-/// prediction extrapolates with).
-pub struct Snapshot {
-    pub state: ParticleState,
-    pub record: Buffer<StepRecord>,
-    pub density_rate: Option<Buffer<f32>>,
-    /// DFSPH's stiffness carried per particle id (its warm start): a
-    /// retried step starts from the last kept step's, not from the failed
-    /// attempt's.
-    pub carried_stiffness: Option<Buffer<f32>>,
-}
-
 /// The names of the arguments bound to the fluid state, which follow it
 /// when the sort's gather (or the continuity density's update) swaps it
 /// with its twin.
@@ -91,7 +78,6 @@ pub struct BufferPlan {
     /// Work-groups of reduce_health.
     pub health_groups: usize,
     pub shifting: bool,
-    pub snapshot: bool,
     /// The fused interaction's density rate and predicted pressure.
     pub fused: bool,
     /// DFSPH's factor, stiffness and carried stiffness.
@@ -110,29 +96,26 @@ impl BufferPlan {
             list_slots: search.list_slots,
             health_groups: counts.fluid.div_ceil(HEALTH_GROUP).max(1),
             shifting: model.shifting.is_on(),
-            snapshot: model.keeps_snapshot(),
             fused: model.fused(),
             dfsph: model.dfsph(),
             moving: model.moving_bodies,
         }
     }
 
-    /// Device bytes of all the buffers (the sort's scratch aside: the sort owns it).
+    /// Device bytes of all the buffers (the sort's scratch aside: the sort
+    /// owns it; the retry snapshot is in host memory, `Snapshot`).
     pub fn device_bytes(&self) -> u64 {
         let n = self.counts.fluid.max(1) as u64;
-        let states = if self.snapshot { 3 } else { 2 };
-        let records = if self.snapshot { 2 } else { 1 };
         let f4 = 16;
-        let per_fluid = states * ParticleState::BYTES_PER_PARTICLE + f4 + 4 + 4 + 4; // acceleration, pressure, key, index
+        // the state and its twin; acceleration, pressure, key, index
+        let per_fluid = 2 * ParticleState::BYTES_PER_PARTICLE + f4 + 4 + 4 + 4;
         let list =
             (self.counts.fluid * self.list_slots).max(1) as u64 * 4 + if self.list_slots > 0 { n } else { 1 } * 8;
         let shift = if self.shifting { n } else { 1 } * f4;
-        // the density rate (and its snapshot) and the predicted pressure
-        let fused = if self.fused { n * if self.snapshot { 3 } else { 2 } } else { 2 } * 4;
-        // the factor, the stiffness and its total, two carried per particle id (and their
-        // snapshot), the groups' errors
-        let carried = if self.snapshot { 4 } else { 2 };
-        let dfsph = if self.dfsph { (3 + carried) * n + self.health_groups as u64 } else { 5 } * 4;
+        // the density rate and the predicted pressure
+        let fused = if self.fused { n } else { 1 } * 2 * 4;
+        // the factor, the stiffness and its total, two carried per particle id, the groups' errors
+        let dfsph = if self.dfsph { 5 * n + self.health_groups as u64 } else { 5 } * 4;
         // rest positions, rest wall sites, velocities; bodies, keys, indices; the rest boxes
         let nb = if self.moving { self.counts.boundary.max(1) as u64 } else { 1 };
         let no = if self.moving { (2 * self.counts.obstacles).max(1) as u64 } else { 1 };
@@ -149,7 +132,7 @@ impl BufferPlan {
             + 4 // overflow
             + f4 * (2 * self.counts.obstacles).max(2) as u64
             + f4 * 2 * self.health_groups as u64
-            + records * size_of::<StepRecord>() as u64
+            + size_of::<StepRecord>() as u64
             + shift
             + fused
             + dfsph
@@ -291,17 +274,6 @@ impl Buffers {
         })
     }
 
-    /// A snapshot's buffers (as many particles as the state).
-    pub fn new_snapshot(&self, queue: &Queue) -> Result<Snapshot, ComputeError> {
-        let n = self.plan.counts.fluid;
-        Ok(Snapshot {
-            state: ParticleState::new(queue, n)?,
-            record: buffer(queue, 1)?,
-            density_rate: self.plan.fused.then(|| buffer(queue, n)).transpose()?,
-            carried_stiffness: self.plan.dfsph.then(|| buffer(queue, 2 * n)).transpose()?,
-        })
-    }
-
     /// Work-groups of reduce_health over the active particles.
     pub fn active_groups(&self) -> usize {
         self.active.div_ceil(HEALTH_GROUP).max(1)
@@ -365,8 +337,8 @@ impl Buffers {
         })
     }
 
-    /// Device bytes of every buffer, snapshot included when there is one.
-    pub fn device_bytes(&self, snapshot: Option<&Snapshot>) -> u64 {
+    /// Device bytes of every buffer.
+    pub fn device_bytes(&self) -> u64 {
         let state =
             |s: &ParticleState| bytes(&s.position) + bytes(&s.velocity) + bytes(&s.particle_id) + bytes(&s.density);
         state(&self.state)
@@ -404,12 +376,6 @@ impl Buffers {
             + bytes(&self.motion)
             + bytes(&self.motion_table)
             + bytes(&self.damping)
-            + snapshot.map_or(0, |s| {
-                state(&s.state)
-                    + bytes(&s.record)
-                    + s.density_rate.as_ref().map_or(0, bytes)
-                    + s.carried_stiffness.as_ref().map_or(0, bytes)
-            })
     }
 }
 

@@ -5,17 +5,18 @@
 //! belongs to by a fingerprint and ends with a checksum; either failing
 //! refuses it.
 //!
-//! Layout (little-endian): `SPHCKPT2`, the fingerprint (u64), the host
-//! state, each array as a length (u64) and its values, the step record's
+//! Layout (little-endian): `SPHCKPT3`, the fingerprint (u64), the host
+//! state (the cause a series of halvings began with as a tag and its
+//! figures), each array as a length (u64) and its values, the step record's
 //! words, the caller's bytes, then FNV-1a 64 of everything before it.
 
 use ocl::prm::Float4;
 use thiserror::Error;
 
-use super::{Carried, Health, Passed, StepRecord};
+use super::{Carried, Cause, Health, Passed, StepRecord};
 use crate::scene::Scene;
 
-const MAGIC: &[u8; 8] = b"SPHCKPT2";
+const MAGIC: &[u8; 8] = b"SPHCKPT3";
 
 #[derive(Debug, Error)]
 pub enum CheckpointError {
@@ -35,6 +36,9 @@ pub struct HostState {
     pub last_dt: f64,
     pub retries: u32,
     pub halvings: f64,
+    /// What failed the batch that began the halvings under way (none when
+    /// the time step is not backed off), for the report if they run out.
+    pub halvings_began_with: Option<Cause>,
     pub health: Health,
     pub passed: Passed,
 }
@@ -156,6 +160,42 @@ fn put_health(e: &mut Encoder, h: &Health) {
     e.u64(h.escaped);
 }
 
+/// A cause as its tag (0 for none) and its figures.
+fn put_cause(e: &mut Encoder, cause: &Option<Cause>) {
+    let (tag, figures) = match *cause {
+        None => (0, vec![]),
+        Some(Cause::NonFinite { particles }) => (1, vec![particles as f64]),
+        Some(Cause::DensityRunaway { compression, bound }) => (2, vec![compression, bound]),
+        Some(Cause::Escaped { particles }) => (3, vec![particles as f64]),
+        Some(Cause::EnergyGrowth { energy, initial, allowed }) => (4, vec![energy, initial, allowed]),
+        Some(Cause::Unconverged { error, tolerance, iterations }) => (5, vec![error, tolerance, iterations as f64]),
+    };
+    e.u64(tag);
+    e.f64s(&figures);
+}
+
+fn get_cause(d: &mut Decoder) -> Result<Option<Cause>, CheckpointError> {
+    let tag = d.u64()?;
+    let figures = d.f64s()?;
+    let cause = match (tag, &figures[..]) {
+        (0, []) => None,
+        (1, &[particles]) => Some(Cause::NonFinite { particles: particles as u64 }),
+        (2, &[compression, bound]) => Some(Cause::DensityRunaway { compression, bound }),
+        (3, &[particles]) => Some(Cause::Escaped { particles: particles as u64 }),
+        (4, &[energy, initial, allowed]) => Some(Cause::EnergyGrowth { energy, initial, allowed }),
+        (5, &[error, tolerance, iterations]) => {
+            Some(Cause::Unconverged { error, tolerance, iterations: iterations as u32 })
+        }
+        _ => {
+            return Err(CheckpointError::Corrupt(format!(
+                "the halvings' cause has tag {tag} and {} figures",
+                figures.len()
+            )));
+        }
+    };
+    Ok(cause)
+}
+
 fn get_health(d: &mut Decoder) -> Result<Health, CheckpointError> {
     let v = d.f64s()?;
     let [max_speed, max_acceleration, max_compression, kinetic_energy, potential_energy] = v[..] else {
@@ -182,6 +222,7 @@ impl Checkpoint {
         e.f64(h.last_dt);
         e.u64(h.retries as u64);
         e.f64(h.halvings);
+        put_cause(&mut e, &h.halvings_began_with);
         put_health(&mut e, &h.health);
         e.u64(h.passed.steps);
         e.f64(h.passed.time);
@@ -207,9 +248,10 @@ impl Checkpoint {
     /// The checkpoint in `bytes`, if it is whole and made for `scene`.
     pub fn decode(bytes: &[u8], scene: &Scene) -> Result<Self, CheckpointError> {
         if bytes.len() < MAGIC.len() + 16 || &bytes[..MAGIC.len()] != MAGIC {
-            return Err(CheckpointError::Corrupt(
-                "it is not a checkpoint of this sph (no SPHCKPT2 header: an older version's, or another file)".into(),
-            ));
+            return Err(CheckpointError::Corrupt(format!(
+                "it is not a checkpoint of this sph (no {} header: an older version's, or another file)",
+                String::from_utf8_lossy(MAGIC)
+            )));
         }
         let (body, sum) = bytes.split_at(bytes.len() - 8);
         let sum = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
@@ -228,6 +270,7 @@ impl Checkpoint {
             last_dt: d.f64()?,
             retries: d.u64()? as u32,
             halvings: d.f64()?,
+            halvings_began_with: get_cause(&mut d)?,
             health: get_health(&mut d)?,
             passed: Passed { steps: d.u64()?, time: d.f64()?, health: get_health(&mut d)? },
         };
@@ -273,6 +316,7 @@ mod tests {
                 last_dt: 1e-4,
                 retries: 1,
                 halvings: 0.75,
+                halvings_began_with: Some(Cause::EnergyGrowth { energy: 2.5, initial: 1.0, allowed: 0.25 }),
                 health,
                 passed: Passed { steps: 70, time: 0.12, health },
             },
@@ -301,6 +345,24 @@ mod tests {
     }
 
     #[test]
+    fn every_cause_the_halvings_began_with_reads_back() {
+        let scene = scene();
+        let causes = [
+            None,
+            Some(Cause::NonFinite { particles: 3 }),
+            Some(Cause::DensityRunaway { compression: 0.31, bound: 0.2 }),
+            Some(Cause::Escaped { particles: 12 }),
+            Some(Cause::EnergyGrowth { energy: 2.5, initial: 1.0, allowed: 0.25 }),
+            Some(Cause::Unconverged { error: 0.004, tolerance: 0.001, iterations: 1000 }),
+        ];
+        for cause in causes {
+            let mut saved = sample(&scene);
+            saved.host.halvings_began_with = cause;
+            assert_eq!(Checkpoint::decode(&saved.encode(), &scene).unwrap(), saved);
+        }
+    }
+
+    #[test]
     fn a_damaged_or_foreign_checkpoint_is_refused_with_the_reason() {
         let scene = scene();
         let bytes = sample(&scene).encode();
@@ -308,7 +370,7 @@ mod tests {
         flipped[40] ^= 1;
         assert!(Checkpoint::decode(&flipped, &scene).unwrap_err().to_string().contains("checksum"));
         assert!(Checkpoint::decode(&bytes[..bytes.len() / 2], &scene).is_err());
-        assert!(Checkpoint::decode(b"not a checkpoint at all", &scene).unwrap_err().to_string().contains("SPHCKPT2"));
+        assert!(Checkpoint::decode(b"not a checkpoint at all", &scene).unwrap_err().to_string().contains("SPHCKPT3"));
         let mut other = scene.clone();
         other.spacing *= 0.5;
         let err = Checkpoint::decode(&bytes, &other).unwrap_err();

@@ -18,6 +18,7 @@ mod model;
 mod pipeline;
 pub mod reference;
 mod simulation;
+mod snapshot;
 mod stage;
 mod step_record;
 mod timestep;
@@ -25,7 +26,7 @@ mod tuning;
 mod watch;
 
 pub use crate::scene::Grid;
-pub use buffers::{BufferPlan, Buffers, Counts, ParticleState, Snapshot};
+pub use buffers::{BufferPlan, Buffers, Counts, ParticleState};
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use dfsph::SolverStats;
 pub use drive::{Driven, End, Sampler, Stop, drive};
@@ -38,6 +39,7 @@ pub use pipeline::{
     BoundarySet, Carried, DeviceParticles, Moved, Pipeline, SOURCES, ViewField, mass_of, packed_position,
 };
 pub use simulation::{Frame, MemoryEstimate, Passed, Simulation, SimulationError};
+pub use snapshot::{Snapshot, SnapshotParts};
 pub use stage::{Stage, StageTimings};
 pub use step_record::{STEP_RECORD_SOURCE, StepRecord, StepStatus};
 pub use timestep::{Backoff, MAX_HALVINGS, RECOVERY_STEPS, adaptive_dt};

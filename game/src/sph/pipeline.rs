@@ -16,10 +16,11 @@ use ocl::{Buffer, Event, Program};
 use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitting_work_group_size};
 
 use super::bodies::Bodies;
-use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, Snapshot, buffer};
+use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, buffer};
 use super::dfsph::{DfsphSolver, Solve};
 use super::kernel_args::{Binding, NamedKernel};
 use super::model::HEALTH_GROUP;
+use super::snapshot::{Snapshot, SnapshotParts};
 use super::{Buffers, Health, Model, STEP_RECORD_SOURCE, Stage, StageTimings, StepRecord, Tuning};
 use crate::scene::{DensityMethod, NeighbourSearch};
 
@@ -205,18 +206,65 @@ impl Launcher {
         local: usize,
     ) -> Result<(), ComputeError> {
         let cmd = kernel.kernel().cmd().global_work_size(global).local_work_size(local);
-        let failed = |e| ComputeError::ocl(format!("running {}", kernel.name()), e);
         // SAFETY: every argument is bound (NamedKernel::new) to a buffer sized
         // for the work-items launched, which check their index.
+        self.timed(stage, |event| match event {
+            Some(event) => unsafe { cmd.enew(event).enq() },
+            None => unsafe { cmd.enq() },
+        })
+        .map_err(|e| ComputeError::ocl(format!("running {}", kernel.name()), e))
+    }
+
+    /// Runs `enqueue`, handing it an event to fill, kept under `stage`,
+    /// while timings are on.
+    fn timed(&mut self, stage: Stage, enqueue: impl FnOnce(Option<&mut Event>) -> ocl::Result<()>) -> ocl::Result<()> {
         match &mut self.pending {
             Some(pending) => {
                 let mut event = Event::empty();
-                unsafe { cmd.enew(&mut event).enq() }.map_err(failed)?;
+                enqueue(Some(&mut event))?;
                 pending.push((stage, event));
+                Ok(())
             }
-            None => unsafe { cmd.enq() }.map_err(failed)?,
+            None => enqueue(None),
         }
-        Ok(())
+    }
+
+    /// A blocking read of the start of `buffer` into `into` (nothing when it is empty).
+    pub(super) fn read<T: ocl::OclPrm>(
+        &mut self,
+        stage: Stage,
+        buffer: &Buffer<T>,
+        into: &mut [T],
+        doing: &'static str,
+    ) -> Result<(), ComputeError> {
+        if into.is_empty() {
+            return Ok(());
+        }
+        let cmd = buffer.read(into);
+        self.timed(stage, |event| match event {
+            Some(event) => cmd.enew(event).enq(),
+            None => cmd.enq(),
+        })
+        .map_err(ocl_err(doing))
+    }
+
+    /// A blocking write of `data` to the start of `buffer` (nothing when it is empty).
+    pub(super) fn write<T: ocl::OclPrm>(
+        &mut self,
+        stage: Stage,
+        buffer: &Buffer<T>,
+        data: &[T],
+        doing: &'static str,
+    ) -> Result<(), ComputeError> {
+        if data.is_empty() {
+            return Ok(());
+        }
+        let cmd = buffer.write(data);
+        self.timed(stage, |event| match event {
+            Some(event) => cmd.enew(event).enq(),
+            None => cmd.enq(),
+        })
+        .map_err(ocl_err(doing))
     }
 
     /// A copy or fill.
@@ -226,16 +274,11 @@ impl Launcher {
         cmd: BufferCmd<T>,
         doing: &'static str,
     ) -> Result<(), ComputeError> {
-        let done = match &mut self.pending {
-            Some(pending) => {
-                let mut event = Event::empty();
-                let done = cmd.enew(&mut event).enq();
-                pending.push((stage, event));
-                done
-            }
+        self.timed(stage, |event| match event {
+            Some(event) => cmd.enew(event).enq(),
             None => cmd.enq(),
-        };
-        done.map_err(ocl_err(doing))
+        })
+        .map_err(ocl_err(doing))
     }
 }
 
@@ -485,10 +528,9 @@ impl Pipeline {
         &self.model
     }
 
-    /// Device bytes of all buffers and the sort's scratch (`snapshot`: one
-    /// is allocated besides).
-    pub fn device_bytes(&self, snapshot: Option<&Snapshot>) -> u64 {
-        self.buffers.device_bytes(snapshot) + self.sort.device_bytes()
+    /// Device bytes of all buffers and the sort's scratch.
+    pub fn device_bytes(&self) -> u64 {
+        self.buffers.device_bytes() + self.sort.device_bytes()
     }
 
     /// Device bytes of the sort's scratch (it grows to the largest sort so far).
@@ -671,27 +713,13 @@ impl Pipeline {
         Ok(self.read_record()?.health())
     }
 
-    /// Device buffers for [`Pipeline::save_state`].
-    pub fn new_snapshot(&self) -> Result<Snapshot, ComputeError> {
-        self.buffers.new_snapshot(self.cl.queue())
-    }
-
-    /// Copies, on the device, what `integrate` changes and the next sort
-    /// permutes: positions, velocities, particle ids and, with the
-    /// continuity equation, the carried density (summation recomputes it);
-    /// DFSPH's carried stiffness; and the record.
-    pub fn save_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
-        copy_state(&mut self.launcher, &self.buffers.state, &snapshot.state, self.model.density)?;
-        if let Some(rate) = &snapshot.density_rate {
-            let copy = self.buffers.density_rate.copy(rate, None, None);
-            self.launcher.buffer(Stage::Snapshot, copy, "saving the density rate")?;
-        }
-        if let Some(stiffness) = &snapshot.carried_stiffness {
-            let copy = self.buffers.carried_stiffness.copy(stiffness, None, None);
-            self.launcher.buffer(Stage::Snapshot, copy, "saving the carried stiffness")?;
-        }
-        let copy = self.buffers.record.copy(&snapshot.record, None, None);
-        self.launcher.buffer(Stage::Snapshot, copy, "saving the record")
+    /// Saves into `snapshot` (host memory) what `integrate` changes and the
+    /// next sort permutes: positions, velocities, particle ids and, with
+    /// the continuity equation, the carried density (summation recomputes
+    /// it), with the fused interaction its density rate; DFSPH's carried
+    /// stiffness; and the record.
+    pub fn save_state(&mut self, snapshot: &mut Snapshot) -> Result<(), ComputeError> {
+        snapshot.save(&self.buffers, self.snapshot_parts(), &mut self.launcher)
     }
 
     /// Puts a saved state and record back. The neighbours, forces and health
@@ -699,17 +727,12 @@ impl Pipeline {
     /// [`Pipeline::compute_forces`] and [`Pipeline::finish_step`] run on it
     /// (without advancing).
     pub fn restore_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
-        copy_state(&mut self.launcher, &snapshot.state, &self.buffers.state, self.model.density)?;
-        if let Some(rate) = &snapshot.density_rate {
-            let copy = rate.copy(&self.buffers.density_rate, None, None);
-            self.launcher.buffer(Stage::Snapshot, copy, "restoring the density rate")?;
-        }
-        if let Some(stiffness) = &snapshot.carried_stiffness {
-            let copy = stiffness.copy(&self.buffers.carried_stiffness, None, None);
-            self.launcher.buffer(Stage::Snapshot, copy, "restoring the carried stiffness")?;
-        }
-        let copy = snapshot.record.copy(&self.buffers.record, None, None);
-        self.launcher.buffer(Stage::Snapshot, copy, "restoring the record")
+        snapshot.restore(&self.buffers, &mut self.launcher)
+    }
+
+    /// What a snapshot of this model's state holds.
+    pub fn snapshot_parts(&self) -> SnapshotParts {
+        SnapshotParts::of(&self.model)
     }
 
     /// Everything of the device's state that a step carries into the next,
@@ -944,23 +967,6 @@ fn put_fluid<T: ocl::OclPrm>(
         return Ok(());
     }
     buffer.write(data).enq().map_err(ocl_err(what))
-}
-
-/// Enqueues device copies of the state buffers `integrate` changes.
-fn copy_state(
-    launcher: &mut Launcher,
-    from: &super::ParticleState,
-    to: &super::ParticleState,
-    density: DensityMethod,
-) -> Result<(), ComputeError> {
-    let doing = "copying the particle state";
-    launcher.buffer(Stage::Snapshot, from.position.copy(&to.position, None, None), doing)?;
-    launcher.buffer(Stage::Snapshot, from.velocity.copy(&to.velocity, None, None), doing)?;
-    launcher.buffer(Stage::Snapshot, from.particle_id.copy(&to.particle_id, None, None), doing)?;
-    if let DensityMethod::Continuity { .. } = density {
-        launcher.buffer(Stage::Snapshot, from.density.copy(&to.density, None, None), doing)?;
-    }
-    Ok(())
 }
 
 impl Kernels {

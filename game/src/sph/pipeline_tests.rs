@@ -6,7 +6,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use super::reference::{self, Particles};
-use super::{BoundarySet, Model, Pipeline, StepRecord, Tuning};
+use super::{BoundarySet, Model, Pipeline, Snapshot, StepRecord, Tuning};
 use crate::scene::*;
 
 pub(crate) use crate::test_device::opencl;
@@ -1046,8 +1046,8 @@ fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
         pipeline.compute_forces(false).unwrap();
         pipeline.write_record(&record_with_dt(0.01)).unwrap();
         let saved = (pipeline.read_state().unwrap(), pipeline.read(|b| &b.state.density).unwrap());
-        let snapshot = pipeline.new_snapshot().unwrap();
-        pipeline.save_state(&snapshot).unwrap();
+        let mut snapshot = Snapshot::default();
+        pipeline.save_state(&mut snapshot).unwrap();
         // move, re-sort (a new order, the other ping-pong buffers) and move again
         for _ in 0..2 {
             pipeline.integrate().unwrap();
@@ -1212,8 +1212,8 @@ fn a_restored_snapshot_puts_back_dfsphs_carried_stiffness() {
     }
     pipeline.restore_carried(&state).unwrap();
     pipeline.write_record(&record_with_dt(2e-3)).unwrap();
-    let snapshot = pipeline.new_snapshot().unwrap();
-    pipeline.save_state(&snapshot).unwrap();
+    let mut snapshot = Snapshot::default();
+    pipeline.save_state(&mut snapshot).unwrap();
     let two_steps = |pipeline: &mut Pipeline| {
         for _ in 0..2 {
             pipeline.integrate().unwrap();

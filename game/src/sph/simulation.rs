@@ -20,8 +20,8 @@ use super::checkpoint::{self, Checkpoint, HostState};
 use super::dfsph;
 use super::step_record::WatchCode;
 use super::{
-    Backoff, BoundarySet, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, SolverStats,
-    StepRecord, StepStatus, Tuning, ViewField, Watch, elastic_energy, mass_of, packed_position,
+    Backoff, BoundarySet, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, SnapshotParts,
+    SolverStats, StepRecord, StepStatus, Tuning, ViewField, Watch, elastic_energy, mass_of, packed_position,
 };
 use crate::scene::{DensityMethod, Layout, PressureSolver, Scene, count_boundary, fluid_upper_bound, initial_pressure};
 
@@ -163,7 +163,7 @@ impl Simulation {
         let ids: Vec<u32> = (0..fluid as u32).collect();
         pipeline.upload(&laid.position, &laid.velocity, &ids, &laid.density)?;
         let LaidOut { model, boundary_positions, .. } = laid;
-        let snapshot = model.keeps_snapshot().then(|| pipeline.new_snapshot()).transpose()?;
+        let mut snapshot = model.keeps_snapshot().then(Snapshot::default);
         // the initial state's health (the energy bound follows from it)
         pipeline.set_watch(scene.physics.max_compression, 0.0, f64::INFINITY)?;
         examine(&mut pipeline, false)?;
@@ -174,7 +174,7 @@ impl Simulation {
         let watch = Watch::new(scene, &model, fluid, &health, elastic);
         let (max_compression, initial_energy, allowed_gain) = watch.bounds();
         pipeline.set_watch(max_compression, initial_energy, allowed_gain)?;
-        let batching = Batching { check: measure_check(&mut pipeline, snapshot.as_ref())?, step: 0.0 };
+        let batching = Batching { check: measure_check(&mut pipeline, snapshot.as_mut())?, step: 0.0 };
         let model_dfsph = model.dfsph();
         let mut sim = Self {
             scene: scene.clone(),
@@ -255,7 +255,7 @@ impl Simulation {
     fn batch(&mut self, steps: u64, until: f64) -> Result<(), SimulationError> {
         let started = Instant::now();
         self.pipeline.begin_batch(until, 1.0)?;
-        if let Some(snapshot) = &self.snapshot {
+        if let Some(snapshot) = &mut self.snapshot {
             self.pipeline.save_state(snapshot)?;
         }
         for _ in 0..steps {
@@ -304,7 +304,7 @@ impl Simulation {
     /// DFSPH's solves get all their iterations.
     fn careful_step(&mut self, until: f64) -> Result<(), SimulationError> {
         self.pipeline.set_solver_budget(None);
-        let snapshot = self.snapshot.as_ref().expect("a backed-off time step is adaptive, with a snapshot");
+        let snapshot = self.snapshot.as_mut().expect("a backed-off time step is adaptive, with a snapshot");
         self.pipeline.begin_batch(until, self.backoff.factor())?;
         self.pipeline.save_state(snapshot)?;
         loop {
@@ -444,6 +444,7 @@ impl Simulation {
                 last_dt: self.last_dt,
                 retries: self.retries,
                 halvings: self.backoff.halvings(),
+                halvings_began_with: self.halvings_began_with.clone(),
                 health: self.health,
                 passed: self.passed,
             },
@@ -463,6 +464,7 @@ impl Simulation {
         sim.last_dt = h.last_dt;
         sim.retries = h.retries;
         sim.backoff = Backoff::with_halvings(h.halvings);
+        sim.halvings_began_with = h.halvings_began_with.clone();
         sim.health = h.health;
         sim.passed = h.passed;
         sim.failure = None;
@@ -479,9 +481,14 @@ impl Simulation {
         self.fluid_count
     }
 
-    /// Device bytes of every buffer (snapshot and sort scratch included).
+    /// Device bytes of every buffer (sort scratch included).
     pub fn device_bytes(&self) -> u64 {
-        self.pipeline.device_bytes(self.snapshot.as_ref())
+        self.pipeline.device_bytes()
+    }
+
+    /// Host bytes of the retry snapshot (0 without one, or before the first batch).
+    pub fn snapshot_bytes(&self) -> u64 {
+        self.snapshot.as_ref().map_or(0, Snapshot::host_bytes)
     }
 
     /// Where the moving obstacles' boundary particles are now, with the
@@ -690,12 +697,12 @@ pub(super) fn examine(pipeline: &mut Pipeline, advance: bool) -> Result<(), Comp
 /// Wall seconds a check costs: the read of the record once the queue is
 /// idle and, with retries, the snapshot the batch starts with (the least
 /// of a few tries).
-fn measure_check(pipeline: &mut Pipeline, snapshot: Option<&Snapshot>) -> Result<f64, ComputeError> {
+fn measure_check(pipeline: &mut Pipeline, mut snapshot: Option<&mut Snapshot>) -> Result<f64, ComputeError> {
     let mut best = f64::INFINITY;
     for _ in 0..5 {
         pipeline.read_record()?;
         let started = Instant::now();
-        if let Some(snapshot) = snapshot {
+        if let Some(snapshot) = snapshot.as_deref_mut() {
             pipeline.save_state(snapshot)?;
         }
         pipeline.read_record()?;
@@ -768,6 +775,8 @@ pub struct MemoryEstimate {
     pub counts: Counts,
     pub bytes: u64,
     pub largest_allocation: u64,
+    /// Host memory of the retry snapshot (0 with a fixed time step).
+    pub snapshot_bytes: u64,
 }
 
 impl MemoryEstimate {
@@ -782,7 +791,8 @@ impl MemoryEstimate {
         // the sort's scratch: keys and values twins and its per-tile histogram
         let bytes = plan.device_bytes() + 9 * counts.fluid.max(counts.boundary) as u64;
         let largest_allocation = counts.fluid as u64 * 4 * plan.list_slots as u64;
-        Self { counts, bytes, largest_allocation }
+        let snapshot_bytes = if model.keeps_snapshot() { SnapshotParts::of(model).host_bytes(counts.fluid) } else { 0 };
+        Self { counts, bytes, largest_allocation, snapshot_bytes }
     }
 }
 

@@ -6,8 +6,8 @@ use ocl::prm::Float4;
 
 use super::pipeline_tests::opencl;
 use super::{
-    BufferPlan, Cause, Counts, FluidView, Instability, MAX_HALVINGS, Quantity, Simulation, SimulationError, ViewField,
-    surge_front,
+    BufferPlan, Cause, Counts, FluidView, Instability, MAX_HALVINGS, Quantity, Simulation, SimulationError,
+    SnapshotParts, ViewField, surge_front,
 };
 use crate::probe::shepard_pressure;
 use crate::scene::*;
@@ -357,6 +357,12 @@ fn the_buffers_allocated_are_the_bytes_planned() {
         let planned = BufferPlan::new(sim.model(), counts).device_bytes();
         let allocated = sim.device_bytes() - sim.pipeline().sort_bytes();
         assert_eq!(planned, allocated, "{label}");
+        // the retry snapshot, in host memory, saved once when the check was timed
+        let snapshot = match sim.model().keeps_snapshot() {
+            true => SnapshotParts::of(sim.model()).host_bytes(counts.fluid),
+            false => 0,
+        };
+        assert_eq!(sim.snapshot_bytes(), snapshot, "{label}: the snapshot");
         sim
     };
     for (search, interaction, time_step) in [

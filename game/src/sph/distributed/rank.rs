@@ -218,7 +218,7 @@ impl<T: Transport> Rank<T> {
     /// The fluid particles this rank's buffers hold at most (its own and
     /// ghosts, with room to grow), and the device bytes of its buffers.
     pub fn capacity(&self) -> (usize, u64) {
-        (self.pipeline.capacity(), self.pipeline.device_bytes(None))
+        (self.pipeline.capacity(), self.pipeline.device_bytes())
     }
 
     /// The boundary particles as a frame (every rank holds them all; see
