@@ -36,10 +36,10 @@ impl ParticleState {
     pub const BYTES_PER_PARTICLE: u64 = 16 + 16 + 4 + 4;
 }
 
-/// The names of the arguments bound to the fluid state, which follow it
-/// when the sort's gather (or the continuity density's update) swaps it
-/// with its twin.
-pub const STATE_ARGUMENTS: [&str; 9] = [
+/// The names of the arguments bound to the fluid state or its twin, which
+/// follow them when the sort's gather (or the continuity density's update)
+/// swaps the two.
+pub const STATE_ARGUMENTS: [&str; 10] = [
     "position",
     "velocity",
     "particle_id",
@@ -49,6 +49,7 @@ pub const STATE_ARGUMENTS: [&str; 9] = [
     "sorted_particle_id",
     "sorted_density",
     "new_density",
+    "acceleration",
 ];
 
 /// How many of each thing the buffers hold.
@@ -107,8 +108,8 @@ impl BufferPlan {
     pub fn device_bytes(&self) -> u64 {
         let n = self.counts.fluid.max(1) as u64;
         let f4 = 16;
-        // the state and its twin; acceleration, pressure, key, index
-        let per_fluid = 2 * ParticleState::BYTES_PER_PARTICLE + f4 + 4 + 4 + 4;
+        // the state and its twin (which holds the acceleration); pressure, key, index
+        let per_fluid = 2 * ParticleState::BYTES_PER_PARTICLE + 4 + 4 + 4;
         let list =
             (self.counts.fluid * self.list_slots).max(1) as u64 * 4 + if self.list_slots > 0 { n } else { 1 } * 8;
         let shift = if self.shifting { n } else { 1 } * f4;
@@ -152,7 +153,6 @@ pub struct Buffers {
     /// the continuity density's update writes its new density into).
     pub state: ParticleState,
     pub sorted: ParticleState,
-    pub acceleration: Buffer<Float4>,
     pub pressure: Buffer<f32>,
     /// The sort's (key, value) pairs: each fluid particle's cell key and index.
     pub particle_cell: Buffer<u32>,
@@ -238,7 +238,6 @@ impl Buffers {
             active: n,
             state: ParticleState::new(queue, n)?,
             sorted: ParticleState::new(queue, n)?,
-            acceleration: buffer(queue, n)?,
             pressure: buffer(queue, n)?,
             particle_cell: buffer(queue, n)?,
             particle_index: buffer(queue, n)?,
@@ -274,6 +273,15 @@ impl Buffers {
         })
     }
 
+    /// Each fluid particle's acceleration, from the forces to the next
+    /// step's `integrate`, which reads it. It lives in the twin's
+    /// positions: the sort's gather swaps the twin out of the state, and
+    /// it stays free until the next step's gather, which comes after that
+    /// `integrate` (see `STATE_ARGUMENTS`, which rebinds it at each swap).
+    pub fn acceleration(&self) -> &Buffer<Float4> {
+        &self.sorted.position
+    }
+
     /// Work-groups of reduce_health over the active particles.
     pub fn active_groups(&self) -> usize {
         self.active.div_ceil(HEALTH_GROUP).max(1)
@@ -291,7 +299,7 @@ impl Buffers {
             "sorted_velocity" => Binding::Float4s(&t.velocity),
             "sorted_particle_id" => Binding::Uints(&t.particle_id),
             "sorted_density" | "new_density" => Binding::Floats(&t.density),
-            "acceleration" => Binding::Float4s(&self.acceleration),
+            "acceleration" => Binding::Float4s(self.acceleration()),
             "pressure" => Binding::Floats(&self.pressure),
             "particle_cell" => Binding::Uints(&self.particle_cell),
             "particle_index" => Binding::Uints(&self.particle_index),
@@ -343,7 +351,6 @@ impl Buffers {
             |s: &ParticleState| bytes(&s.position) + bytes(&s.velocity) + bytes(&s.particle_id) + bytes(&s.density);
         state(&self.state)
             + state(&self.sorted)
-            + bytes(&self.acceleration)
             + bytes(&self.pressure)
             + bytes(&self.particle_cell)
             + bytes(&self.particle_index)

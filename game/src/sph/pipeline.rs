@@ -744,7 +744,7 @@ impl Pipeline {
             velocity,
             particle_id,
             density,
-            acceleration: self.read_fluid(|b| &b.acceleration)?,
+            acceleration: self.read_fluid(|b| b.acceleration())?,
             pressure: self.read_fluid(|b| &b.pressure)?,
             density_rate,
             predicted_pressure: self.read_fluid(|b| &b.predicted_pressure)?,
@@ -798,7 +798,7 @@ impl Pipeline {
         self.put_state(&c.position, &c.velocity, &c.particle_id, &c.density, &c.density_rate)?;
         let b = &self.buffers;
         let fluid = (self.capacity(), self.particle_count());
-        put_fluid(&b.acceleration, &c.acceleration, fluid, "restoring accelerations")?;
+        put_fluid(b.acceleration(), &c.acceleration, fluid, "restoring accelerations")?;
         put_fluid(&b.pressure, &c.pressure, fluid, "restoring pressures")?;
         put_fluid(&b.predicted_pressure, &c.predicted_pressure, fluid, "restoring the predicted pressure")?;
         put_fluid(&b.shift, &c.shift, fluid, "restoring the shift")?;
@@ -811,7 +811,7 @@ impl Pipeline {
     /// Overwrites the accelerations (tests drive `integrate` alone with it).
     #[cfg(test)]
     pub(crate) fn write_acceleration(&self, acceleration: &[Float4]) -> Result<(), ComputeError> {
-        self.buffers.acceleration.write(acceleration).enq().map_err(ocl_err("writing accelerations"))
+        self.buffers.acceleration().write(acceleration).enq().map_err(ocl_err("writing accelerations"))
     }
 
     /// Particles that had more neighbours than the map holds, in the last

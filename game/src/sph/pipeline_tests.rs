@@ -533,7 +533,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
         let label = format!("seed {seed}, {label}");
         check_density_pressure(&placed.pipeline, &model, &density[..nf], &pressure[..nf], &vec![0.0; nf], &label);
         let want = reference::acceleration(&model, &sorted, &neighbours, &density, &pressure);
-        let got = read_vectors(&placed.pipeline, |b| &b.acceleration);
+        let got = read_vectors(&placed.pipeline, |b| b.acceleration());
         let err = worst_error(&got[..nf], &want[..nf]);
         // pressure differences of nearly equal f32 pressures: 1e-3 of the RMS
         assert!(err < 1e-3, "{label}: acceleration error {err}");
@@ -607,7 +607,7 @@ fn density_pressure_acceleration_and_integration_match_the_reference() {
                 );
             }
             let want = reference::acceleration(&model, &next, &neighbours, &next.density, &predicted);
-            let got = read_vectors(&placed.pipeline, |b| &b.acceleration);
+            let got = read_vectors(&placed.pipeline, |b| b.acceleration());
             let err = worst_error(&got[..nf], &want[..nf]);
             assert!(err < 1e-3, "{next_label}: fused acceleration error {err}");
         }
@@ -904,7 +904,7 @@ fn health_reduction_matches_the_host_maxima_counts_and_energies() {
     placed.pipeline.compute_forces(false).unwrap();
     let health = placed.pipeline.health().unwrap();
     let velocity = placed.pipeline.read(|b| &b.state.velocity).unwrap();
-    let acceleration = placed.pipeline.read(|b| &b.acceleration).unwrap();
+    let acceleration = placed.pipeline.read(|b| b.acceleration()).unwrap();
     let density = placed.pipeline.read(|b| &b.state.density).unwrap();
     let norm = |v: &Float4| ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) as f64).sqrt();
     let nf = placed.fluid_count();
@@ -1311,7 +1311,7 @@ fn dfsph_factor_and_one_solver_iteration_match_the_reference() {
             }
             // the other accelerations only: the pressure is the solver's
             let want = reference::acceleration(&model, &sorted, &neighbours, &density, &vec![0.0; density.len()]);
-            let acceleration = read_vectors(&placed.pipeline, |b| &b.acceleration);
+            let acceleration = read_vectors(&placed.pipeline, |b| b.acceleration());
             assert!(worst_error(&acceleration[..nf], &want[..nf]) < 1e-3, "{label}: acceleration");
 
             // one iteration of the density solve over dt, from v* = v + dt a
@@ -1447,7 +1447,7 @@ fn the_wall_terms_take_the_velocity_relative_to_a_moving_wall() {
         let neighbours = reference::neighbours(&model.grid, &sorted.position, model.kernel.support_radius);
         let (density, pressure) = reference::density_pressure(&model, &sorted, &neighbours, 0.0);
         let want = reference::acceleration(&model, &sorted, &neighbours, &density, &pressure);
-        let got = read_vectors(&placed.pipeline, |b| &b.acceleration);
+        let got = read_vectors(&placed.pipeline, |b| b.acceleration());
         let err = worst_error(&got[..nf], &want[..nf]);
         assert!(err < 1e-3, "{label}: acceleration error {err}");
         // the same wall at rest gives other forces: the test sees the velocity

@@ -354,7 +354,7 @@ impl Simulation {
     /// back from the device: only a failed step pays for it).
     fn instability(&self, cause: super::Cause) -> Result<Box<Instability>, SimulationError> {
         let particles = self.pipeline.read_state()?;
-        let acceleration = self.pipeline.read_fluid(|b| &b.acceleration)?;
+        let acceleration = self.pipeline.read_fluid(|b| b.acceleration())?;
         let density = self.pipeline.read_fluid(|b| &b.state.density)?;
         let pressure = self.pipeline.read_fluid(|b| &b.pressure)?;
         let worst = self.watch.worst_particle(&cause, &particles, &acceleration, &density, &pressure);

@@ -598,7 +598,7 @@ fn a_tank_at_rest_starts_in_balance_at_its_floor_walls_and_corners() {
     pipeline.find_neighbours(false).unwrap();
     pipeline.compute_forces(false).unwrap();
     let state = pipeline.read_state().unwrap();
-    let acceleration = pipeline.read(|b| &b.acceleration).unwrap();
+    let acceleration = pipeline.read(|b| b.acceleration()).unwrap();
     let support = sim.model().kernel.support_radius;
     let g = 9.81;
     let mut checked = 0;

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use super::transport::Threads;
 use super::*;
-use crate::scene::{DensityMethod, Scene, load_scene};
+use crate::scene::{DensityMethod, Interaction, Scene, load_scene};
 use crate::sph::{Frame, Simulation, Tuning};
 use crate::test_device::opencl;
 
@@ -114,12 +114,13 @@ fn ranks_step_a_summation_density_scene_as_one_device_does() {
     // summation density: a halo of two support radii, ghosts' densities summed on the rank
     let mut scene = dam_break(0.05);
     scene.physics.density = DensityMethod::Summation;
+    scene.physics.interaction = Interaction::Separate; // the fused pass needs the continuity equation
     ranks_match_one_device(&scene, 200, true);
 }
 
 #[test]
 fn each_rank_holds_buffers_for_its_share_not_for_all_the_fluid() {
-    // 5,000 particles: a slab of the column a third of them, its halos two support radii each side
+    // 5,000 particles: a slab of the column a third of them, its halos a support radius each side (the fused pass)
     let scene = dam_break(0.01);
     let ranks = on_ranks(&scene, 3, |mut rank| {
         rank.advance(5, f64::INFINITY).unwrap();
