@@ -1,8 +1,8 @@
 //! `sph app`: the sample app, a [`WaterGame`] in the engine's loop, in a
 //! window (or headless, as the tests run it). The engine turns window input
 //! into events; the water actor's `WaterModel` owns the simulation and its
-//! `WaterLogic` steps it `substeps_per_frame` times per frame
-//! (`components::step_fluid`, which sends `FluidStepped` and
+//! `WaterLogic` steps it a batch per frame, as many steps as keep its
+//! frame rate or `substeps_per_frame` (`components::step_fluid`, which sends `FluidStepped` and
 //! `SimulationUnstable`); the viewer keys of `data/actors/controls.ron`
 //! become commands and events; [`WaterView`] draws what the model holds
 //! through the camera actor, with the scene's outline and an overlay;

@@ -106,9 +106,13 @@ impl WaterGame {
         }
         if let Some(logic) = world.get_mut::<WaterLogic>(water) {
             let settings = logic.settings().clone();
-            let substeps_per_frame = setup.substeps.unwrap_or(settings.substeps_per_frame);
+            // a count from the command line is kept, whatever the frame rate
+            let (substeps_per_frame, frame_rate) = match setup.substeps {
+                Some(substeps) => (substeps, None),
+                None => (settings.substeps_per_frame, settings.frame_rate),
+            };
             let frame_wait = if setup.lockstep { None } else { settings.frame_wait };
-            logic.apply_settings(WaterLogicDef { substeps_per_frame, frame_wait, ..settings });
+            logic.apply_settings(WaterLogicDef { substeps_per_frame, frame_wait, frame_rate, ..settings });
         }
         let keys = world.get::<ControlKeys>(controls).copied().unwrap_or_default();
         let live_edit = match setup.watch {

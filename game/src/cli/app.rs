@@ -38,8 +38,9 @@ pub struct AppArgs {
     /// step scale with it.
     #[arg(long)]
     pub spacing: Option<f64>,
-    /// SPH steps per drawn frame (the water actor's `substeps_per_frame`
-    /// otherwise): fewer keep a slow device's frames coming.
+    /// SPH steps per drawn frame, a fixed count (default: the water
+    /// actor's, as many as keep its `frame_rate`, 30 frames a second, and
+    /// no more than real time needs).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub substeps: Option<u32>,
     /// Every frame waits for its steps, however long they take (default:

@@ -12,6 +12,7 @@
 //! )
 //! ```
 
+mod frame_pace;
 mod stepper;
 mod viewer_keys;
 mod water_logic;
@@ -107,7 +108,7 @@ mod tests {
     fn definitions_fill_in_their_defaults() {
         assert_eq!(parse("Camera()"), GameComponent::Camera(CameraDef::default()));
         assert_eq!(parse("WaterRender()"), GameComponent::WaterRender(WaterRenderDef::default()));
-        let logic = WaterLogicDef { substeps_per_frame: 2, paused: false, frame_wait: Some(0.02) };
+        let logic = WaterLogicDef { substeps_per_frame: 2, paused: false, frame_wait: Some(0.02), frame_rate: None };
         assert_eq!(parse("WaterLogic(substeps_per_frame: 2)"), GameComponent::WaterLogic(logic));
     }
 
@@ -126,6 +127,7 @@ mod tests {
         assert!(missing.message.starts_with("no/such/scene.ron: cannot read"), "{}", missing.message);
         assert_eq!(build_error("WaterLogic(substeps_per_frame: 0)").field, "substeps_per_frame");
         assert_eq!(build_error("WaterLogic(substeps_per_frame: 1, frame_wait: Some(-0.1))").field, "frame_wait");
+        assert_eq!(build_error("WaterLogic(substeps_per_frame: 1, frame_rate: Some(0.0))").field, "frame_rate");
         assert_eq!(build_error("WaterRender(particle_scale: 0.0)").field, "particle_scale");
         assert_eq!(build_error("Camera(near: 2.0, far: 1.0)").field, "far");
     }
@@ -143,7 +145,7 @@ mod tests {
         assert!(model.simulation().is_none(), "no device in the context: the scene is checked, not simulated");
         assert_eq!(
             world.get::<WaterLogic>(id).map(|l| l.settings().clone()),
-            Some(WaterLogicDef { substeps_per_frame: 3, paused: true, frame_wait: None })
+            Some(WaterLogicDef { substeps_per_frame: 3, paused: true, frame_wait: None, frame_rate: None })
         );
         assert_eq!(world.get::<WaterRender>(id).map(|r| r.settings().color_field), Some(ColorField::Density));
     }

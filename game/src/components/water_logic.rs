@@ -1,5 +1,6 @@
-//! WaterLogic: how many SPH steps each frame runs, and how long a frame
-//! waits for them. It follows the app's [`AppPause`] and [`AppStep`]
+//! WaterLogic: how many SPH steps each frame runs (a fixed count, or as
+//! many as keep a frame rate, [`FramePace`]), and how long a frame waits
+//! for them. It follows the app's [`AppPause`] and [`AppStep`]
 //! events; the app asks it how many steps are due and runs them on the
 //! model's stepping thread, while the window goes on drawing.
 
@@ -10,16 +11,18 @@ use engine::app::{AppPause, AppStep};
 use engine::event::{EventManager, EventReader};
 use serde::Deserialize;
 
+use super::frame_pace::FramePace;
 use super::{BatchReport, WaterModel};
 use crate::error::GameError;
 use crate::events::{FluidStepped, SimulationUnstable};
 use crate::sph::SimulationError;
 
-/// `WaterLogic(substeps_per_frame: 4, paused: false, frame_wait: Some(0.02))`.
+/// `WaterLogic(substeps_per_frame: 4, paused: false, frame_wait: Some(0.02), frame_rate: Some(30.0))`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WaterLogicDef {
-    /// SPH steps per rendered frame, >= 1.
+    /// SPH steps per rendered frame, >= 1 (with `frame_rate`, the count
+    /// the first batch takes).
     pub substeps_per_frame: u32,
     /// Start paused (default false).
     #[serde(default)]
@@ -31,6 +34,12 @@ pub struct WaterLogicDef {
     /// `sph app --lockstep`).
     #[serde(default = "default_frame_wait")]
     pub frame_wait: Option<f64>,
+    /// Frames a second to keep (default None: `substeps_per_frame` steps
+    /// every frame). With a rate, each batch's steps are as many as keep
+    /// the frames at that rate on this machine, at least one, and never so
+    /// many that the fluid runs ahead of real time ([`FramePace`]).
+    #[serde(default)]
+    pub frame_rate: Option<f64>,
 }
 
 fn default_frame_wait() -> Option<f64> {
@@ -45,6 +54,7 @@ pub struct WaterLogic {
     frames_to_step: u32,
     pauses: EventReader<AppPause>,
     steps: EventReader<AppStep>,
+    pace: Option<FramePace>,
 }
 
 impl WaterLogicDef {
@@ -56,13 +66,24 @@ impl WaterLogicDef {
         if let Some(wait) = self.frame_wait.filter(|wait| !(wait.is_finite() && *wait >= 0.0)) {
             return Err(ComponentError::new("frame_wait", format!("must be seconds >= 0, or None (got {wait})")));
         }
+        if let Some(rate) = self.frame_rate.filter(|rate| !(rate.is_finite() && *rate > 0.0)) {
+            return Err(ComponentError::new(
+                "frame_rate",
+                format!("must be frames a second > 0, or None (got {rate})"),
+            ));
+        }
         Ok(WaterLogic {
             paused: self.paused,
+            pace: self.pace(),
             settings: self,
             frames_to_step: 0,
             pauses: EventReader::default(),
             steps: EventReader::default(),
         })
+    }
+
+    fn pace(&self) -> Option<FramePace> {
+        self.frame_rate.map(|rate| FramePace::new(rate, self.substeps_per_frame))
     }
 }
 
@@ -72,9 +93,11 @@ impl WaterLogic {
         &self.settings
     }
 
-    /// Takes edited settings (live editing): the substeps apply from the
-    /// next frame; `paused` is where a run starts, so the app's pause state stays.
+    /// Takes edited settings (live editing): the substeps and the frame
+    /// rate apply from the next frame; `paused` is where a run starts, so
+    /// the app's pause state stays.
     pub fn apply_settings(&mut self, settings: WaterLogicDef) {
+        self.pace = settings.pace();
         self.settings = settings;
     }
 
@@ -88,17 +111,33 @@ impl WaterLogic {
         self.paused
     }
 
-    /// The SPH steps to run this frame: `substeps_per_frame` while running;
-    /// while paused, that many for each [`AppStep`] since the last call, else 0.
+    /// The SPH steps to run this frame: a batch's (`substeps_per_frame`,
+    /// or the frame rate's count) while running; while paused, that many
+    /// for each [`AppStep`] since the last call, else 0.
     pub fn take_due_steps(&mut self) -> u32 {
         let frames = if self.paused { std::mem::take(&mut self.frames_to_step) } else { 1 };
-        frames * self.settings.substeps_per_frame
+        frames * self.batch_steps()
+    }
+
+    /// The steps of a batch now.
+    pub fn batch_steps(&self) -> u32 {
+        self.pace.as_ref().map_or(self.settings.substeps_per_frame, FramePace::steps)
+    }
+
+    /// A batch came back: `taken` steps that simulated `seconds`.
+    fn batch_back(&mut self, taken: u64, seconds: f64) {
+        if let Some(pace) = &mut self.pace {
+            pace.batch(taken, seconds);
+        }
     }
 }
 
 impl Component for WaterLogic {
     /// Follows the pause state and counts single-frame steps.
-    fn update(&mut self, _dt: f64, events: &mut EventManager) {
+    fn update(&mut self, dt: f64, events: &mut EventManager) {
+        if let Some(pace) = &mut self.pace {
+            pace.frame(dt);
+        }
         if let Some(change) = self.pauses.read(events).last() {
             self.paused = change.paused;
         }
@@ -123,7 +162,9 @@ pub fn step_fluid(world: &mut World, events: &mut EventManager) -> Result<(), Ga
         if wait.is_none() && !model.is_stepping() {
             model.start_steps(logic.take_due_steps() as u64)?;
         }
+        let before = model.progress().time;
         if let Some(batch) = model.finish_steps(wait)? {
+            logic.batch_back(batch.taken, model.progress().time - before);
             report(actor, model, batch, events)?;
         }
     }
@@ -172,8 +213,9 @@ mod tests {
 
     #[test]
     fn runs_substeps_each_frame_until_paused_then_one_frame_per_step() {
-        let mut logic =
-            WaterLogicDef { substeps_per_frame: 3, paused: false, frame_wait: None }.build().expect("valid logic");
+        let mut logic = WaterLogicDef { substeps_per_frame: 3, paused: false, frame_wait: None, frame_rate: None }
+            .build()
+            .expect("valid logic");
         let mut events = EventManager::new();
         assert_eq!(frame(&mut logic, &mut events), 3);
         events.queue(AppPause { paused: true });
@@ -190,12 +232,16 @@ mod tests {
     /// A world with one water actor on `scene` (a file), stepped on PoCL
     /// in lockstep (`frame_wait: None`) or waited for `frame_wait`.
     fn water_waiting(scene: &std::path::Path, substeps: u32, frame_wait: &str) -> (World, engine::actor::ActorId) {
+        water_logic(scene, &format!("substeps_per_frame: {substeps}, frame_wait: {frame_wait}"))
+    }
+
+    /// A world with one water actor on `scene`, its `WaterLogic` of `fields`.
+    fn water_logic(scene: &std::path::Path, fields: &str) -> (World, engine::actor::ActorId) {
         let factory = super::super::GameActorFactory::with_context(super::super::GameContext {
             cl: Some(crate::test_device::opencl().clone()),
         });
         let text = format!(
-            "Actor(name: \"water\", components: [WaterModel(scene: {:?}), \
-             WaterLogic(substeps_per_frame: {substeps}, frame_wait: {frame_wait})])",
+            "Actor(name: \"water\", components: [WaterModel(scene: {:?}), WaterLogic({fields})])",
             scene.display().to_string()
         );
         let mut world = World::new();
@@ -210,8 +256,13 @@ mod tests {
     /// One frame as the app runs it: deliver, update the components, step
     /// the fluid, deliver, (draw,) start the next batch.
     fn app_frame(world: &mut World, events: &mut EventManager) {
+        app_frame_after(world, events, 0.016);
+    }
+
+    /// [`app_frame`] `dt` seconds after the last one.
+    fn app_frame_after(world: &mut World, events: &mut EventManager, dt: f64) {
         events.update(Duration::MAX);
-        world.update(0.016, events);
+        world.update(dt, events);
         step_fluid(world, events).expect("the step runs");
         events.update(Duration::MAX);
         start_fluid_steps(world).expect("the batch starts");
@@ -309,9 +360,35 @@ mod tests {
     }
 
     #[test]
+    fn with_a_frame_rate_batches_grow_while_frames_come_fast_and_shrink_to_one_step_when_slow() {
+        let scene = std::path::Path::new("../data/scenes/hydrostatic_tank.ron");
+        let (mut world, id) = water_logic(scene, "substeps_per_frame: 4, frame_wait: None, frame_rate: Some(30.0)");
+        let mut events = EventManager::new();
+        let mut stepped = events.reader::<FluidStepped>();
+        let batch = |world: &World| world.get::<WaterLogic>(id).unwrap().batch_steps();
+        // 100 frames a second: more steps a batch, but no more than 10 ms of fluid
+        let mut taken = Vec::new();
+        for _ in 0..30 {
+            app_frame_after(&mut world, &mut events, 0.01);
+            taken.extend(stepped.read(&events).map(|s| s.taken));
+        }
+        assert_eq!(taken.first(), Some(&4), "the first batch takes substeps_per_frame: {taken:?}");
+        assert!(taken.last() > taken.first(), "grew: {taken:?}");
+        let model = world.get::<WaterModel>(id).unwrap();
+        let step = model.progress().time / model.progress().steps as f64;
+        assert!(batch(&world) as f64 * step <= 0.01 + 1e-12, "{} steps of {step} s", batch(&world));
+        // 2 frames a second: one step a batch, the least
+        for _ in 0..40 {
+            app_frame_after(&mut world, &mut events, 0.5);
+        }
+        assert_eq!(batch(&world), 1);
+    }
+
+    #[test]
     fn can_start_paused() {
-        let mut logic =
-            WaterLogicDef { substeps_per_frame: 2, paused: true, frame_wait: None }.build().expect("valid logic");
+        let mut logic = WaterLogicDef { substeps_per_frame: 2, paused: true, frame_wait: None, frame_rate: None }
+            .build()
+            .expect("valid logic");
         assert!(logic.is_paused());
         assert_eq!(frame(&mut logic, &mut EventManager::new()), 0);
     }
