@@ -143,9 +143,15 @@ __kernel void compute_interaction(__global const float4* position, __global cons
                                   uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
+    float rho_i = density[i];
+    if (advance && !step_running(record)) {
+        // a step after its batch stopped: the rate, the pressures and the
+        // acceleration (kept by sort_post_pass) stay the ones it stopped at
+        new_density[i] = rho_i;
+        return;
+    }
     float4 p_i = position[i];
     float3 v_i = velocity[i].xyz;
-    float rho_i = density[i];
     float pressure_i = predicted_pressure[i];
     float rate = 0.0f;
     float3 a = (float3)(GRAVITY_X, GRAVITY_Y, GRAVITY_Z);

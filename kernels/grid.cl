@@ -58,18 +58,38 @@ __kernel void hash_particles(__global const float4* position, __global uint* par
 // interaction it also predicts each particle's pressure for the forces,
 // p(rho + dt d rho/dt) with the last step's rate over the step just taken
 // (with `advance`; a state a run starts from, or one put back, takes p(rho)).
-__kernel void sort_post_pass(__global const uint* particle_index, __global const float4* position,
+//
+// A step enqueued after its batch stopped (its target reached, or the
+// watch failed; `advance` with the record no longer running) moved
+// nothing, so the sorted order is the one the state has (the sort is
+// stable). Its gather copies the state as it is and trades the positions
+// with the twin's, which hold the state's acceleration
+// (sph::Buffers::acceleration): after the host's swap the state and its
+// acceleration are the ones the batch stopped at, however many such steps
+// followed, and the batch's length, which the host's timing chooses, does
+// not change the run.
+__kernel void sort_post_pass(__global const uint* particle_index, __global float4* position,
                              __global const float4* velocity, __global const uint* particle_id,
                              __global const float* density, __global float4* sorted_position,
                              __global float4* sorted_velocity, __global uint* sorted_particle_id,
                              __global float* sorted_density,
 #if INTERACTION_FUSED
                              __global const float* density_rate, __global float* predicted_pressure,
-                             __global const StepRecord* record, uint advance,
 #endif
-                             uint particle_count) {
+                             __global const StepRecord* record, uint advance, uint particle_count) {
     uint i = get_global_id(0);
     if (i >= particle_count) return;
+    if (advance && !step_running(record)) {
+        float4 acceleration = sorted_position[i];
+        sorted_position[i] = position[i];
+        position[i] = acceleration;
+        sorted_velocity[i] = velocity[i];
+        sorted_particle_id[i] = particle_id[i];
+#if DENSITY_CONTINUITY
+        sorted_density[i] = density[i];
+#endif
+        return;
+    }
     uint from = particle_index[i];
     sorted_position[i] = position[from];
     sorted_velocity[i] = velocity[from];

@@ -58,8 +58,9 @@ __kernel void begin_batch(__global StepRecord* record, float target_hi, float ta
 // state a run starts from, or one put back from a snapshot), runs the
 // watch (twin: sph::Watch::check) and chooses the next time step. A failed
 // watch or a reached target stops the batch: the steps after it change
-// nothing (integrate and the density update skip, the rest recomputes
-// the same state). A DFSPH step whose density solve did not converge
+// nothing (integrate and the density update skip, sort_post_pass keeps
+// the acceleration and the fused pass its rate, the rest recomputes the
+// same state; test a_run_does_not_depend_on_how_its_steps_are_batched). A DFSPH step whose density solve did not converge
 // fails (WATCH_UNCONVERGED): with the adaptive step it is retried with dt
 // halved, as a step that compresses too much.
 __kernel __attribute__((reqd_work_group_size(FINISH_GROUP, 1, 1)))

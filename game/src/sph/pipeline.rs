@@ -577,9 +577,7 @@ impl Pipeline {
         self.launcher.launch(Stage::HashParticles, &self.kernels.hash_particles, n)?;
         self.sort_by_cell()?;
         let reorder = &self.kernels.sort_post_pass;
-        if reorder.has("advance") {
-            reorder.set_arg("advance", Binding::Uint(advance as u32))?;
-        }
+        reorder.set_arg("advance", Binding::Uint(advance as u32))?;
         self.launcher.launch(Stage::SortPostPass, reorder, n)?;
         std::mem::swap(&mut self.buffers.state, &mut self.buffers.sorted);
         self.bind_state()?;

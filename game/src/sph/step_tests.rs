@@ -677,3 +677,40 @@ fn a_resumed_checkpoint_steps_on_bit_for_bit() {
         assert_eq!(f32_bits(&a.density), f32_bits(&b.density), "{interaction:?}: densities");
     }
 }
+
+#[test]
+fn a_run_does_not_depend_on_how_its_steps_are_batched() {
+    // a batch that reaches its target (or fails) runs its remaining steps
+    // as no-ops on the device, and the host's timing chooses how many: the
+    // state after them must be the one the batch stopped at, to the bit
+    // (with the fused pass the recomputed rate and forces would not be)
+    let scenes = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes");
+    let load = |name: &str, spacing: f64| load_scene(&scenes.join(name)).unwrap().at_spacing(spacing).unwrap();
+    let mut separate = load("dam_break_2d.ron", 0.04);
+    separate.physics.interaction = Interaction::Separate;
+    let cases = [
+        ("dam_break_2d (fused)", load("dam_break_2d.ron", 0.04)),
+        ("dam_break_2d, two passes", separate),
+        ("dam_break_2d_dfsph", load("dam_break_2d_dfsph.ron", 0.04)),
+        ("dam_break_3d (fused, half-width cells)", load("dam_break_3d.ron", 0.08)),
+    ];
+    for (label, scene) in cases {
+        let run = |batch: u64| {
+            let mut sim = Simulation::new(opencl(), &scene).unwrap();
+            for k in 1..=4 {
+                let until = 0.01 * k as f64;
+                while sim.time() < until - 1e-12 {
+                    sim.advance(batch, until).unwrap();
+                }
+            }
+            (sim.steps(), sim.pipeline().read_state().unwrap())
+        };
+        let (steps, one_by_one) = run(1);
+        for batch in [7, 1000] {
+            let (s, state) = run(batch);
+            assert_eq!(s, steps, "{label}: batches of {batch}");
+            assert!(state.position == one_by_one.position, "{label}: positions, batches of {batch}");
+            assert!(state.velocity == one_by_one.velocity, "{label}: velocities, batches of {batch}");
+        }
+    }
+}
