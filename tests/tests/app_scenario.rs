@@ -309,14 +309,14 @@ fn a_recording_holds_every_drawn_frame_once_the_app_stops() {
 
 #[test]
 fn the_camera_moves_every_frame_while_a_slow_batch_of_steps_runs() {
-    // as `sph app --substeps 300` without --lockstep: a batch far longer
-    // than a frame steps on its own thread while frames go on
-    let setup = AppSetup { lockstep: false, ..setup(None, Some(300)) };
+    // as `sph app --substeps 2000` without --lockstep: a batch far longer
+    // than a frame (a second or more on PoCL) steps on its own thread while frames go on
+    let setup = AppSetup { lockstep: false, ..setup(None, Some(2000)) };
     let mut app = Headless::with_setup(setup);
     app.frame(); // drawn, then its batch went to the thread
     assert!(model(&app).is_stepping());
     app.frame(); // drawn while the batch steps
-    assert!(model(&app).is_stepping() && model(&app).progress().steps == 0, "300 steps take longer than a frame");
+    assert!(model(&app).is_stepping() && model(&app).progress().steps == 0, "2000 steps take longer than a frame");
     let while_stepping = app.gl.read_frame();
     app.app.events_mut().queue(KeyInput { key: Key::W, state: ButtonState::Pressed });
     let mut positions = vec![app.camera().position()];
@@ -325,15 +325,15 @@ fn the_camera_moves_every_frame_while_a_slow_batch_of_steps_runs() {
         positions.push(app.camera().position());
         assert!(positions.len() < 100_000, "the batch never came back");
     }
-    assert!(positions.len() > 2, "frames went on while the 300 steps ran: {}", positions.len());
+    assert!(positions.len() > 2, "frames went on while the 2000 steps ran: {}", positions.len());
     assert!(positions.windows(2).all(|pair| pair[1] != pair[0]), "the camera flew on every frame");
     // blue (at rest) in the lower half, below the overlay
     let fluid =
         while_stepping.enumerate_pixels().filter(|(_, y, p)| *y > SIZE.1 / 2 && p.0[2] > 150 && p.0[0] < 100).count();
     assert!(fluid > 100, "the fluid is drawn while it steps: {fluid} pixels");
-    assert_eq!(model(&app).progress().steps, 300, "one whole batch");
+    assert_eq!(model(&app).progress().steps, 2000, "one whole batch");
     app.frame(); // its FluidStepped delivered
-    assert!(overlay_text(&app)[1].contains("300 steps in"), "{:?}", overlay_text(&app));
+    assert!(overlay_text(&app)[1].contains("2000 steps in"), "{:?}", overlay_text(&app));
 }
 
 #[test]
