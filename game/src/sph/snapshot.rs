@@ -1,6 +1,6 @@
 //! The state a failed batch of steps goes back to (the adaptive time
 //! step's retries), held in host memory: a copy on the device would cost
-//! 40 to 52 bytes per fluid particle, a third of all the device holds,
+//! 40 to 48 bytes per fluid particle, a third of all the device holds,
 //! for a state that is read back only when a batch fails. Saving it is a
 //! read of the state at the start of a batch; the batch is made long
 //! enough that its check, this read included, costs at most a twentieth of
