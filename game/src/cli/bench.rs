@@ -13,7 +13,7 @@ use crate::scene::load_scene_at;
 use crate::scene::{
     CellOrder, CellWidth, Grid, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours,
 };
-use crate::sph::{Simulation, SolverStats, Stage, StageTimings, Tuning};
+use crate::sph::{Placement, Simulation, SolverStats, Stage, StageTimings, Tuning};
 
 /// A neighbour search (and, for the cell list, how the passes are made) to time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -139,6 +139,9 @@ struct Row {
     timings: StageTimings,
     wall_ms: f64,
     bytes: u64,
+    /// Of `bytes`, the retry snapshot's where it is on the device (it goes
+    /// to host memory where the device has no room for it).
+    snapshot_bytes: u64,
     overflow: u32,
     /// DFSPH's iterations over the timed steps.
     solver: Option<SolverStats>,
@@ -160,6 +163,11 @@ impl Row {
 
     fn bytes_per_particle(&self) -> f64 {
         self.bytes as f64 / self.particles() as f64
+    }
+
+    /// Bytes per particle with the retry snapshot in host memory: the least the run needs.
+    fn least_bytes_per_particle(&self) -> f64 {
+        (self.bytes - self.snapshot_bytes) as f64 / self.particles() as f64
     }
 }
 
@@ -294,6 +302,10 @@ fn time(
         timings,
         wall_ms,
         bytes: sim.device_bytes(),
+        snapshot_bytes: match sim.snapshot() {
+            Some((Placement::Device, bytes)) => bytes,
+            _ => 0,
+        },
         overflow: sim.pipeline().overflow()?,
         solver: sim.solver_stats().copied(),
     })
@@ -304,7 +316,11 @@ fn header() -> String {
     for stage in Stage::ALL {
         header += &format!(" {:>9}", short(stage));
     }
-    header + &format!(" {:>9} {:>9} {:>9} {:>11} {:>7}", "kernel ms", "wall ms", "host ms", "fluid p-s/s", "B/part")
+    header
+        + &format!(
+            " {:>9} {:>9} {:>9} {:>11} {:>7} {:>9}",
+            "kernel ms", "wall ms", "host ms", "fluid p-s/s", "B/part", "B/p least"
+        )
 }
 
 fn line(row: &Row) -> String {
@@ -313,12 +329,13 @@ fn line(row: &Row) -> String {
         line += &format!(" {:>9.3}", row.timings.per_step(stage));
     }
     line + &format!(
-        " {:>9.3} {:>9.3} {:>9.3} {:>11.3e} {:>7.1}",
+        " {:>9.3} {:>9.3} {:>9.3} {:>11.3e} {:>7.1} {:>9.1}",
         row.timings.total_per_step(),
         row.wall_ms,
         row.host_ms(),
         row.fluid_rate(),
-        row.bytes_per_particle()
+        row.bytes_per_particle(),
+        row.least_bytes_per_particle()
     )
 }
 
@@ -327,7 +344,7 @@ fn csv(rows: &[Row]) -> String {
     for stage in Stage::ALL {
         text += &format!(",{}_ms", stage.name());
     }
-    text += ",kernel_ms,wall_ms,host_ms,fluid_particle_steps_per_s,bytes_per_particle\n";
+    text += ",kernel_ms,wall_ms,host_ms,fluid_particle_steps_per_s,bytes_per_particle,least_bytes_per_particle\n";
     for row in rows {
         let _ = write!(text, "{},{},{},{}", row.search.name(), row.fluid, row.boundary, row.spacing);
         for stage in Stage::ALL {
@@ -335,12 +352,13 @@ fn csv(rows: &[Row]) -> String {
         }
         let _ = writeln!(
             text,
-            ",{:.5},{:.5},{:.5},{:.4e},{:.1}",
+            ",{:.5},{:.5},{:.5},{:.4e},{:.1},{:.1}",
             row.timings.total_per_step(),
             row.wall_ms,
             row.host_ms(),
             row.fluid_rate(),
-            row.bytes_per_particle()
+            row.bytes_per_particle(),
+            row.least_bytes_per_particle()
         );
     }
     text

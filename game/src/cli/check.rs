@@ -70,7 +70,10 @@ fn memory(scene: &scene::Scene) -> String {
     let mib = |bytes: u64| bytes as f64 / (1u64 << 20) as f64;
     let host = match estimate.snapshot_bytes {
         0 => String::new(),
-        bytes => format!(" (and {:.1} MiB of host memory for the retry snapshot)", mib(bytes)),
+        bytes => format!(
+            " (and {:.1} MiB for the retry snapshot: on the device where it fits, else in host memory)",
+            mib(bytes)
+        ),
     };
     format!(
         "at most {} fluid + {} boundary particles, {:.1} MiB of device memory{host}; {}; time step {dt:.3e} s ({}), \

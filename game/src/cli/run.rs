@@ -179,6 +179,12 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, GameError> {
         sim.particle_count() - sim.fluid_count(),
         cl.device().label()
     );
+    if let Some((crate::sph::Placement::Host, bytes)) = sim.snapshot() {
+        say!(
+            "the retry snapshot ({:.0} MiB) is kept in host memory: the device has room for the step's buffers only",
+            bytes as f64 / (1u64 << 20) as f64
+        );
+    }
 
     if args.walls {
         let walls = sim.boundary_frame()?;

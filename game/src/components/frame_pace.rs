@@ -1,12 +1,14 @@
 //! How many SPH steps a frame's batch holds when the water logic keeps a
 //! frame rate (`WaterLogic(frame_rate: Some(30.0))`): as many as the
-//! machine can take while the frames still come at that rate, and never so
-//! many that the fluid runs ahead of real time. A multiplicative increase
-//! and decrease on the measured frame rate, as a congestion controller
-//! sizes its window (Chiu & Jain 1989): the count grows by a tenth after a
-//! batch while frames come faster than the rate, and falls by a fifth when
-//! they come slower, so it settles just under the largest batch the rate
-//! allows on this machine, this scene and this window.
+//! machine can take while the frames still come at that rate and each
+//! batch is back within a frame (so the fluid moves on every frame drawn),
+//! and never so many that the fluid runs ahead of real time. A
+//! multiplicative increase and decrease, as a congestion controller sizes
+//! its window (Chiu & Jain 1989): the count grows by a tenth after a batch
+//! while frames come faster than the rate and a tenth more steps would
+//! still be back within a frame, and falls by a fifth when frames come
+//! slower or a batch outlasted a frame, so it settles just under the
+//! largest batch this machine, scene and window allow.
 
 /// The frame rate's share below and above the target inside which the
 /// count is left alone (frame times are noisy).
@@ -16,6 +18,9 @@ const GROW: f64 = 1.1;
 const SHRINK: f64 = 0.8;
 /// Weight of the newest frame in the smoothed frame time.
 const SMOOTHING: f64 = 0.2;
+/// The longest frame counted, in frames at the rate: one stall (a window
+/// dragged, a machine woken) must not empty the batch for many frames.
+const LONGEST_FRAME: f64 = 4.0;
 
 /// The controller: the frame rate to keep, the smoothed frame time and the
 /// simulated seconds a step took in the last batch.
@@ -37,6 +42,7 @@ impl FramePace {
     /// A frame came `dt` wall seconds after the last one.
     pub fn frame(&mut self, dt: f64) {
         if dt.is_finite() && dt > 0.0 {
+            let dt = dt.min(LONGEST_FRAME / self.rate);
             self.frame_seconds = Some(match self.frame_seconds {
                 Some(smoothed) => smoothed + SMOOTHING * (dt - smoothed),
                 None => dt,
@@ -44,21 +50,24 @@ impl FramePace {
         }
     }
 
-    /// A batch came back: `steps` steps that simulated `seconds`.
-    pub fn batch(&mut self, steps: u64, seconds: f64) {
+    /// A batch came back: `steps` steps that simulated `seconds` in `wall` seconds.
+    pub fn batch(&mut self, steps: u64, seconds: f64, wall: f64) {
         if steps > 0 && seconds > 0.0 {
             self.step_seconds = Some(seconds / steps as f64);
         }
         let Some(frame) = self.frame_seconds else { return };
         let rate = 1.0 / frame;
-        let simulated = |steps: f64| self.step_seconds.map_or(0.0, |step| steps * step);
-        if simulated(self.steps) > frame {
+        match self.step_seconds {
             // ahead of real time (a faster device, or a longer step)
-            self.steps = (frame / self.step_seconds.unwrap_or(frame)).floor().max(1.0);
-        } else if rate < (1.0 - DEAD_BAND) * self.rate {
-            self.steps = (self.steps * SHRINK).max(1.0);
-        } else if rate > (1.0 + DEAD_BAND) * self.rate && simulated(GROW * self.steps) <= frame {
-            self.steps *= GROW;
+            Some(step) if self.steps * step > frame => self.steps = (frame / step).floor().max(1.0),
+            _ if rate < (1.0 - DEAD_BAND) * self.rate || wall > frame => self.steps = (self.steps * SHRINK).max(1.0),
+            step if rate > (1.0 + DEAD_BAND) * self.rate
+                && GROW * wall <= frame
+                && step.is_none_or(|step| GROW * self.steps * step <= frame) =>
+            {
+                self.steps *= GROW
+            }
+            _ => {}
         }
     }
 
@@ -72,36 +81,47 @@ impl FramePace {
 mod tests {
     use super::*;
 
-    /// A machine on which a frame takes `draw` seconds, plus the part of a
-    /// batch of `steps` steps of `step` wall seconds each that outlasts it.
-    fn frame_time(draw: f64, step: f64, steps: u32) -> f64 {
-        draw.max(step * steps as f64)
+    /// Runs `batches` batches of `step` wall seconds a step on a machine
+    /// that draws a frame in `draw` seconds: in lockstep, a frame draws
+    /// then waits for its batch; else the batch steps while the frame
+    /// draws, and a frame lasts as long as the longer of the two. Each step
+    /// simulates `simulated` seconds.
+    fn settle(pace: &mut FramePace, lockstep: bool, draw: f64, step: f64, simulated: f64, batches: usize) -> f64 {
+        let mut frame = 0.0;
+        for _ in 0..batches {
+            let steps = pace.steps() as f64;
+            let wall = steps * step;
+            frame = if lockstep { draw + wall } else { draw.max(wall) };
+            pace.frame(frame);
+            pace.batch(steps as u64, steps * simulated, wall);
+        }
+        frame
     }
 
     #[test]
-    fn the_count_settles_where_the_frames_come_at_the_rate() {
-        // frames of 10 ms, steps of 1 ms: 30 fps allows about 33 steps a batch
+    fn in_lockstep_the_count_settles_where_frames_come_at_the_rate() {
+        // frames of 10 ms and steps of 1 ms: 30 fps allows about 23 steps a batch
         let mut pace = FramePace::new(30.0, 12);
-        for _ in 0..200 {
-            let steps = pace.steps();
-            pace.frame(frame_time(0.010, 0.001, steps));
-            pace.batch(steps as u64, 1e-6 * steps as f64);
-        }
-        let settled = pace.steps();
-        assert!((28..=33).contains(&settled), "{settled} steps a batch");
-        let rate = 1.0 / frame_time(0.010, 0.001, settled);
-        assert!(rate >= 0.95 * 30.0, "{rate} fps");
+        let frame = settle(&mut pace, true, 0.010, 0.001, 1e-6, 300);
+        assert!((19..=25).contains(&pace.steps()), "{} steps a batch", pace.steps());
+        assert!(1.0 / frame >= 0.95 * 30.0, "{} fps", 1.0 / frame);
+    }
+
+    #[test]
+    fn stepping_beside_the_frames_a_batch_is_back_within_a_frame() {
+        // frames of 10 ms: the batch grows to about a frame's time and no
+        // further, though 30 fps would allow 33 ms of it, so the fluid moves
+        // on every frame drawn
+        let mut pace = FramePace::new(30.0, 2);
+        settle(&mut pace, false, 0.010, 0.001, 1e-6, 300);
+        assert!((7..=10).contains(&pace.steps()), "{} steps a batch", pace.steps());
     }
 
     #[test]
     fn a_slower_machine_gets_fewer_steps_never_none() {
-        let mut pace = FramePace::new(30.0, 12);
-        for _ in 0..100 {
-            let steps = pace.steps();
-            pace.frame(frame_time(0.050, 0.004, steps));
-            pace.batch(steps as u64, 1e-3 * steps as f64);
-        }
         // the drawing alone misses the rate: one step a batch, the least
+        let mut pace = FramePace::new(30.0, 12);
+        settle(&mut pace, true, 0.050, 0.004, 1e-3, 100);
         assert_eq!(pace.steps(), 1);
     }
 
@@ -110,13 +130,20 @@ mod tests {
         // a fast device: 0.01 ms steps of 1 ms simulated; 60 frames a second
         // would allow 1,600 steps, real time only about 16
         let mut pace = FramePace::new(30.0, 4);
-        for _ in 0..200 {
-            let steps = pace.steps();
-            pace.frame(frame_time(1.0 / 60.0, 1e-5, steps));
-            pace.batch(steps as u64, 1e-3 * steps as f64);
-        }
+        let frame = settle(&mut pace, true, 1.0 / 60.0, 1e-5, 1e-3, 200);
         let simulated = pace.steps() as f64 * 1e-3;
-        assert!(simulated <= 1.0 / 60.0 && simulated > 0.8 / 60.0, "{simulated} s a frame of 1/60 s");
+        assert!(simulated <= frame && simulated > 0.8 * frame, "{simulated} s a frame of {frame} s");
+    }
+
+    #[test]
+    fn a_stall_costs_a_few_batches_not_the_count() {
+        let mut pace = FramePace::new(30.0, 12);
+        settle(&mut pace, true, 0.010, 0.001, 1e-6, 300);
+        let before = pace.steps();
+        pace.frame(5.0); // the window was dragged for five seconds
+        pace.batch(before as u64, 1e-6 * before as f64, 1e-3 * before as f64);
+        settle(&mut pace, true, 0.010, 0.001, 1e-6, 20);
+        assert!(pace.steps() * 2 >= before, "{} steps a batch, {before} before the stall", pace.steps());
     }
 
     #[test]
@@ -124,7 +151,7 @@ mod tests {
         let mut pace = FramePace::new(30.0, 12);
         pace.frame(0.0);
         pace.frame(f64::NAN);
-        pace.batch(12, 0.01);
+        pace.batch(12, 0.01, 0.001);
         assert_eq!(pace.steps(), 12);
     }
 }

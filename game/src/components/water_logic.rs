@@ -97,7 +97,12 @@ impl WaterLogic {
     /// rate apply from the next frame; `paused` is where a run starts, so
     /// the app's pause state stays.
     pub fn apply_settings(&mut self, settings: WaterLogicDef) {
-        self.pace = settings.pace();
+        // an edit elsewhere in the actor files keeps the count learned so far
+        if (settings.frame_rate, settings.substeps_per_frame)
+            != (self.settings.frame_rate, self.settings.substeps_per_frame)
+        {
+            self.pace = settings.pace();
+        }
         self.settings = settings;
     }
 
@@ -124,10 +129,10 @@ impl WaterLogic {
         self.pace.as_ref().map_or(self.settings.substeps_per_frame, FramePace::steps)
     }
 
-    /// A batch came back: `taken` steps that simulated `seconds`.
-    fn batch_back(&mut self, taken: u64, seconds: f64) {
+    /// A batch came back: `taken` steps that simulated `seconds` in `wall` seconds.
+    fn batch_back(&mut self, taken: u64, seconds: f64, wall: f64) {
         if let Some(pace) = &mut self.pace {
-            pace.batch(taken, seconds);
+            pace.batch(taken, seconds, wall);
         }
     }
 }
@@ -164,7 +169,7 @@ pub fn step_fluid(world: &mut World, events: &mut EventManager) -> Result<(), Ga
         }
         let before = model.progress().time;
         if let Some(batch) = model.finish_steps(wait)? {
-            logic.batch_back(batch.taken, model.progress().time - before);
+            logic.batch_back(batch.taken, model.progress().time - before, 1e-3 * batch.milliseconds);
             report(actor, model, batch, events)?;
         }
     }
@@ -361,25 +366,27 @@ mod tests {
 
     #[test]
     fn with_a_frame_rate_batches_grow_while_frames_come_fast_and_shrink_to_one_step_when_slow() {
+        // a rate of 2 fps, so that this machine's real batches fit the frames the test makes up
         let scene = std::path::Path::new("../data/scenes/hydrostatic_tank.ron");
-        let (mut world, id) = water_logic(scene, "substeps_per_frame: 4, frame_wait: None, frame_rate: Some(30.0)");
+        let (mut world, id) = water_logic(scene, "substeps_per_frame: 4, frame_wait: None, frame_rate: Some(2.0)");
         let mut events = EventManager::new();
         let mut stepped = events.reader::<FluidStepped>();
         let batch = |world: &World| world.get::<WaterLogic>(id).unwrap().batch_steps();
-        // 100 frames a second: more steps a batch, but no more than 10 ms of fluid
+        // 10 frames a second: more steps a batch, each back within 0.1 s, and
+        // no more than 0.1 s of fluid
         let mut taken = Vec::new();
         for _ in 0..30 {
-            app_frame_after(&mut world, &mut events, 0.01);
-            taken.extend(stepped.read(&events).map(|s| s.taken));
+            app_frame_after(&mut world, &mut events, 0.1);
+            taken.extend(stepped.read(&events).map(|s| (s.taken, s.milliseconds)));
         }
-        assert_eq!(taken.first(), Some(&4), "the first batch takes substeps_per_frame: {taken:?}");
-        assert!(taken.last() > taken.first(), "grew: {taken:?}");
+        assert_eq!(taken.first().map(|t| t.0), Some(4), "the first batch takes substeps_per_frame: {taken:?}");
+        assert!(taken.last().map(|t| t.0) > Some(4), "grew: {taken:?}");
         let model = world.get::<WaterModel>(id).unwrap();
         let step = model.progress().time / model.progress().steps as f64;
-        assert!(batch(&world) as f64 * step <= 0.01 + 1e-12, "{} steps of {step} s", batch(&world));
-        // 2 frames a second: one step a batch, the least
+        assert!(batch(&world) as f64 * step <= 0.1 + 1e-12, "{} steps of {step} s", batch(&world));
+        // half a frame a second: one step a batch, the least
         for _ in 0..40 {
-            app_frame_after(&mut world, &mut events, 0.5);
+            app_frame_after(&mut world, &mut events, 2.0);
         }
         assert_eq!(batch(&world), 1);
     }

@@ -36,8 +36,9 @@ pub struct HostState {
     pub last_dt: f64,
     pub retries: u32,
     pub halvings: f64,
-    /// What failed the batch that began the halvings under way (none when
-    /// the time step is not backed off), for the report if they run out.
+    /// What failed the batch that began the last series of halvings (kept
+    /// after it ended; none before the first), for the report if a series
+    /// under way runs out.
     pub halvings_began_with: Option<Cause>,
     pub health: Health,
     pub passed: Passed,

@@ -39,7 +39,7 @@ pub use pipeline::{
     BoundarySet, Carried, DeviceParticles, Moved, Pipeline, SOURCES, ViewField, mass_of, packed_position,
 };
 pub use simulation::{Frame, MemoryEstimate, Passed, Simulation, SimulationError};
-pub use snapshot::{Snapshot, SnapshotParts};
+pub use snapshot::{Placement, Snapshot, SnapshotParts};
 pub use stage::{Stage, StageTimings};
 pub use step_record::{STEP_RECORD_SOURCE, StepRecord, StepStatus};
 pub use timestep::{Backoff, MAX_HALVINGS, RECOVERY_STEPS, adaptive_dt};

@@ -20,7 +20,7 @@ use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, buffer};
 use super::dfsph::{DfsphSolver, Solve};
 use super::kernel_args::{Binding, NamedKernel};
 use super::model::HEALTH_GROUP;
-use super::snapshot::{Snapshot, SnapshotParts};
+use super::snapshot::{Placement, Snapshot, SnapshotParts};
 use super::{Buffers, Health, Model, STEP_RECORD_SOURCE, Stage, StageTimings, StepRecord, Tuning};
 use crate::scene::{DensityMethod, NeighbourSearch};
 
@@ -268,7 +268,7 @@ impl Launcher {
     }
 
     /// A copy or fill.
-    fn buffer<T: ocl::OclPrm>(
+    pub(super) fn buffer<T: ocl::OclPrm>(
         &mut self,
         stage: Stage,
         cmd: BufferCmd<T>,
@@ -711,13 +711,19 @@ impl Pipeline {
         Ok(self.read_record()?.health())
     }
 
-    /// Saves into `snapshot` (host memory) what `integrate` changes and the
-    /// next sort permutes: positions, velocities, particle ids and, with
-    /// the continuity equation, the carried density (summation recomputes
-    /// it), with the fused interaction its density rate; DFSPH's carried
+    /// A snapshot of this pipeline's state, kept at `placement`, for
+    /// [`Pipeline::save_state`].
+    pub fn new_snapshot(&self, placement: Placement) -> Result<Snapshot, ComputeError> {
+        Snapshot::new(self.cl.queue(), &self.buffers, SnapshotParts::of(&self.model), placement)
+    }
+
+    /// Saves into `snapshot` what `integrate` changes and the next sort
+    /// permutes: positions, velocities, particle ids and, with the
+    /// continuity equation, the carried density (summation recomputes it),
+    /// with the fused interaction its density rate; DFSPH's carried
     /// stiffness; and the record.
     pub fn save_state(&mut self, snapshot: &mut Snapshot) -> Result<(), ComputeError> {
-        snapshot.save(&self.buffers, self.snapshot_parts(), &mut self.launcher)
+        snapshot.save(&self.buffers, &mut self.launcher)
     }
 
     /// Puts a saved state and record back. The neighbours, forces and health
@@ -726,11 +732,6 @@ impl Pipeline {
     /// (without advancing).
     pub fn restore_state(&mut self, snapshot: &Snapshot) -> Result<(), ComputeError> {
         snapshot.restore(&self.buffers, &mut self.launcher)
-    }
-
-    /// What a snapshot of this model's state holds.
-    pub fn snapshot_parts(&self) -> SnapshotParts {
-        SnapshotParts::of(&self.model)
     }
 
     /// Everything of the device's state that a step carries into the next,

@@ -6,7 +6,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use super::reference::{self, Particles};
-use super::{BoundarySet, Model, Pipeline, Snapshot, StepRecord, Tuning};
+use super::{BoundarySet, Model, Pipeline, Placement, StepRecord, Tuning};
 use crate::scene::*;
 
 pub(crate) use crate::test_device::opencl;
@@ -1036,8 +1036,10 @@ fn a_particle_whose_pressure_alone_is_not_finite_is_counted() {
 #[test]
 fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
     let (mut rng, seed) = seeded();
-    // summation (density recomputed, not saved) and continuity (density carried, saved)
-    for scene in [models().remove(1), with_search(models().remove(3), SEARCHES[1])] {
+    // summation (density recomputed, not saved) and continuity (density
+    // carried, saved), the snapshot on the device and in host memory
+    let scenes = [models().remove(1), with_search(models().remove(3), SEARCHES[1])];
+    for (scene, placement) in scenes.into_iter().flat_map(|s| [(s.clone(), Placement::Device), (s, Placement::Host)]) {
         let model = Model::new(&scene);
         let p = random_particles(&mut rng, &scene, &model, 900);
         let mut placed = place(&model, &p, &[], tuning());
@@ -1046,7 +1048,7 @@ fn a_restored_snapshot_is_the_state_saved_whatever_moved_and_sorted_since() {
         pipeline.compute_forces(false).unwrap();
         pipeline.write_record(&record_with_dt(0.01)).unwrap();
         let saved = (pipeline.read_state().unwrap(), pipeline.read(|b| &b.state.density).unwrap());
-        let mut snapshot = Snapshot::default();
+        let mut snapshot = pipeline.new_snapshot(placement).unwrap();
         pipeline.save_state(&mut snapshot).unwrap();
         // move, re-sort (a new order, the other ping-pong buffers) and move again
         for _ in 0..2 {
@@ -1210,10 +1212,6 @@ fn a_restored_snapshot_puts_back_dfsphs_carried_stiffness() {
     for k in state.carried_stiffness.iter_mut() {
         *k = rng.random_range(0.0..50.0);
     }
-    pipeline.restore_carried(&state).unwrap();
-    pipeline.write_record(&record_with_dt(2e-3)).unwrap();
-    let mut snapshot = Snapshot::default();
-    pipeline.save_state(&mut snapshot).unwrap();
     let two_steps = |pipeline: &mut Pipeline| {
         for _ in 0..2 {
             pipeline.integrate().unwrap();
@@ -1222,14 +1220,24 @@ fn a_restored_snapshot_puts_back_dfsphs_carried_stiffness() {
         }
         (pipeline.read(|b| &b.carried_stiffness).unwrap(), pipeline.read_state().unwrap().position)
     };
-    let first = two_steps(pipeline);
-    assert_ne!(first.0, state.carried_stiffness, "{label}: the solves kept nothing");
-    pipeline.restore_state(&snapshot).unwrap();
-    assert_eq!(pipeline.read(|b| &b.carried_stiffness).unwrap(), state.carried_stiffness, "{label}");
-    // and the steps from it are the steps taken the first time, to the bit
-    pipeline.find_neighbours(false).unwrap();
-    pipeline.compute_forces(false).unwrap();
-    assert_eq!(two_steps(pipeline), first, "{label}: the retried steps");
+    for placement in [Placement::Device, Placement::Host] {
+        // the carried state, its neighbour search and its factors, as a resumed run has them
+        pipeline.restore_carried(&state).unwrap();
+        pipeline.find_neighbours(false).unwrap();
+        pipeline.restore_carried(&state).unwrap();
+        pipeline.compute_forces(false).unwrap();
+        pipeline.write_record(&record_with_dt(2e-3)).unwrap();
+        let mut snapshot = pipeline.new_snapshot(placement).unwrap();
+        pipeline.save_state(&mut snapshot).unwrap();
+        let first = two_steps(pipeline);
+        assert_ne!(first.0, state.carried_stiffness, "{label}: the solves kept nothing");
+        pipeline.restore_state(&snapshot).unwrap();
+        assert_eq!(pipeline.read(|b| &b.carried_stiffness).unwrap(), state.carried_stiffness, "{label} {placement:?}");
+        // and the steps from it are the steps taken the first time, to the bit
+        pipeline.find_neighbours(false).unwrap();
+        pipeline.compute_forces(false).unwrap();
+        assert_eq!(two_steps(pipeline), first, "{label} {placement:?}: the retried steps");
+    }
 }
 
 #[test]

@@ -20,8 +20,9 @@ use super::checkpoint::{self, Checkpoint, HostState};
 use super::dfsph;
 use super::step_record::WatchCode;
 use super::{
-    Backoff, BoundarySet, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Snapshot, SnapshotParts,
-    SolverStats, StepRecord, StepStatus, Tuning, ViewField, Watch, elastic_energy, mass_of, packed_position,
+    Backoff, BoundarySet, BufferPlan, Counts, FluidView, Health, Instability, Model, Pipeline, Placement, Snapshot,
+    SnapshotParts, SolverStats, StepRecord, StepStatus, Tuning, ViewField, Watch, elastic_energy, mass_of,
+    packed_position,
 };
 use crate::scene::{DensityMethod, Layout, PressureSolver, Scene, count_boundary, fluid_upper_bound, initial_pressure};
 
@@ -157,13 +158,13 @@ impl Simulation {
     /// As [`Simulation::new`], with the device launch choices given.
     pub fn with_tuning(cl: &OpenCLSystem, scene: &Scene, tuning: Tuning) -> Result<Self, SimulationError> {
         let laid = LaidOut::new(scene);
-        check_fits(cl, &laid.model, laid.counts)?;
+        let placement = check_fits(cl, &laid.model, laid.counts)?;
         let fluid = laid.fluid_count();
         let mut pipeline = laid.pipeline(cl, fluid, tuning)?;
         let ids: Vec<u32> = (0..fluid as u32).collect();
         pipeline.upload(&laid.position, &laid.velocity, &ids, &laid.density)?;
         let LaidOut { model, boundary_positions, .. } = laid;
-        let mut snapshot = model.keeps_snapshot().then(Snapshot::default);
+        let mut snapshot = model.keeps_snapshot().then(|| pipeline.new_snapshot(placement)).transpose()?;
         // the initial state's health (the energy bound follows from it)
         pipeline.set_watch(scene.physics.max_compression, 0.0, f64::INFINITY)?;
         examine(&mut pipeline, false)?;
@@ -213,7 +214,7 @@ impl Simulation {
     /// (compression over the scene's `max_compression`), fluid outside the
     /// domain or mechanical energy growing without a source ([`Watch`])
     /// fails it. With the adaptive time step a failed batch is put back from
-    /// the device snapshot of its start and stepped again one step at a time
+    /// the snapshot of its start and stepped again one step at a time
     /// with dt halved, up to `MAX_HALVINGS` times, and dt grows back
     /// afterwards ([`Backoff`]); with a fixed one, or when the halvings run
     /// out, it returns [`SimulationError::Unstable`] with the step, the time,
@@ -457,7 +458,16 @@ impl Simulation {
     /// one the saved run would have taken (bit for bit on the same device).
     pub fn resume(cl: &OpenCLSystem, scene: &Scene, saved: &Checkpoint) -> Result<Self, SimulationError> {
         let mut sim = Self::new(cl, scene)?;
+        // the saved state, its neighbour search made for its order (the
+        // saved order is sorted already, so the search's gather keeps it),
+        // then the state again: the gather took the twin, where the
+        // acceleration lives; DFSPH's factors are made anew for its solves
         sim.pipeline.restore_carried(&saved.device)?;
+        sim.pipeline.find_neighbours(false)?;
+        sim.pipeline.restore_carried(&saved.device)?;
+        if sim.model.dfsph() {
+            sim.pipeline.compute_forces(false)?;
+        }
         let h = &saved.host;
         sim.time = h.time;
         sim.steps = h.steps;
@@ -481,14 +491,16 @@ impl Simulation {
         self.fluid_count
     }
 
-    /// Device bytes of every buffer (sort scratch included).
+    /// Device bytes of every buffer (sort scratch included), the retry
+    /// snapshot's when it is kept on the device.
     pub fn device_bytes(&self) -> u64 {
-        self.pipeline.device_bytes()
+        let on_device = self.snapshot.as_ref().filter(|s| s.placement() == Placement::Device);
+        self.pipeline.device_bytes() + on_device.map_or(0, Snapshot::bytes)
     }
 
-    /// Host bytes of the retry snapshot (0 without one, or before the first batch).
-    pub fn snapshot_bytes(&self) -> u64 {
-        self.snapshot.as_ref().map_or(0, Snapshot::host_bytes)
+    /// The retry snapshot: where it is kept and its bytes (None with a fixed time step).
+    pub fn snapshot(&self) -> Option<(Placement, u64)> {
+        self.snapshot.as_ref().map(|s| (s.placement(), s.bytes()))
     }
 
     /// Where the moving obstacles' boundary particles are now, with the
@@ -775,7 +787,8 @@ pub struct MemoryEstimate {
     pub counts: Counts,
     pub bytes: u64,
     pub largest_allocation: u64,
-    /// Host memory of the retry snapshot (0 with a fixed time step).
+    /// The retry snapshot's (0 with a fixed time step): on the device
+    /// where it fits besides `bytes`, else in host memory.
     pub snapshot_bytes: u64,
 }
 
@@ -791,7 +804,7 @@ impl MemoryEstimate {
         // the sort's scratch: keys and values twins and its per-tile histogram
         let bytes = plan.device_bytes() + 9 * counts.fluid.max(counts.boundary) as u64;
         let largest_allocation = counts.fluid as u64 * 4 * plan.list_slots as u64;
-        let snapshot_bytes = if model.keeps_snapshot() { SnapshotParts::of(model).host_bytes(counts.fluid) } else { 0 };
+        let snapshot_bytes = if model.keeps_snapshot() { SnapshotParts::of(model).bytes(counts.fluid) } else { 0 };
         Self { counts, bytes, largest_allocation, snapshot_bytes }
     }
 }
@@ -810,11 +823,15 @@ fn scene_counts(scene: &Scene) -> Counts {
     }
 }
 
-fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<(), SimulationError> {
+/// Refuses a scene whose buffers do not fit the device; else says where
+/// its retry snapshot goes: on the device where it fits besides them.
+fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<Placement, SimulationError> {
     let device = cl.device();
     let plan = BufferPlan::new(model, counts);
-    let MemoryEstimate { bytes: needed, largest_allocation: largest, .. } = MemoryEstimate::for_counts(model, counts);
-    let too_big = needed as f64 > 0.9 * device.global_memory_bytes as f64 || largest > device.max_allocation_bytes;
+    let MemoryEstimate { bytes: needed, largest_allocation: largest, snapshot_bytes, .. } =
+        MemoryEstimate::for_counts(model, counts);
+    let room = 0.9 * device.global_memory_bytes as f64;
+    let too_big = needed as f64 > room || largest > device.max_allocation_bytes;
     if too_big {
         let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
         let advice = if plan.list_slots > 0 {
@@ -839,5 +856,12 @@ fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<(), Si
             hint,
         });
     }
-    Ok(())
+    Ok(snapshot_placement(needed, snapshot_bytes, device.global_memory_bytes))
+}
+
+/// The retry snapshot goes on the device where it fits within 90% of the
+/// device's memory besides the `needed` bytes, else to host memory (its
+/// largest buffer, the positions, is no larger than the state's).
+pub(super) fn snapshot_placement(needed: u64, snapshot: u64, global_memory: u64) -> Placement {
+    if (needed + snapshot) as f64 <= 0.9 * global_memory as f64 { Placement::Device } else { Placement::Host }
 }

@@ -3,8 +3,9 @@
 use std::fmt;
 
 /// One kernel (or kernel group) of the pipeline, in the thesis's order (a
-/// [`Simulation`](super::Simulation) step starts with Snapshot and Integrate
-/// and ends with the neighbours, forces and Health of the moved state).
+/// [`Simulation`](super::Simulation) batch starts with its Snapshot, a step
+/// with Integrate, and a step ends with the neighbours, forces and Health
+/// of the moved state).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Stage {
     HashParticles,

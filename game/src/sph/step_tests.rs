@@ -6,7 +6,7 @@ use ocl::prm::Float4;
 
 use super::pipeline_tests::opencl;
 use super::{
-    BufferPlan, Cause, Counts, FluidView, Instability, MAX_HALVINGS, Quantity, Simulation, SimulationError,
+    BufferPlan, Cause, Counts, FluidView, Instability, MAX_HALVINGS, Placement, Quantity, Simulation, SimulationError,
     SnapshotParts, ViewField, surge_front,
 };
 use crate::probe::shepard_pressure;
@@ -354,15 +354,12 @@ fn the_buffers_allocated_are_the_bytes_planned() {
             motion_rows: rows.len(),
             damping_zones: scene.damping.len(),
         };
-        let planned = BufferPlan::new(sim.model(), counts).device_bytes();
+        // the retry snapshot: on the device, where it fits (PoCL's memory holds these)
+        let snapshot = sim.model().keeps_snapshot().then(|| SnapshotParts::of(sim.model()).bytes(counts.fluid));
+        assert_eq!(sim.snapshot(), snapshot.map(|bytes| (Placement::Device, bytes)), "{label}: the snapshot");
+        let planned = BufferPlan::new(sim.model(), counts).device_bytes() + snapshot.unwrap_or(0);
         let allocated = sim.device_bytes() - sim.pipeline().sort_bytes();
         assert_eq!(planned, allocated, "{label}");
-        // the retry snapshot, in host memory, saved once when the check was timed
-        let snapshot = match sim.model().keeps_snapshot() {
-            true => SnapshotParts::of(sim.model()).host_bytes(counts.fluid),
-            false => 0,
-        };
-        assert_eq!(sim.snapshot_bytes(), snapshot, "{label}: the snapshot");
         sim
     };
     for (search, interaction, time_step) in [
@@ -650,10 +647,16 @@ fn the_hydrostatic_tank_settles_without_leaking() {
 #[test]
 fn a_resumed_checkpoint_steps_on_bit_for_bit() {
     // the fused interaction carries its density rate and predicted pressure, the
-    // adaptive step its back-off: both must come back exactly
-    for interaction in [Interaction::Separate, Interaction::Fused] {
+    // adaptive step its back-off, DFSPH its stiffness and a neighbour search
+    // of the saved order: all must come back exactly
+    let dfsph = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_2d_dfsph.ron");
+    let scenes = [Interaction::Separate, Interaction::Fused].map(|interaction| {
         let mut scene = coarse_tank();
         scene.physics.interaction = interaction;
+        (format!("{interaction:?}"), scene)
+    });
+    let dfsph = ("DFSPH".to_string(), load_scene(&dfsph).unwrap().at_spacing(0.04).unwrap());
+    for (interaction, scene) in scenes.into_iter().chain([dfsph]) {
         let mut sim = Simulation::new(opencl(), &scene).unwrap();
         sim.advance(40, f64::INFINITY).unwrap();
         let saved = sim.checkpoint(b"samplers".to_vec()).unwrap();
@@ -679,6 +682,15 @@ fn a_resumed_checkpoint_steps_on_bit_for_bit() {
 }
 
 #[test]
+fn the_retry_snapshot_goes_to_host_memory_only_where_the_device_has_no_room() {
+    use super::simulation::snapshot_placement;
+    let gib = 1u64 << 30;
+    assert_eq!(snapshot_placement(50 * gib, 20 * gib, 80 * gib), Placement::Device);
+    assert_eq!(snapshot_placement(60 * gib, 20 * gib, 80 * gib), Placement::Host);
+    assert_eq!(snapshot_placement(72 * gib, 0, 80 * gib), Placement::Device);
+}
+
+#[test]
 fn a_run_does_not_depend_on_how_its_steps_are_batched() {
     // a batch that reaches its target (or fails) runs its remaining steps
     // as no-ops on the device, and the host's timing chooses how many: the
@@ -688,11 +700,14 @@ fn a_run_does_not_depend_on_how_its_steps_are_batched() {
     let load = |name: &str, spacing: f64| load_scene(&scenes.join(name)).unwrap().at_spacing(spacing).unwrap();
     let mut separate = load("dam_break_2d.ron", 0.04);
     separate.physics.interaction = Interaction::Separate;
+    let mut fused_3d = load("dam_break_3d.ron", 0.08);
+    fused_3d.physics.interaction = Interaction::Fused;
+    fused_3d.physics.cell_width = CellWidth::HalfSupportRadius;
     let cases = [
         ("dam_break_2d (fused)", load("dam_break_2d.ron", 0.04)),
         ("dam_break_2d, two passes", separate),
         ("dam_break_2d_dfsph", load("dam_break_2d_dfsph.ron", 0.04)),
-        ("dam_break_3d (fused, half-width cells)", load("dam_break_3d.ron", 0.08)),
+        ("dam_break_3d, fused over half-width cells", fused_3d),
     ];
     for (label, scene) in cases {
         let run = |batch: u64| {

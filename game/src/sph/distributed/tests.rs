@@ -103,6 +103,14 @@ fn ranks_step_the_dam_break_as_one_device_does() {
 }
 
 #[test]
+fn ranks_step_the_dam_break_with_two_passes_as_one_device_does() {
+    // the shipped scene is fused (a halo of one support radius); two passes need two
+    let mut scene = dam_break(0.04);
+    scene.physics.interaction = Interaction::Separate;
+    ranks_match_one_device(&scene, 500, true);
+}
+
+#[test]
 fn ranks_step_a_3d_slab_periodic_in_depth_as_one_device_does() {
     // cut along x; the periodic z stays whole on every rank
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_slab.ron");
