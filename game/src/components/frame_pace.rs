@@ -6,9 +6,9 @@
 //! multiplicative increase and decrease, as a congestion controller sizes
 //! its window (Chiu & Jain 1989): the count grows by a tenth after a batch
 //! while frames come faster than the rate and a tenth more steps would
-//! still be back within a frame, and falls by a fifth when frames come
-//! slower or a batch outlasted a frame, so it settles just under the
-//! largest batch this machine, scene and window allow.
+//! still take less than a frame at the rate, and falls by a fifth when
+//! frames come slower or a batch outlasted a frame at the rate, so it settles just
+//! under the largest batch this machine, scene and window allow.
 
 /// The frame rate's share below and above the target inside which the
 /// count is left alone (frame times are noisy).
@@ -60,9 +60,11 @@ impl FramePace {
         match self.step_seconds {
             // ahead of real time (a faster device, or a longer step)
             Some(step) if self.steps * step > frame => self.steps = (frame / step).floor().max(1.0),
-            _ if rate < (1.0 - DEAD_BAND) * self.rate || wall > frame => self.steps = (self.steps * SHRINK).max(1.0),
+            _ if rate < (1.0 - DEAD_BAND) * self.rate || wall > 1.0 / self.rate => {
+                self.steps = (self.steps * SHRINK).max(1.0)
+            }
             step if rate > (1.0 + DEAD_BAND) * self.rate
-                && GROW * wall <= frame
+                && GROW * wall <= 1.0 / self.rate
                 && step.is_none_or(|step| GROW * self.steps * step <= frame) =>
             {
                 self.steps *= GROW
@@ -108,13 +110,15 @@ mod tests {
     }
 
     #[test]
-    fn stepping_beside_the_frames_a_batch_is_back_within_a_frame() {
-        // frames of 10 ms: the batch grows to about a frame's time and no
-        // further, though 30 fps would allow 33 ms of it, so the fluid moves
-        // on every frame drawn
+    fn stepping_beside_the_frames_a_batch_is_back_within_its_frame() {
+        // frames of 10 ms, the batch stepping beside them: it grows until the
+        // frames, which wait for it, come at the rate, and no further, so
+        // the fluid moves on every frame drawn
         let mut pace = FramePace::new(30.0, 2);
-        settle(&mut pace, false, 0.010, 0.001, 1e-6, 300);
-        assert!((7..=10).contains(&pace.steps()), "{} steps a batch", pace.steps());
+        let frame = settle(&mut pace, false, 0.010, 0.001, 1e-6, 300);
+        let wall = pace.steps() as f64 * 0.001;
+        assert!((27..=34).contains(&pace.steps()), "{} steps a batch", pace.steps());
+        assert!(wall <= frame && 1.0 / frame >= 0.95 * 30.0, "{wall} s batches in {frame} s frames");
     }
 
     #[test]
