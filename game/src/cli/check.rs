@@ -68,7 +68,7 @@ fn memory(scene: &scene::Scene) -> String {
         .collect();
     let dt = scene.expected_time_step();
     let mib = |bytes: u64| bytes as f64 / (1u64 << 20) as f64;
-    let host = match estimate.snapshot_bytes {
+    let snapshot = match estimate.snapshot_bytes {
         0 => String::new(),
         bytes => format!(
             " (and {:.1} MiB for the retry snapshot: on the device where it fits, else in host memory)",
@@ -76,7 +76,7 @@ fn memory(scene: &scene::Scene) -> String {
         ),
     };
     format!(
-        "at most {} fluid + {} boundary particles, {:.1} MiB of device memory{host}; {}; time step {dt:.3e} s ({}), \
+        "at most {} fluid + {} boundary particles, {:.1} MiB of device memory{snapshot}; {}; time step {dt:.3e} s ({}), \
          about {:.0} steps per simulated second",
         estimate.counts.fluid,
         estimate.counts.boundary,

@@ -20,7 +20,7 @@ const SHRINK: f64 = 0.8;
 const SMOOTHING: f64 = 0.2;
 /// The longest frame counted, in frames at the rate: one stall (a window
 /// dragged, a machine woken) must not empty the batch for many frames.
-const LONGEST_FRAME: f64 = 4.0;
+const LONGEST_FRAME: f64 = 1.5;
 
 /// The controller: the frame rate to keep, the smoothed frame time and the
 /// simulated seconds a step took in the last batch.

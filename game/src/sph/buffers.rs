@@ -104,7 +104,7 @@ impl BufferPlan {
     }
 
     /// Device bytes of all the buffers (the sort's scratch aside: the sort
-    /// owns it; the retry snapshot is in host memory, `Snapshot`).
+    /// owns it; the retry snapshot aside: `Snapshot` sizes it, wherever it is kept).
     pub fn device_bytes(&self) -> u64 {
         let n = self.counts.fluid.max(1) as u64;
         let f4 = 16;
@@ -214,7 +214,7 @@ pub struct Buffers {
 
 impl Buffers {
     /// Allocates everything `plan` sizes (the snapshot separately,
-    /// [`Buffers::new_snapshot`]) and uploads the obstacles' boxes with the
+    /// `Pipeline::new_snapshot`) and uploads the obstacles' boxes with the
     /// motions and their tables (`BoundarySet`).
     pub fn new(
         queue: &Queue,
