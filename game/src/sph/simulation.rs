@@ -856,7 +856,9 @@ fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<Placem
             hint,
         });
     }
-    Ok(snapshot_placement(needed, snapshot_bytes, device.global_memory_bytes))
+    // the packed view the renderer and the previews read, made when first drawn
+    let view = 16 * counts.fluid as u64;
+    Ok(snapshot_placement(needed + view, snapshot_bytes, device.global_memory_bytes))
 }
 
 /// The retry snapshot goes on the device where it fits within 90% of the
