@@ -5,7 +5,7 @@ use engine::actor::World;
 use engine::data::{self, DataError};
 
 use crate::scene;
-use crate::sph::MemoryEstimate;
+use crate::sph::{DEVICE_MEMORY_SHARE, MemoryEstimate};
 
 /// `sph check FILE...`: validates each file with the loader the app uses
 /// (every rule `sph run` applies before it needs a device) and prints every
@@ -64,7 +64,12 @@ fn memory(scene: &scene::Scene) -> String {
     let gib = estimate.bytes as f64 / (1u64 << 30) as f64;
     let fits: Vec<String> = DEVICE_SIZES_GIB
         .iter()
-        .map(|&size| format!("{} a {size:.0} GiB device", if gib <= 0.9 * size { "fits" } else { "does not fit" }))
+        .map(|&size| {
+            format!(
+                "{} a {size:.0} GiB device",
+                if gib <= DEVICE_MEMORY_SHARE * size { "fits" } else { "does not fit" }
+            )
+        })
         .collect();
     let dt = scene.expected_time_step();
     let mib = |bytes: u64| bytes as f64 / (1u64 << 20) as f64;

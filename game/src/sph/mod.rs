@@ -38,7 +38,7 @@ pub use model::{Model, SearchSizes};
 pub use pipeline::{
     BoundarySet, Carried, DeviceParticles, Moved, Pipeline, SOURCES, ViewField, mass_of, packed_position,
 };
-pub use simulation::{Frame, MemoryEstimate, Passed, Simulation, SimulationError};
+pub use simulation::{DEVICE_MEMORY_SHARE, Frame, MemoryEstimate, Passed, Simulation, SimulationError};
 pub use snapshot::{Placement, Snapshot, SnapshotParts};
 pub use stage::{Stage, StageTimings};
 pub use step_record::{STEP_RECORD_SOURCE, StepRecord, StepStatus};

@@ -185,6 +185,21 @@ impl CellTable {
     }
 }
 
+/// Enqueues one of ocl's buffer commands (a copy, fill, read or write:
+/// builders of their own types, each with `enew` and `enq`) through
+/// `Launcher::timed`.
+macro_rules! timed_buffer_command {
+    ($launcher:expr, $stage:expr, $cmd:expr, $doing:expr) => {{
+        let cmd = $cmd;
+        $launcher
+            .timed($stage, |event| match event {
+                Some(event) => cmd.enew(event).enq(),
+                None => cmd.enq(),
+            })
+            .map_err(ocl_err($doing))
+    }};
+}
+
 /// Enqueues kernels with the tuned work-group size, and buffer commands,
 /// recording an event per command and its stage while timings are on.
 pub(super) struct Launcher {
@@ -240,12 +255,7 @@ impl Launcher {
         if into.is_empty() {
             return Ok(());
         }
-        let cmd = buffer.read(into);
-        self.timed(stage, |event| match event {
-            Some(event) => cmd.enew(event).enq(),
-            None => cmd.enq(),
-        })
-        .map_err(ocl_err(doing))
+        timed_buffer_command!(self, stage, buffer.read(into), doing)
     }
 
     /// A blocking write of `data` to the start of `buffer` (nothing when it is empty).
@@ -259,12 +269,7 @@ impl Launcher {
         if data.is_empty() {
             return Ok(());
         }
-        let cmd = buffer.write(data);
-        self.timed(stage, |event| match event {
-            Some(event) => cmd.enew(event).enq(),
-            None => cmd.enq(),
-        })
-        .map_err(ocl_err(doing))
+        timed_buffer_command!(self, stage, buffer.write(data), doing)
     }
 
     /// A copy or fill.
@@ -274,11 +279,7 @@ impl Launcher {
         cmd: BufferCmd<T>,
         doing: &'static str,
     ) -> Result<(), ComputeError> {
-        self.timed(stage, |event| match event {
-            Some(event) => cmd.enew(event).enq(),
-            None => cmd.enq(),
-        })
-        .map_err(ocl_err(doing))
+        timed_buffer_command!(self, stage, cmd, doing)
     }
 }
 

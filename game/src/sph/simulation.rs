@@ -823,6 +823,10 @@ fn scene_counts(scene: &Scene) -> Counts {
     }
 }
 
+/// The share of a device's memory a run may take (the rest is the
+/// driver's, the display's and other programs').
+pub const DEVICE_MEMORY_SHARE: f64 = 0.9;
+
 /// Refuses a scene whose buffers do not fit the device; else says where
 /// its retry snapshot goes: on the device where it fits besides them.
 fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<Placement, SimulationError> {
@@ -830,7 +834,7 @@ fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<Placem
     let plan = BufferPlan::new(model, counts);
     let MemoryEstimate { bytes: needed, largest_allocation: largest, snapshot_bytes, .. } =
         MemoryEstimate::for_counts(model, counts);
-    let room = 0.9 * device.global_memory_bytes as f64;
+    let room = DEVICE_MEMORY_SHARE * device.global_memory_bytes as f64;
     let too_big = needed as f64 > room || largest > device.max_allocation_bytes;
     if too_big {
         let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
@@ -857,7 +861,7 @@ fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<Placem
         });
     }
     // the packed view the renderer and the previews read, made when first drawn
-    let view = 16 * counts.fluid as u64;
+    let view = (size_of::<Float4>() * counts.fluid) as u64;
     Ok(snapshot_placement(needed + view, snapshot_bytes, device.global_memory_bytes))
 }
 
@@ -865,5 +869,6 @@ fn check_fits(cl: &OpenCLSystem, model: &Model, counts: Counts) -> Result<Placem
 /// device's memory besides the `needed` bytes, else to host memory (its
 /// largest buffer, the positions, is no larger than the state's).
 pub(super) fn snapshot_placement(needed: u64, snapshot: u64, global_memory: u64) -> Placement {
-    if (needed + snapshot) as f64 <= 0.9 * global_memory as f64 { Placement::Device } else { Placement::Host }
+    let room = DEVICE_MEMORY_SHARE * global_memory as f64;
+    if (needed + snapshot) as f64 <= room { Placement::Device } else { Placement::Host }
 }
