@@ -36,6 +36,7 @@
 # PART `baseline`: the bench commands an older binary (before `--searches`)
 #   understands, to compare within one lease, on that binary's scene files
 #   (the folder in BASE_SCENES, default data/scenes).
+# STEP_LIMIT (seconds), if set, bounds each command (see `step`).
 # DEVICE is a substring of the OpenCL device label (default: nvidia).
 # Each command's output goes to OUT/NAME.log; charts and CSVs into OUT/.
 # Chart text needs a TTF font: on a machine without fonts, set SPH_FONT to
@@ -43,12 +44,16 @@
 set -uo pipefail
 bin=$1 out=$2 part=$3 device=${4:-nvidia}
 mkdir -p "$out"
+# With STEP_LIMIT (seconds) each command is interrupted (SIGINT, as Ctrl-C)
+# when it runs longer, so that a call's time limit does not cut the
+# script off: what the command finished is on disk and the next step runs.
 step() {
     local name=$1
     shift
     echo "==> $name: $*"
-    local started=$SECONDS
-    "$bin" "$@" 2>&1 | tee "$out/$name.log" | grep -v -E '^\s*$|\[' | tail -40
+    local started=$SECONDS guard=()
+    [ -n "${STEP_LIMIT:-}" ] && guard=(timeout -s INT -k 20 "$STEP_LIMIT")
+    ${guard[@]+"${guard[@]}"} "$bin" "$@" 2>&1 | tee "$out/$name.log" | grep -v -E '^\s*$|\[' | tail -40
     echo "    ($((SECONDS - started)) s)"
 }
 spheric=(--scene data/scenes/spheric_test2.ron --sizes 675400,3126000 --steps 20 --warmup 5)

@@ -7,7 +7,7 @@ use engine::compute::OpenCLSystem;
 
 use super::bench_render::{FrameTimes, time_frames};
 use crate::error::GameError;
-use crate::output::OutputError;
+use crate::output::write_bytes;
 use crate::plot::{Axes, ChartText, Series, line_chart};
 use crate::scene::load_scene_at;
 use crate::scene::{
@@ -242,7 +242,7 @@ pub fn bench(args: &BenchArgs) -> Result<ExitCode, GameError> {
          kernels); wall: the same steps unprofiled, in batches; host: wall minus the kernels)"
     );
     if let Some(path) = &args.csv {
-        std::fs::write(path, csv(&rows)).map_err(OutputError::at(path))?;
+        write_bytes(path, csv(&rows).as_bytes())?;
         println!("table: {}", path.display());
     }
     if let Some(path) = &args.chart {

@@ -12,7 +12,7 @@ use engine::compute::OpenCLSystem;
 use super::verbosity::say;
 use super::{csv_value, percent};
 use crate::error::GameError;
-use crate::output::{Outcome, OutputError};
+use crate::output::{Outcome, write_bytes};
 use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};
 use crate::scene::Scene;
 use crate::validation::{self, Case, CaseRun, Paddle, experiment, wave_maker};
@@ -411,7 +411,7 @@ impl CaseReport {
     pub(super) fn write(&mut self, dir: &Path) -> Result<(), GameError> {
         let write = |name: &str, text: &str| {
             let path = dir.join(name);
-            std::fs::write(&path, text).map_err(OutputError::at(&path))
+            write_bytes(&path, text.as_bytes())
         };
         write("errors.csv", &self.rows)?;
         write("series.csv", &self.series_csv)?;

@@ -11,7 +11,7 @@ use super::run::progress_bar;
 use super::validate::{CaseScene, ValidateArgs};
 use super::verbosity::say;
 use crate::error::GameError;
-use crate::output::{Outcome, OutputError, write_file};
+use crate::output::{Outcome, OutputError, write_bytes};
 use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};
 use crate::sph::Stop;
 use crate::validation::{self, Case, CaseConvergence, Judged, ModelKind};
@@ -124,7 +124,7 @@ pub fn convergence(cl: &OpenCLSystem, args: &ValidateArgs) -> Result<bool, GameE
         }
         chart(&dir, case, &result, &footer)?;
         // each case's results are kept as soon as it is done (a long ladder may be stopped)
-        write_file(&dir.join("convergence.csv"), |out| out.write_all(csv.as_bytes()))?;
+        write_bytes(&dir.join("convergence.csv"), csv.as_bytes())?;
         print!("{table}");
         table.clear();
     }

@@ -11,7 +11,7 @@ use engine::compute::OpenCLSystem;
 use super::run_outputs::FrameWriter;
 use super::verbosity::say;
 use crate::error::GameError;
-use crate::output::{FrameIndex, OutputError, write_file};
+use crate::output::{FrameIndex, OutputError, write_bytes};
 use crate::probe::{ProbeRecorder, ProbeSeries};
 use crate::scene::Scene;
 use crate::sph::checkpoint::{Decoder, Encoder};
@@ -62,7 +62,7 @@ impl Sampler<GameError> for CheckpointWriter<'_, '_> {
         own.f64s(&series.times);
         own.f64s(&series.rows.concat());
         let bytes = sim.checkpoint(own.0)?.encode();
-        write_file(&self.path, |out| out.write_all(&bytes))?;
+        write_bytes(&self.path, &bytes)?;
         Ok(())
     }
 }

@@ -173,6 +173,9 @@ fn validate_case(cl: &OpenCLSystem, case: Case, args: &ValidateArgs) -> Result<b
     for &(name, file) in plan.variants {
         scenes.push((name, CaseScene::load_file(&args.scenes, case, file)?));
     }
+    // Each run's lines are printed, and the case's files rewritten, as it
+    // ends: a validation stopped part-way keeps the runs it finished.
+    let mut printed = 0;
     for (model, base) in &scenes {
         for &resolution in &resolutions {
             let scene = base.at(resolution)?;
@@ -180,10 +183,11 @@ fn validate_case(cl: &OpenCLSystem, case: Case, args: &ValidateArgs) -> Result<b
             progress.set_message(format!("{} {model} at {resolution}", case.name()));
             report.run(cl, model, resolution, &scene, until, &progress)?;
             progress.finish_and_clear();
+            print!("{}", &report.table[printed..]);
+            printed = report.table.len();
+            report.write(&dir)?;
         }
     }
-    report.write(&dir)?;
-    print!("{}", report.table);
     say!("wrote {}", dir.display());
     Ok(report.stable)
 }

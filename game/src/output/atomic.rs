@@ -32,6 +32,11 @@ pub fn write_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Re
     })
 }
 
+/// Writes `bytes` to `path`, atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_file(path, |out| out.write_all(bytes))
+}
+
 /// Lets `write` make the file at the temporary path (for encoders that take
 /// a path), then renames it to `path`; on failure the partial file is removed.
 pub fn write_via<E: From<OutputError>>(path: &Path, write: impl FnOnce(&Path) -> Result<(), E>) -> Result<(), E> {

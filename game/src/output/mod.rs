@@ -9,7 +9,7 @@ pub mod movie;
 mod preview;
 mod summary;
 
-pub use atomic::{partial_path, write_file, write_via};
+pub use atomic::{partial_path, write_bytes, write_file, write_via};
 pub use frame_csv::write_csv;
 pub use frame_index::{FrameIndex, INDEX_CSV, INDEX_PVD, IndexEntry};
 pub use frame_vtk::write_vtk;

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{DrawError, PlotError, font::FAMILY};
+use crate::output::write_bytes;
 
 /// The width of every chart in pixels.
 pub const WIDTH: u32 = 1024;
@@ -69,9 +70,12 @@ pub(crate) fn render(
     };
     drawn.map_err(|source| PlotError::Draw { path: path.to_path_buf(), source })?;
     let image = RgbImage::from_raw(WIDTH, HEIGHT, pixels).expect("the buffer holds WIDTH x HEIGHT RGB pixels");
+    let mut png = std::io::Cursor::new(Vec::new());
     image
-        .save_with_format(path, ImageFormat::Png)
-        .map_err(|source| PlotError::Write { path: path.to_path_buf(), source })
+        .write_to(&mut png, ImageFormat::Png)
+        .map_err(|source| PlotError::Encode { path: path.to_path_buf(), source })?;
+    // whole or absent, as every output (crate::output::atomic)
+    Ok(write_bytes(path, png.get_ref())?)
 }
 
 /// Draws `entries` top down in the legend strip, each a swatch and its

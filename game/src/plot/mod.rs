@@ -60,11 +60,14 @@ pub enum PlotError {
         #[source]
         source: DrawError,
     },
-    /// The PNG could not be written.
-    #[error("cannot write {path}: {source}")]
-    Write {
+    /// The PNG could not be encoded.
+    #[error("cannot encode {path} as PNG: {source}")]
+    Encode {
         path: PathBuf,
         #[source]
         source: image::ImageError,
     },
+    /// The PNG could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::output::OutputError),
 }

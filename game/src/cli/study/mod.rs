@@ -12,7 +12,7 @@ use engine::compute::OpenCLSystem;
 
 use super::verbosity::say;
 use crate::error::GameError;
-use crate::output::OutputError;
+use crate::output::{OutputError, write_bytes};
 use crate::plot::font_notice;
 use crate::study::stability::{BISECTIONS, DFSPH_TOLERANCES, DT_MULTIPLES, SOUND_MULTIPLES, VISCOSITIES};
 
@@ -125,7 +125,7 @@ fn open(options: &StudyOptions, out: &Path) -> Result<OpenCLSystem, GameError> {
 }
 
 fn write(path: &Path, text: &str) -> Result<(), GameError> {
-    Ok(std::fs::write(path, text).map_err(OutputError::at(path))?)
+    Ok(write_bytes(path, text.as_bytes())?)
 }
 
 pub fn study(command: &StudyCommand) -> Result<ExitCode, GameError> {
