@@ -1,11 +1,14 @@
 #version 330 core
-// Sphere impostors, stage 3 of 3: casts the fragment's view ray against the
-// sphere (for an orthographic projection the ray runs along -Z, so this is
-// the classic disc test with the normal from the disc coordinates),
-// discards misses, shades the hit with ambient + diffuse light and writes
-// the hit's depth so overlapping spheres intersect properly.
+// Sphere impostors, stage 2 of 2: casts the fragment's view ray against the
+// sphere (from the eye for a perspective projection; along -Z for an
+// orthographic one), discards misses, shades the hit with ambient +
+// diffuse light and writes the hit's depth so overlapping spheres
+// intersect properly. The ray and the depth come from the projection's
+// entries, not from matrix products: the fragment stage is most of a
+// frame on a software rasteriser.
 
 uniform mat4 projection;
+uniform vec2 viewport;
 uniform float radius;
 // View space, unit length, pointing towards the light.
 uniform vec3 light_direction;
@@ -16,14 +19,23 @@ uniform float opacity;
 
 in vec3 color;
 flat in vec3 center;
-in vec3 quad_point;
 
 out vec4 frag_color;
 
 void main() {
+    vec2 ndc = 2.0 * gl_FragCoord.xy / viewport - 1.0;
+    vec2 scale = vec2(projection[0][0], projection[1][1]);
     bool perspective = projection[3][3] == 0.0;
-    vec3 origin = perspective ? vec3(0.0) : quad_point;
-    vec3 direction = perspective ? normalize(quad_point) : vec3(0.0, 0.0, -1.0);
+    vec3 origin, direction;
+    if (perspective) {
+        // x_ndc = (P00 x + P20 z) / -z: the ray through the eye and (x, y, -1)
+        origin = vec3(0.0);
+        direction = normalize(vec3((ndc + vec2(projection[2][0], projection[2][1])) / scale, -1.0));
+    } else {
+        // x_ndc = P00 x + P30
+        origin = vec3((ndc - vec2(projection[3][0], projection[3][1])) / scale, 0.0);
+        direction = vec3(0.0, 0.0, -1.0);
+    }
     vec3 to_origin = origin - center;
     float b = dot(to_origin, direction);
     float discriminant = b * b - (dot(to_origin, to_origin) - radius * radius);
@@ -35,7 +47,8 @@ void main() {
     float light = ambient + diffuse * max(dot(normal, light_direction), 0.0);
     frag_color = vec4(color * light, opacity);
 
-    vec4 clip = projection * vec4(hit, 1.0);
-    float ndc_depth = clip.z / clip.w;
+    // z_ndc = (P22 z + P32) / -z (perspective) or P22 z + P32 (orthographic)
+    float depth = projection[2][2] * hit.z + projection[3][2];
+    float ndc_depth = perspective ? depth / -hit.z : depth;
     gl_FragDepth = 0.5 * (gl_DepthRange.diff * ndc_depth + gl_DepthRange.near + gl_DepthRange.far);
 }

@@ -185,3 +185,47 @@ fn bad_input_is_an_error_not_a_crash() {
     assert!(renderer.upload(&gl, &flat).expect_err("zero radius").to_string().contains("radius"));
     assert!(OpenGLSystem::headless(0, 8).is_err(), "a 0x8 frame");
 }
+
+#[test]
+fn an_off_axis_perspective_sphere_is_drawn_whole() {
+    // A sphere near a corner of a 90-degree view projects to an ellipse
+    // wider than its distance says and off its projected centre (here by
+    // about 3 pixels at its outer edge); every pixel whose ray hits it (cast
+    // here, on the CPU) must be drawn, and no other, but for those the
+    // silhouette grazes.
+    let (size, fov, radius) = (101u32, 90f32.to_radians(), 0.7f32);
+    let view = look_at_mat4(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, Vec3::Y);
+    let projection = opengl::perspective(fov, 1.0, 0.1, 20.0);
+    // (1.9, -1.6, -3.0) in view space
+    let centre = Vec3::new(1.9, -1.6, 1.0);
+    let particles = Particles { points: &[[centre.x, centre.y, centre.z, 0.0]], value_range: [0.0, 1.0], radius };
+    let (image, _) = render(size, &particles, (view, projection));
+
+    let (c, inverse) = (view.transform_point3(centre), projection.inverse());
+    let mut problems = Vec::new();
+    let mut hits = 0;
+    for y in 0..size {
+        for x in 0..size {
+            // the pixel's centre; image rows run top down
+            let ndc =
+                Vec3::new((x as f32 + 0.5) / size as f32 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / size as f32 * 2.0, -1.0);
+            let direction = inverse.project_point3(ndc).normalize();
+            let b = -direction.dot(c);
+            // how far inside the silhouette the ray passes, as a fraction of the radius
+            let inside = (b * b - (c.length_squared() - radius * radius)) / (radius * radius);
+            let drawn = image.get_pixel(x, y).0 != BACKGROUND;
+            hits += drawn as usize;
+            if inside.abs() > 0.05 && drawn != (inside > 0.0) {
+                problems.push(format!(
+                    "pixel ({x}, {y}) drawn {drawn}, its ray {} the sphere",
+                    if inside > 0.0 { "hits" } else { "misses" }
+                ));
+            }
+        }
+    }
+    if hits < 100 {
+        problems.push(format!("only {hits} pixels drawn"));
+    }
+    problems.truncate(5);
+    check("off_axis_perspective_sphere", &image, problems);
+}

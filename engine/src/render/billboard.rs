@@ -1,6 +1,6 @@
-//! Particles drawn as sphere impostors: one point per particle, a quad per
-//! point from the geometry shader, a ray-cast sphere with its true depth in
-//! the fragment shader (`shaders/billboard.*`).
+//! Particles drawn as sphere impostors: one point sprite per particle that
+//! covers its silhouette, a ray-cast sphere with its true depth in the
+//! fragment shader (`shaders/billboard.*`).
 
 use glam::{Mat4, Vec3};
 use glium::backend::Facade;
@@ -15,7 +15,6 @@ use super::target::linear_program;
 use super::{ColorMap, FrameView, Layer, RenderError};
 
 const VERTEX_SHADER: &str = include_str!("../../../shaders/billboard.vert");
-const GEOMETRY_SHADER: &str = include_str!("../../../shaders/billboard.geom");
 const FRAGMENT_SHADER: &str = include_str!("../../../shaders/billboard.frag");
 
 /// The particles of one draw, as plain data.
@@ -74,7 +73,7 @@ impl BillboardRenderer {
     /// Builds the shaders and the colour map texture.
     pub fn new(facade: &(impl Facade + ?Sized), lighting: Lighting) -> Result<Self, RenderError> {
         Ok(Self {
-            program: linear_program(facade, VERTEX_SHADER, Some(GEOMETRY_SHADER), FRAGMENT_SHADER)?,
+            program: linear_program(facade, VERTEX_SHADER, FRAGMENT_SHADER)?,
             color_map: ColorMap.texture(facade)?,
             lighting,
             vertices: None,
@@ -131,9 +130,11 @@ impl BillboardRenderer {
             .wrap_function(SamplerWrapFunction::Clamp)
             .magnify_filter(MagnifySamplerFilter::Linear)
             .minify_filter(MinifySamplerFilter::Linear);
+        let (width, height) = surface.get_dimensions();
         let uniforms = uniform! {
             view: view.to_cols_array_2d(),
             projection: projection.to_cols_array_2d(),
+            viewport: [width as f32, height as f32],
             value_range: self.value_range,
             color_map: color_map,
             tint: self.tint.to_array(),

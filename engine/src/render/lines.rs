@@ -70,7 +70,7 @@ pub struct LineRenderer {
 impl LineRenderer {
     /// Builds the shaders.
     pub fn new(facade: &(impl Facade + ?Sized)) -> Result<Self, RenderError> {
-        Ok(Self { program: linear_program(facade, VERTEX_SHADER, None, FRAGMENT_SHADER)?, vertices: None })
+        Ok(Self { program: linear_program(facade, VERTEX_SHADER, FRAGMENT_SHADER)?, vertices: None })
     }
 
     /// Replaces the segments drawn from now on.

@@ -159,7 +159,7 @@ impl Overlay {
             }
         };
         Ok(Self {
-            program: linear_program(facade, VERTEX_SHADER, None, FRAGMENT_SHADER)?,
+            program: linear_program(facade, VERTEX_SHADER, FRAGMENT_SHADER)?,
             quad: VertexBuffer::new(facade, &corners)?,
             writer,
             content: None,

@@ -17,18 +17,18 @@ use super::RenderError;
 pub fn linear_program(
     facade: &(impl Facade + ?Sized),
     vertex_shader: &str,
-    geometry_shader: Option<&str>,
     fragment_shader: &str,
 ) -> Result<Program, RenderError> {
     let source = ProgramCreationInput::SourceCode {
         vertex_shader,
         tessellation_control_shader: None,
         tessellation_evaluation_shader: None,
-        geometry_shader,
+        geometry_shader: None,
         fragment_shader,
         transform_feedback_varyings: None,
         outputs_srgb: true,
-        uses_point_size: false,
+        // the sphere sprites size their points (shaders/billboard.vert)
+        uses_point_size: true,
     };
     Ok(Program::new(facade, source)?)
 }
