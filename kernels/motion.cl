@@ -35,12 +35,16 @@
 
 #if MOVING_BODIES || TANK_MOTION
 
-// The time of the state being examined: the record's clock, plus the step
-// that just moved the fluid there when `advance` is set (finish_step
-// advances the clock after).
+// The time of the state being examined: the record's clock, or, when
+// `advance` is set, the clock after the step that just moved the fluid
+// there (finish_step advances the record to it after): the same float
+// either way for the same state (step_control.cl's clock_after).
 inline float body_clock(__global const StepRecord* record, uint advance) {
-    float t = record->time_hi + record->time_lo;
-    return (advance && step_running(record)) ? t + step_dt(record) : t;
+    if (advance && step_running(record)) {
+        float2 clock = clock_after(record, step_dt(record));
+        return clock.x + clock.y;
+    }
+    return record->time_hi + record->time_lo;
 }
 
 // The segment of a table holding t: the index of its later row (first + 1
@@ -205,7 +209,7 @@ inline float3 frame_impulse(__global const float4* motion, __global const float4
                             __global const StepRecord* record) {
     if (!step_running(record)) return (float3)(0.0f);
     float t = body_clock(record, 0);
-    float later = t + step_dt(record);
+    float later = body_clock(record, 1);
     return body_velocity(motion, motion_table, TANK_BODY, t) - body_velocity(motion, motion_table, TANK_BODY, later);
 }
 #else

@@ -15,6 +15,22 @@ inline float step_dt(__global const StepRecord* record) {
     return record->next_dt * record->backoff;
 }
 
+// The clock (hi, lo) after a step of dt, a double-single sum: Knuth's
+// TwoSum gives the exact rounding error of hi + dt, which the low word
+// keeps (Dekker 1971), so the clock drifts by ~1e-14 s a step, not f32's
+// 1e-7 s. finish_step advances the record by it, and the moving bodies are
+// placed by it within the step (motion.cl's body_clock), so that a state a
+// step moved and the same state searched again later (resumed, put back,
+// or kept by the no-op steps after a batch stops) see the bodies at one time.
+inline float2 clock_after(__global const StepRecord* record, float dt) {
+    float hi = record->time_hi;
+    float s = hi + dt;
+    float v = s - hi;
+    float low = record->time_lo + ((hi - (s - v)) + (dt - v));
+    float sum = s + low;
+    return (float2)(sum, low - (sum - s));
+}
+
 // The adaptive time step (Monaghan 1992; Morris, Fox & Zhu 1997),
 //   dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 rho0 / mu, max),
 // or the scene's fixed one. Twin: sph::adaptive_dt.
@@ -78,17 +94,10 @@ void finish_step(__global const float4* partial, uint groups, __global StepRecor
     reduce_group(maxima, sums, m, s, FINISH_GROUP);
     if (l != 0 || !step_running(record)) return;
     if (advance) {
-        // simulated time as a double-single sum: Knuth's TwoSum gives the
-        // exact rounding error of hi + dt, which the low word keeps (Dekker
-        // 1971), so the clock drifts by ~1e-14 s a step, not f32's 1e-7 s
         float dt = step_dt(record);
-        float hi = record->time_hi;
-        float s = hi + dt;
-        float v = s - hi;
-        float low = record->time_lo + ((hi - (s - v)) + (dt - v));
-        float sum = s + low;
-        record->time_lo = low - (sum - s);
-        record->time_hi = sum;
+        float2 clock = clock_after(record, dt);
+        record->time_hi = clock.x;
+        record->time_lo = clock.y;
         record->last_dt = dt;
         record->steps += 1;
     }

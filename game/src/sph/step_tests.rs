@@ -682,6 +682,38 @@ fn a_resumed_checkpoint_steps_on_bit_for_bit() {
 }
 
 #[test]
+fn a_resumed_run_places_its_moving_bodies_where_the_saved_step_left_them() {
+    // The search of a resumed (or put back, or kept) state places the moving
+    // bodies by the record's clock; the step that made the state placed them
+    // by the clock after it. Both must be one float, or a resumed DFSPH run,
+    // whose first solve sees the bodies, would not step on to the bit. The
+    // clock is set to 10 s, where one float step of time (1e-6 s) moves a
+    // box at 5 m/s by more than one of position (2.4e-7 m at x = 2 m).
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_2d.ron");
+    let mut scene = load_scene(&path).unwrap().at_spacing(0.04).unwrap();
+    scene.obstacles.push(Obstacle {
+        min: [2.0, 0.0, 0.0],
+        max: [2.2, 0.3, 0.0],
+        motion: Some(Motion::Linear { velocity: [5.0, 0.0, 0.0], start: 9.99, stop: 10.2 }),
+    });
+    let mut late = Simulation::new(opencl(), &scene).unwrap().checkpoint(Vec::new()).unwrap();
+    late.device.record.time_hi = 10.0;
+    late.host.time = 10.0;
+    let mut sim = Simulation::resume(opencl(), &scene, &late).unwrap();
+    let the_box = |sim: &Simulation| -> Vec<u32> {
+        let moving = sim.moving_boundary_positions().unwrap().unwrap();
+        moving.iter().filter(|p| p[0] > 1.5 && p[0] < 3.5).flat_map(|p| p.map(f32::to_bits)).collect()
+    };
+    for _ in 0..6 {
+        sim.advance(7, f64::INFINITY).unwrap();
+        let resumed = Simulation::resume(opencl(), &scene, &sim.checkpoint(Vec::new()).unwrap()).unwrap();
+        let placed = the_box(&sim);
+        assert!(!placed.is_empty());
+        assert_eq!(placed, the_box(&resumed), "after {} steps (t = {} s)", sim.steps(), sim.time());
+    }
+}
+
+#[test]
 fn the_retry_snapshot_goes_to_host_memory_only_where_the_device_has_no_room() {
     use super::simulation::snapshot_placement;
     let gib = 1u64 << 30;
