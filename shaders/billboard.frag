@@ -1,7 +1,7 @@
 #version 330 core
 // Sphere impostors, stage 2 of 2: casts the fragment's view ray against the
-// sphere (from the eye for a perspective projection; along -Z for an
-// orthographic one), discards misses, shades the hit with ambient +
+// sphere (from the eye for a perspective projection; along -Z from the
+// sphere's own depth for an orthographic one), discards misses, shades the hit with ambient +
 // diffuse light and writes the hit's depth so overlapping spheres
 // intersect properly. The ray and the depth come from the projection's
 // entries, not from matrix products: the fragment stage is most of a
@@ -33,12 +33,16 @@ void main() {
         direction = normalize(vec3((ndc + vec2(projection[2][0], projection[2][1])) / scale, -1.0));
     } else {
         // x_ndc = P00 x + P30
-        origin = vec3((ndc - vec2(projection[3][0], projection[3][1])) / scale, 0.0);
+        origin = vec3((ndc - vec2(projection[3][0], projection[3][1])) / scale, center.z);
         direction = vec3(0.0, 0.0, -1.0);
     }
     vec3 to_origin = origin - center;
     float b = dot(to_origin, direction);
-    float discriminant = b * b - (dot(to_origin, to_origin) - radius * radius);
+    // r^2 less the squared distance from the centre to the ray's line (the
+    // cross product's, not |o - c|^2 - b^2: that difference of two large
+    // numbers lost the sphere's edge in float far from the eye)
+    vec3 off_line = cross(to_origin, direction);
+    float discriminant = radius * radius - dot(off_line, off_line);
     if (discriminant < 0.0) {
         discard;
     }

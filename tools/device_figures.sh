@@ -46,7 +46,9 @@ bin=$1 out=$2 part=$3 device=${4:-nvidia}
 mkdir -p "$out"
 # With STEP_LIMIT (seconds) each command is interrupted (SIGINT, as Ctrl-C)
 # when it runs longer, so that a call's time limit does not cut the
-# script off: what the command finished is on disk and the next step runs.
+# script off and the next step runs: `run` stops cleanly with its frames,
+# `validate` keeps the runs it finished; `bench` and `study`, which write
+# their tables at the end, lose theirs.
 step() {
     local name=$1
     shift

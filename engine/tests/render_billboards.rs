@@ -229,3 +229,30 @@ fn an_off_axis_perspective_sphere_is_drawn_whole() {
     problems.truncate(5);
     check("off_axis_perspective_sphere", &image, problems);
 }
+
+#[test]
+fn a_small_orthographic_sphere_far_from_the_eye_keeps_its_outline() {
+    // 50 m from the eye a sphere 2 cm across: its outline must be the disc
+    // of its radius (a ray test that subtracts squared distances from the
+    // eye loses it in float there), pixel by pixel but for those it grazes.
+    let (size, half, radius) = (101u32, 0.04f32, 0.02f32);
+    let view = look_at_mat4(Vec3::new(0.0, 0.0, 50.0), Vec3::ZERO, Vec3::Y);
+    let projection = opengl::orthographic(-half, half, -half, half, 0.1, 100.0);
+    let centre = [0.006f32, -0.004];
+    let particles = Particles { points: &[[centre[0], centre[1], 0.0, 0.0]], value_range: [0.0, 1.0], radius };
+    let (image, _) = render(size, &particles, (view, projection));
+    let mut problems = Vec::new();
+    for y in 0..size {
+        for x in 0..size {
+            let world = |k: u32| (k as f32 + 0.5) / size as f32 * 2.0 * half - half;
+            let (dx, dy) = (world(x) - centre[0], -world(y) - centre[1]);
+            let inside = 1.0 - (dx * dx + dy * dy) / (radius * radius);
+            let drawn = image.get_pixel(x, y).0 != BACKGROUND;
+            if inside.abs() > 0.05 && drawn != (inside > 0.0) {
+                problems.push(format!("pixel ({x}, {y}) drawn {drawn}, inside the disc {}", inside > 0.0));
+            }
+        }
+    }
+    problems.truncate(5);
+    check("far_orthographic_sphere", &image, problems);
+}

@@ -13,7 +13,7 @@ use super::verbosity::say;
 use super::{csv_value, percent};
 use crate::error::GameError;
 use crate::output::{Outcome, write_bytes};
-use crate::plot::{Axes, ChartText, Series, SeriesStyle, line_chart};
+use crate::plot::{Axes, ChartText, PlotError, Series, SeriesStyle, line_chart};
 use crate::scene::Scene;
 use crate::validation::{self, Case, CaseRun, Paddle, experiment, wave_maker};
 
@@ -421,12 +421,12 @@ impl CaseReport {
             self.charts[0].2[0].points = vec![(0.0, 1.0), (end, 1.0)];
         }
         for (file, text, series, log_y) in &self.charts {
-            if series.iter().all(|s| s.points.is_empty()) {
-                // (every run failed before its first sample): the table says why
-                say!("note: no points for {file}; it is not drawn");
-                continue;
+            match line_chart(&dir.join(file), text, series, if *log_y { Axes::LogY } else { Axes::Linear }) {
+                // every run so far failed before its first sample, or none has a
+                // point its axes can show: the table says why
+                Err(PlotError::NoData { what, .. }) => say!("note: {file} is not drawn ({what})"),
+                drawn => drawn?,
             }
-            line_chart(&dir.join(file), text, series, if *log_y { Axes::LogY } else { Axes::Linear })?;
         }
         Ok(())
     }
