@@ -8,7 +8,7 @@ use engine::compute::ComputeError;
 use super::kernel_args::{Binding, NamedKernel};
 use super::model::HEALTH_GROUP;
 use super::pipeline::Launcher;
-use super::{Model, Stage};
+use super::{Model, Stage, StepRecord};
 
 /// Work-group size of `dfsph_check` (CHECK_GROUP in kernels/dfsph.cl).
 const CHECK_GROUP: usize = 256;
@@ -41,7 +41,39 @@ pub struct DfsphSolver {
     predict: NamedKernel,
     max_iterations: u32,
     /// The iterations enqueued per solve ([`budget`]).
-    budget: u32,
+    budgets: Budgets,
+}
+
+/// The iterations enqueued for each solve of a step: each solve by its own
+/// recent need, as the divergence solve often needs one iteration where
+/// the density solve needs a dozen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budgets {
+    pub density: u32,
+    pub divergence: u32,
+}
+
+impl Budgets {
+    /// `iterations` for both solves.
+    pub fn both(iterations: u32) -> Self {
+        Self { density: iterations, divergence: iterations }
+    }
+
+    /// After a batch whose solves took at most `record`'s iterations, each
+    /// solve's [`budget`].
+    pub fn after(record: &StepRecord, max_iterations: u32) -> Self {
+        Self {
+            density: budget(record.density_iterations_max, max_iterations),
+            divergence: budget(record.divergence_iterations_max, max_iterations),
+        }
+    }
+
+    fn of(self, solve: Solve) -> u32 {
+        match solve {
+            Solve::Density => self.density,
+            Solve::Divergence => self.divergence,
+        }
+    }
 }
 
 /// The iterations to enqueue per solve after a batch whose solves took at
@@ -70,7 +102,7 @@ impl DfsphSolver {
             end: kernel("dfsph_end_solve")?,
             predict: kernel("dfsph_predict")?,
             max_iterations,
-            budget: max_iterations,
+            budgets: Budgets::both(max_iterations),
         }))
     }
 
@@ -78,13 +110,14 @@ impl DfsphSolver {
         [&self.begin, &self.stiffness, &self.velocity, &self.check, &self.end, &self.predict]
     }
 
-    /// Sets the iterations enqueued per solve (at most `max_iterations`).
-    pub fn set_budget(&mut self, iterations: u32) {
-        self.budget = iterations.clamp(1, self.max_iterations);
+    /// Sets the iterations enqueued per solve (each at most `max_iterations`).
+    pub fn set_budgets(&mut self, budgets: Budgets) {
+        let fit = |n: u32| n.clamp(1, self.max_iterations);
+        self.budgets = Budgets { density: fit(budgets.density), divergence: fit(budgets.divergence) };
     }
 
     /// Enqueues one solve over `particles` fluid particles (`groups` of
-    /// HEALTH_GROUP): the warm start, the budget's iterations, and the
+    /// HEALTH_GROUP): the warm start, its budget's iterations, and the
     /// stiffness kept for the next step.
     pub fn solve(
         &self,
@@ -99,7 +132,7 @@ impl DfsphSolver {
         }
         launcher.launch(stage, &self.begin, particles)?;
         launcher.launch(stage, &self.velocity, particles)?;
-        for _ in 0..self.budget {
+        for _ in 0..self.budgets.of(solve) {
             launcher.launch_sized(stage, &self.stiffness, groups * HEALTH_GROUP, HEALTH_GROUP)?;
             launcher.launch(stage, &self.velocity, particles)?;
             launcher.launch_sized(stage, &self.check, CHECK_GROUP, CHECK_GROUP)?;
@@ -134,7 +167,7 @@ pub struct SolverStats {
 
 impl SolverStats {
     /// Adds the steps of a batch's record.
-    pub fn add(&mut self, record: &super::StepRecord) {
+    pub fn add(&mut self, record: &StepRecord) {
         let steps = record.steps as u64;
         if steps == 0 {
             return;

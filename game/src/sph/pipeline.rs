@@ -17,7 +17,7 @@ use engine::compute::{ComputeError, KernelSource, OpenCLSystem, RadixSort, fitti
 
 use super::bodies::Bodies;
 use super::buffers::{BufferPlan, Counts, STATE_ARGUMENTS, buffer};
-use super::dfsph::{DfsphSolver, Solve};
+use super::dfsph::{Budgets, DfsphSolver, Solve};
 use super::kernel_args::{Binding, NamedKernel};
 use super::model::HEALTH_GROUP;
 use super::snapshot::{Placement, Snapshot, SnapshotParts};
@@ -647,11 +647,11 @@ impl Pipeline {
     }
 
     /// DFSPH's iterations enqueued per solve (see [`super::dfsph::budget`]):
-    /// `Some(n)` for n of them, `None` for all `max_iterations`. Nothing
-    /// without DFSPH.
-    pub fn set_solver_budget(&mut self, iterations: Option<u32>) {
+    /// `Some` budgets, or `None` for all `max_iterations`. Nothing without
+    /// DFSPH.
+    pub fn set_solver_budget(&mut self, budgets: Option<Budgets>) {
         if let Some(solver) = &mut self.kernels.dfsph {
-            solver.set_budget(iterations.unwrap_or(u32::MAX));
+            solver.set_budgets(budgets.unwrap_or(Budgets::both(u32::MAX)));
         }
     }
 

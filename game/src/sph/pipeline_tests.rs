@@ -1264,7 +1264,7 @@ fn dfsph_divergence_solve_warm_starts_where_the_flow_compresses_and_leaves_parti
         started.velocity = reference::dfsph::velocity(&model, &sorted, &neighbours, &density, &warm, dt);
         let (error1, kappa1) = reference::dfsph::stiffness(&model, &started, &neighbours, (&density, &alpha), dt, true);
         placed.pipeline.write_record(&record_with_dt(dt)).unwrap();
-        placed.pipeline.set_solver_budget(Some(1));
+        placed.pipeline.set_solver_budget(Some(super::dfsph::Budgets::both(1)));
         placed.pipeline.compute_forces(true).unwrap();
         let wide = |v: Vec<f32>| -> Vec<f64> { v.iter().map(|&k| k as f64).collect() };
         let got = wide(placed.pipeline.read(|b| &b.stiffness).unwrap());
@@ -1325,7 +1325,7 @@ fn dfsph_factor_and_one_solver_iteration_match_the_reference() {
             // one iteration of the density solve over dt, from v* = v + dt a
             let dt = 2e-3;
             placed.pipeline.write_record(&record_with_dt(dt)).unwrap();
-            placed.pipeline.set_solver_budget(Some(1));
+            placed.pipeline.set_solver_budget(Some(super::dfsph::Budgets::both(1)));
             placed.pipeline.integrate().unwrap();
             let mut predicted = sorted.clone();
             for i in 0..nf {

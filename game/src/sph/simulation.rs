@@ -290,13 +290,12 @@ impl Simulation {
     }
 
     /// DFSPH with retries: after a batch that passed, as many iterations
-    /// per solve as its solves took and some more ([`dfsph::budget`]); a
+    /// for each solve as that solve took and some more ([`dfsph::budget`]); a
     /// short one is run again ([`Simulation::batch`]). Without a snapshot to
     /// run a batch again from, every solve gets all its iterations.
     fn adapt_solver_budget(&mut self, record: &StepRecord) {
         if let (Some(_), PressureSolver::Dfsph { max_iterations, .. }) = (&self.snapshot, self.model.pressure_solver) {
-            let most = record.density_iterations_max.max(record.divergence_iterations_max);
-            self.pipeline.set_solver_budget(Some(dfsph::budget(most, max_iterations)));
+            self.pipeline.set_solver_budget(Some(dfsph::Budgets::after(record, max_iterations)));
         }
     }
 
