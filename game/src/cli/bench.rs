@@ -1,4 +1,3 @@
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -6,6 +5,7 @@ use std::time::Instant;
 use engine::compute::OpenCLSystem;
 
 use super::bench_render::{FrameTimes, time_frames};
+use super::bench_table::{Row, csv, header, line};
 use crate::error::GameError;
 use crate::output::write_bytes;
 use crate::plot::{Axes, ChartText, Series, line_chart};
@@ -13,7 +13,7 @@ use crate::scene::load_scene_at;
 use crate::scene::{
     CellOrder, CellWidth, Grid, Interaction, NeighbourSearch, Scene, SmoothingLength, lattice_neighbours,
 };
-use crate::sph::{Placement, Simulation, SolverStats, Stage, StageTimings, Tuning};
+use crate::sph::{Placement, Simulation, Tuning};
 
 /// A neighbour search (and, for the cell list, how the passes are made) to time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -68,7 +68,7 @@ impl SearchChoice {
         }
     }
 
-    fn name(self) -> &'static str {
+    pub(super) fn name(self) -> &'static str {
         match self {
             SearchChoice::OctantMap => "octant-map",
             SearchChoice::CellList => "cell-list",
@@ -128,47 +128,6 @@ pub struct BenchArgs {
     /// Timed frames per size, with --render (after `--warmup` frames).
     #[arg(long, default_value_t = 30)]
     pub frames: u64,
-}
-
-/// One size and search, timed.
-struct Row {
-    search: SearchChoice,
-    fluid: usize,
-    boundary: usize,
-    spacing: f64,
-    timings: StageTimings,
-    wall_ms: f64,
-    bytes: u64,
-    /// Of `bytes`, the retry snapshot's where it is on the device (it goes
-    /// to host memory where the device has no room for it).
-    snapshot_bytes: u64,
-    overflow: u32,
-    /// DFSPH's iterations over the timed steps.
-    solver: Option<SolverStats>,
-}
-
-impl Row {
-    fn particles(&self) -> usize {
-        self.fluid + self.boundary
-    }
-
-    /// Wall time not spent in kernels: launches, the checks, the host.
-    fn host_ms(&self) -> f64 {
-        (self.wall_ms - self.timings.total_per_step()).max(0.0)
-    }
-
-    fn fluid_rate(&self) -> f64 {
-        self.fluid as f64 / (self.wall_ms * 1e-3)
-    }
-
-    fn bytes_per_particle(&self) -> f64 {
-        self.bytes as f64 / self.particles() as f64
-    }
-
-    /// Bytes per particle with the retry snapshot in host memory: the least the run needs.
-    fn least_bytes_per_particle(&self) -> f64 {
-        (self.bytes - self.snapshot_bytes) as f64 / self.particles() as f64
-    }
 }
 
 /// `sph bench`: ms per step per kernel, the host's share, particle-steps per
@@ -311,59 +270,6 @@ fn time(
     })
 }
 
-fn header() -> String {
-    let mut header = format!("{:<20} {:>9} {:>9} {:>9}", "search", "fluid", "boundary", "spacing");
-    for stage in Stage::ALL {
-        header += &format!(" {:>9}", short(stage));
-    }
-    header
-        + &format!(
-            " {:>9} {:>9} {:>9} {:>11} {:>7} {:>9}",
-            "kernel ms", "wall ms", "host ms", "fluid p-s/s", "B/part", "B/p least"
-        )
-}
-
-fn line(row: &Row) -> String {
-    let mut line = format!("{:<20} {:>9} {:>9} {:>9.5}", row.search.name(), row.fluid, row.boundary, row.spacing);
-    for stage in Stage::ALL {
-        line += &format!(" {:>9.3}", row.timings.per_step(stage));
-    }
-    line + &format!(
-        " {:>9.3} {:>9.3} {:>9.3} {:>11.3e} {:>7.1} {:>9.1}",
-        row.timings.total_per_step(),
-        row.wall_ms,
-        row.host_ms(),
-        row.fluid_rate(),
-        row.bytes_per_particle(),
-        row.least_bytes_per_particle()
-    )
-}
-
-fn csv(rows: &[Row]) -> String {
-    let mut text = String::from("search,fluid,boundary,spacing");
-    for stage in Stage::ALL {
-        text += &format!(",{}_ms", stage.name());
-    }
-    text += ",kernel_ms,wall_ms,host_ms,fluid_particle_steps_per_s,bytes_per_particle,least_bytes_per_particle\n";
-    for row in rows {
-        let _ = write!(text, "{},{},{},{}", row.search.name(), row.fluid, row.boundary, row.spacing);
-        for stage in Stage::ALL {
-            let _ = write!(text, ",{:.5}", row.timings.per_step(stage));
-        }
-        let _ = writeln!(
-            text,
-            ",{:.5},{:.5},{:.5},{:.4e},{:.1},{:.1}",
-            row.timings.total_per_step(),
-            row.wall_ms,
-            row.host_ms(),
-            row.fluid_rate(),
-            row.bytes_per_particle(),
-            row.least_bytes_per_particle()
-        );
-    }
-    text
-}
-
 /// Wall ms per step against all particles, log-log, a line per search, and
 /// the slope of a constant cost per particle through the largest run.
 fn chart(path: &std::path::Path, rows: &[Row], scene: &str, device: &str) -> Result<(), GameError> {
@@ -388,27 +294,4 @@ fn chart(path: &std::path::Path, rows: &[Row], scene: &str, device: &str) -> Res
     };
     line_chart(path, &text, &series, Axes::LogLog)?;
     Ok(())
-}
-
-fn short(stage: Stage) -> &'static str {
-    match stage {
-        Stage::HashParticles => "hash",
-        Stage::Sort => "sort",
-        Stage::SortPostPass => "reorder",
-        Stage::FindIndex => "index",
-        Stage::IndexPostPass => "idx_post",
-        Stage::NeighbourMap => "neighbour",
-        Stage::DensityRate => "rate",
-        Stage::DensityPressure => "density",
-        Stage::Acceleration => "accel",
-        Stage::Interaction => "interact",
-        Stage::Health => "health",
-        Stage::Snapshot => "snapshot",
-        Stage::Integrate => "integrate",
-        Stage::Shift => "shift",
-        Stage::DfsphFactor => "factor",
-        Stage::DivergenceSolve => "div_solve",
-        Stage::DensitySolve => "rho_solve",
-        Stage::Bodies => "bodies",
-    }
 }

@@ -3,6 +3,7 @@
 mod app;
 mod bench;
 mod bench_render;
+mod bench_table;
 mod case_report;
 mod check;
 mod convergence;
