@@ -35,7 +35,9 @@
 #   a binary built with `--features mpi`, Open MPI on the machine).
 # PART `baseline`: the bench commands an older binary (before `--searches`)
 #   understands, to compare within one lease, on that binary's scene files
-#   (the folder in BASE_SCENES, default data/scenes).
+#   (SCENES).
+# SCENES (default data/scenes) is the folder `speed`, `render` and `baseline`
+#   take their scene files from: an older binary's own, to time it in the same lease.
 # STEP_LIMIT (seconds), if set, bounds each command (see `step`).
 # DEVICE is a substring of the OpenCL device label (default: nvidia).
 # Each command's output goes to OUT/NAME.log; charts and CSVs into OUT/.
@@ -58,12 +60,13 @@ step() {
     ${guard[@]+"${guard[@]}"} "$bin" "$@" 2>&1 | tee "$out/$name.log" | grep -v -E '^\s*$|\[' | tail -40
     echo "    ($((SECONDS - started)) s)"
 }
-spheric=(--scene data/scenes/spheric_test2.ron --sizes 675400,3126000 --steps 20 --warmup 5)
+scenes=${SCENES:-data/scenes}
+spheric=(--scene "$scenes/spheric_test2.ron" --sizes 675400,3126000 --steps 20 --warmup 5)
 case $part in
 speed)
     step devices devices
-    step bench bench --device "$device" --searches cell-list,cell-list-fused,cell-list-half,cell-list-fused-half,octant-map,cell-list-morton --csv "$out/bench.csv"
-    step bench_2d bench --device "$device" --scene data/scenes/dam_break_2d.ron --sizes 1250 --steps 2000 --warmup 100 \
+    step bench bench --device "$device" --scene "$scenes/dam_break_3d.ron" --searches cell-list,cell-list-fused,cell-list-half,cell-list-fused-half,octant-map,cell-list-morton --csv "$out/bench.csv"
+    step bench_2d bench --device "$device" --scene "$scenes/dam_break_2d.ron" --sizes 1250 --steps 2000 --warmup 100 \
         --searches cell-list,cell-list-fused,cell-list-fused-half,octant-map
     step bench_spheric bench --device "$device" "${spheric[@]}" --searches cell-list,cell-list-fused,cell-list-half,cell-list-fused-half,octant-map \
         --csv "$out/bench_spheric.csv"
@@ -76,7 +79,7 @@ scaling)
     ;;
 render)
     # headless EGL on the GPU (see the device tool's README: the glvnd loaders unpacked first)
-    step render bench --device "$device" --render --sizes 130000,1000000 --frames 30 --warmup 5 \
+    step render bench --device "$device" --render --scene "$scenes/dam_break_3d.ron" --sizes 130000,1000000 --frames 30 --warmup 5 \
         --searches cell-list,cell-list-fused,cell-list-fused-half
     ;;
 studies)
@@ -186,11 +189,9 @@ bodies)
         --steps 20 --warmup 5 --searches cell-list --csv "$out/bench_bodies.csv"
     ;;
 baseline)
-    scenes=${BASE_SCENES:-data/scenes}
-    base_spheric=(--scene "$scenes/spheric_test2.ron" --sizes 675400,3126000 --steps 20 --warmup 5)
     step base_bench bench --device "$device" --scene "$scenes/dam_break_3d.ron"
-    step base_bench_spheric bench --device "$device" "${base_spheric[@]}"
-    step base_bench_spheric_h2 bench --device "$device" "${base_spheric[@]}" --smoothing 2.0 --neighbours 320
+    step base_bench_spheric bench --device "$device" "${spheric[@]}"
+    step base_bench_spheric_h2 bench --device "$device" "${spheric[@]}" --smoothing 2.0 --neighbours 320
     step base_run_2d run "$scenes/dam_break_2d.ron" --headless --device "$device" --steps 3000 --out /tmp/base_2d
     ;;
 ranks)
