@@ -32,7 +32,9 @@ inline float2 clock_after(__global const StepRecord* record, float dt) {
 }
 
 // The adaptive time step (Monaghan 1992; Morris, Fox & Zhu 1997),
-//   dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 rho0 / mu, max),
+//   dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), TIME_STEP_BOUND, max),
+// TIME_STEP_BOUND the bounds the state does not change: the viscous 0.125 h^2
+// rho0 / mu and DFSPH's 0.5 h / sqrt(|g| H) (sph::Model::time_step_bound);
 // or the scene's fixed one. Twin: sph::adaptive_dt.
 inline float choose_time_step(float max_speed, float max_acceleration) {
 #if TIME_STEP_FIXED
@@ -40,8 +42,8 @@ inline float choose_time_step(float max_speed, float max_acceleration) {
 #else
     float dt = CFL * SMOOTHING_LENGTH / (SPEED_OF_SOUND + max_speed);
     if (max_acceleration > 0.0f) dt = fmin(dt, 0.25f * sqrt(SMOOTHING_LENGTH / max_acceleration));
-#if HAS_VISCOUS_TIME_STEP
-    dt = fmin(dt, VISCOUS_TIME_STEP);
+#if HAS_TIME_STEP_BOUND
+    dt = fmin(dt, TIME_STEP_BOUND);
 #endif
     return fmin(dt, MAX_TIME_STEP);
 #endif

@@ -438,6 +438,25 @@ impl Scene {
     pub fn gravity_magnitude(&self) -> f64 {
         self.physics.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
     }
+
+    /// The deepest water the scene starts with: how far its highest fluid
+    /// lies above the domain's lowest point, along gravity (0 without
+    /// gravity or fluid). rho0 |g| H is the largest hydrostatic pressure
+    /// the scene can hold.
+    pub fn fluid_head(&self) -> f64 {
+        let g = self.gravity_magnitude();
+        if g == 0.0 {
+            return 0.0;
+        }
+        let up = self.physics.gravity.map(|c| -c / g);
+        // the height of a box's highest (`top`) or lowest corner
+        let height = |min: Vec3, max: Vec3, top: bool| -> f64 {
+            (0..3).map(|a| up[a] * if (up[a] > 0.0) == top { max[a] } else { min[a] }).sum()
+        };
+        let bottom = height(self.domain.min, self.domain.max, false);
+        let top = self.fluid.iter().map(|b| height(b.min, b.max, true)).fold(f64::NEG_INFINITY, f64::max);
+        (top - bottom).max(0.0)
+    }
 }
 
 /// Neighbours within `support` spacings of a lattice point (itself excluded),
@@ -669,6 +688,25 @@ impl Physics {
 #[cfg(test)]
 mod tests {
     use super::lattice_neighbours;
+    use crate::scene::*;
+    use std::path::Path;
+
+    #[test]
+    fn the_fluid_head_is_the_deepest_water_along_gravity() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/hydrostatic_tank.ron");
+        let mut scene = load_scene(&path).unwrap();
+        scene.domain = Aabb { min: [0.0, -0.1, 0.0], max: [1.0, 0.7, 0.0] };
+        let block = |min, max| FluidBlock { min, max, velocity: InitialVelocity::Rest };
+        scene.fluid = vec![block([0.0, -0.1, 0.0], [0.4, 0.2, 0.0]), block([0.5, 0.3, 0.0], [0.6, 0.4, 0.0])];
+        let mut head = |gravity| {
+            scene.physics.gravity = gravity;
+            scene.fluid_head()
+        };
+        // the floor at -0.1, the highest fluid at 0.4; sideways from x = 0 to the wall at 1
+        assert!((head([0.0, -9.81, 0.0]) - 0.5).abs() < 1e-12);
+        assert!((head([4.0, 0.0, 0.0]) - 1.0).abs() < 1e-12);
+        assert_eq!(head([0.0, 0.0, 0.0]), 0.0);
+    }
 
     #[test]
     fn lattice_neighbour_counts() {

@@ -47,6 +47,36 @@ fn a_tank_at_rest_holds_its_density_at_ten_times_the_weakly_compressible_step() 
 }
 
 #[test]
+fn a_deep_tank_at_rest_takes_the_step_its_weight_allows_and_holds() {
+    // the DFSPH tank of data/scenes (40 particles deep), its step capped at
+    // 20 ms only: at rest the CFL condition allows all of it, and at fixed
+    // steps of 12 ms and over this tank sank and blew up, its bottom rows
+    // pairing (at 20 ms by step 7; adaptive, it retried steps and was
+    // compressed by 1.5%); the bound from its weight
+    // (Model::pressure_time_step) takes 4.2 ms, and it holds
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/hydrostatic_tank_dfsph.ron");
+    let mut scene = load_scene(&path).unwrap();
+    let (cfl, max) = (0.2, 0.02);
+    scene.physics.time_step = TimeStep::Adaptive { cfl, max };
+    let mut sim = Simulation::new(opencl(), &scene).unwrap();
+    let bound = sim.model().pressure_time_step().expect("a DFSPH scene with gravity has the bound");
+    let h = scene.smoothing_length();
+    assert!((bound - 0.5 * h / (9.81f64 * 0.5).sqrt()).abs() < 1e-12 && bound < max, "{bound}");
+    let mut worst: f64 = 0.0;
+    while sim.time() < 0.5 {
+        sim.advance(u64::MAX, sim.time() + 0.1).unwrap_or_else(|e| panic!("t = {:.3} s: {e}", sim.time()));
+        worst = worst.max(sim.health().max_compression);
+        let record = sim.pipeline_mut().read_record().unwrap();
+        let want = super::adaptive_dt(sim.model(), &record.health(), cfl, max);
+        let got = record.next_dt as f64;
+        assert!((got - want).abs() <= 1e-6 * want && got <= bound * (1.0 + 1e-6), "{got} vs {want} (bound {bound})");
+    }
+    // measured 1.32% (at the contact lines)
+    assert!(worst < 0.02, "compressed {:.2}% over rest density", 100.0 * worst);
+    assert_eq!(sim.retries(), 0, "it retried failed steps");
+}
+
+#[test]
 fn a_3d_tank_at_rest_stays_at_rest() {
     // 0.1 x 0.29 x 0.1 m of water at dp = 1 cm (2,900 fluid particles),
     // walls on every side, the DFSPH scenes' solver, for 0.1 s. Measured

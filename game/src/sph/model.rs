@@ -114,6 +114,8 @@ pub struct Model {
     /// Beyond these a fluid particle has left the domain (half a spacing out).
     pub escape_min: [f64; 3],
     pub escape_max: [f64; 3],
+    /// The scene's deepest water (`Scene::fluid_head`, m).
+    pub fluid_head: f64,
 }
 
 impl Model {
@@ -145,6 +147,7 @@ impl Model {
             wall_max: scene.domain.max,
             escape_min: scene.domain.min.map(|x| x - 0.5 * scene.spacing),
             escape_max: scene.domain.max.map(|x| x + 0.5 * scene.spacing),
+            fluid_head: scene.fluid_head(),
         }
     }
 
@@ -472,9 +475,9 @@ impl Model {
             }
             TimeStep::Adaptive { cfl, max } => {
                 d.set("TIME_STEP_FIXED", 0).set_float("CFL", cfl).set_float("MAX_TIME_STEP", max);
-                d.set("HAS_VISCOUS_TIME_STEP", self.viscous_time_step().is_some() as u32);
-                if let Some(dt) = self.viscous_time_step() {
-                    d.set_float("VISCOUS_TIME_STEP", dt);
+                d.set("HAS_TIME_STEP_BOUND", self.time_step_bound().is_some() as u32);
+                if let Some(dt) = self.time_step_bound() {
+                    d.set_float("TIME_STEP_BOUND", dt);
                 }
             }
         }
@@ -544,6 +547,32 @@ impl Model {
     pub fn viscous_time_step(&self) -> Option<f64> {
         let h = self.kernel.smoothing_length;
         self.viscosity.dynamic_viscosity().filter(|&mu| mu > 0.0).map(|mu| 0.125 * h * h * self.rest_density / mu)
+    }
+
+    /// DFSPH's limit from the weight of its deepest water, 0.5 h / sqrt(|g|
+    /// H) (H: `fluid_head`), if it has gravity. The solver makes the
+    /// density it predicts to first order in dt; a displacement of
+    /// alternate rows changes no first-order density (the pairs of rows
+    /// either side cancel), so the solver never sees it, while the
+    /// hydrostatic pressure's pair forces, of order p / (rho h) = |g| H /
+    /// h, drive it at a rate sqrt(|g| H) / h. The CFL condition on the
+    /// velocity, which is near 0 in water at rest, does not bound it.
+    /// The 2D tank at rest (Wendland, h = 1.5 dp) held at fixed steps of
+    /// 1.03 (H = 0.5 m, H/dp 100), 1.08 (H/dp 67) and 1.15 h / sqrt(|g| H)
+    /// (H = 0.25 m, dp 5 mm), and sank and blew up at 1.18, 1.28 and 1.25,
+    /// its bottom rows pairing; at 0.5 (a margin of two) it held for 0.5 s
+    /// with 0.45% of compression at H/dp 100 (docs/VALIDATION.md section
+    /// 8). In a flow the CFL condition takes over: pressures of rho |v|^2
+    /// come with their speeds.
+    pub fn pressure_time_step(&self) -> Option<f64> {
+        let weight = super::reference::length(self.gravity) * self.fluid_head;
+        (self.dfsph() && weight > 0.0).then(|| 0.5 * self.kernel.smoothing_length / weight.sqrt())
+    }
+
+    /// The bounds on the adaptive time step that the state does not change
+    /// (`viscous_time_step`, `pressure_time_step`): the smaller, if any.
+    pub fn time_step_bound(&self) -> Option<f64> {
+        [self.viscous_time_step(), self.pressure_time_step()].into_iter().flatten().reduce(f64::min)
     }
 }
 

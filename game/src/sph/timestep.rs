@@ -3,14 +3,15 @@
 
 use super::{Health, Model};
 
-/// dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), 0.125 h^2 / nu), capped at `max`
+/// dt = min(cfl h / (c0 + |v|max), 0.25 sqrt(h / |a|max), the model's own bound
+/// ([`Model::time_step_bound`]: viscous, DFSPH's hydrostatic)), capped at `max`
 /// (the f64 twin of `choose_time_step` in kernels/step_control.cl).
 pub fn adaptive_dt(model: &Model, health: &Health, cfl: f64, max: f64) -> f64 {
     let h = model.kernel.smoothing_length;
     let courant = cfl * h / (model.speed_of_sound() + health.max_speed);
     let force = if health.max_acceleration > 0.0 { 0.25 * (h / health.max_acceleration).sqrt() } else { f64::INFINITY };
-    let viscous = model.viscous_time_step().unwrap_or(f64::INFINITY);
-    courant.min(force).min(viscous).min(max)
+    let bound = model.time_step_bound().unwrap_or(f64::INFINITY);
+    courant.min(force).min(bound).min(max)
 }
 
 /// The most halvings of the adaptive time step: a step is retried with dt
