@@ -144,9 +144,10 @@ fn a_falling_block_keeps_its_volume() {
 fn a_3d_dam_break_does_not_spread_apart() {
     // the 3D DFSPH dam break of data/scenes at 0.03 m (4,600 fluid
     // particles) for 0.3 s: the fluid's mean density stays where it
-    // started. Measured +0.5%; with the divergence solve's warm start
-    // applied where the flow no longer compressed (before 2026-12-22) it
-    // fell 7.3%, and at finer spacings the run blew up
+    // started. Measured +0.7% (+0.5% at the scene's earlier tolerance of
+    // 0.1%); with the divergence solve's warm start applied where the flow
+    // no longer compressed (before 2026-12-22) it fell 7.3%, and at finer
+    // spacings the run blew up
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/scenes/dam_break_3d_dfsph.ron");
     let scene = load_scene(&path).unwrap().at_spacing(0.03).unwrap();
     let mut sim = Simulation::new(opencl(), &scene).unwrap();
