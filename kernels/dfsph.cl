@@ -237,7 +237,9 @@ void dfsph_check(__global const float* solver_partial, uint groups, __global Ste
     __local float sums[CHECK_GROUP];
     uint l = get_local_id(0);
     float s = 0.0f;
-    for (uint g = l; g < groups; g += CHECK_GROUP) s += solver_partial[g];
+    // a solve that is done reads no partials (its iterations that return at once cost no sum)
+    uint summed = solving(record) ? groups : 0;
+    for (uint g = l; g < summed; g += CHECK_GROUP) s += solver_partial[g];
     sums[l] = s;
     barrier(CLK_LOCAL_MEM_FENCE);
     for (uint r = CHECK_GROUP / 2; r > 0; r >>= 1) {
