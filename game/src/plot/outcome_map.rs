@@ -150,8 +150,10 @@ fn draw(
         if let Some(text) = text {
             for cell in cells.iter().filter(|c| !c.label.is_empty()) {
                 let style = text_style(14, cell.kind.text_colour(), HPos::Center, VPos::Center);
-                let label = canvas::fit(plot, &cell.label, &style, grid.cell_width - 6)?;
-                plot.draw_text(&label, &style, grid.centre(cell.x, cell.y))?;
+                let line = boundary.get(cell.y).copied().flatten().map(|x| grid.at(x));
+                let (centre, width) = grid.label_place(cell.x, cell.y, line);
+                let label = canvas::fit(plot, &cell.label, &style, width - 6)?;
+                plot.draw_text(&label, &style, centre)?;
             }
             draw_axis_text(plot, &grid, text, x_labels, y_labels)?;
             let entries: Vec<LegendEntry> = OutcomeKind::ALL
@@ -242,6 +244,24 @@ impl Grid {
     fn centre(&self, x: usize, y: usize) -> (i32, i32) {
         let [a, b] = self.cell(x, y);
         ((a.0 + b.0) / 2, (a.1 + b.1) / 2)
+    }
+
+    /// Where a cell's label goes, and how wide it may be: the cell's middle,
+    /// or, where the row's boundary line (pixel column `line`) crosses the
+    /// cell, the middle of the wider side of it, so the line does not run
+    /// through the text.
+    fn label_place(&self, x: usize, y: usize, line: Option<i32>) -> ((i32, i32), i32) {
+        let [a, b] = self.cell(x, y);
+        let middle = (a.1 + b.1) / 2;
+        match line.filter(|&px| px > a.0 && px < b.0) {
+            None => (self.centre(x, y), self.cell_width),
+            Some(px) => {
+                // the line is 4 pixels wide, centred on px
+                let (left, right) = ((a.0, px - 3), (px + 3, b.0));
+                let (from, to) = if left.1 - left.0 >= right.1 - right.0 { left } else { right };
+                (((from + to) / 2, middle), to - from)
+            }
+        }
     }
 }
 
@@ -384,6 +404,30 @@ mod tests {
             assert_eq!(pixel(&image, (px, cy)), [0, 0, 0], "row {y} at column {x}");
             assert_eq!(pixel(&image, (px + 20, cy)), rgb(OutcomeKind::Stable.colour()), "a line, not a band");
         }
+    }
+
+    #[test]
+    fn a_label_moves_beside_the_boundary_line_that_crosses_its_cell() {
+        // the line at a third of column 1: the label goes into the wider two thirds right of it
+        let cells = vec![cell(0, 0, OutcomeKind::Stable, ""), cell(1, 0, OutcomeKind::Stable, "12.5%")];
+        let path = temp_path("outcome_label_beside.png");
+        outcome_map(&path, &text(), &labels("dt", 2), &labels("c0", 1), &cells, &[Some(0.83)]).unwrap();
+        let image = read_chart(&path);
+        let grid = Grid::new(2, 1, font::text_available());
+        let (_, cy) = grid.centre(1, 0);
+        let px = grid.at(0.83);
+        assert_eq!(pixel(&image, (px, cy)), [0, 0, 0], "the line is drawn whole");
+        let ((lx, _), width) = grid.label_place(1, 0, Some(px));
+        assert!(lx > px + 3 && width < grid.cell_width, "{lx} {width}");
+        let [a, b] = grid.cell(1, 0);
+        let background = rgb(OutcomeKind::Stable.colour());
+        let text = |range: std::ops::Range<i32>| {
+            range.flat_map(|x| (cy - 8..cy + 8).map(move |y| (x, y))).any(|p| pixel(&image, p) != background)
+        };
+        if font::text_available() {
+            assert!(text(px + 4..b.0 - 1), "no label right of the line");
+        }
+        assert!(!text(a.0 + 2..px - 4), "a label left of the line");
     }
 
     #[test]
