@@ -68,6 +68,13 @@ impl Budgets {
         }
     }
 
+    /// Twice as many for each solve: the budget a batch runs again with
+    /// after one of its solves ran out (each is still capped at
+    /// `max_iterations`, where a solve is no longer short but unconverged).
+    pub fn doubled(self) -> Self {
+        Self { density: self.density.saturating_mul(2), divergence: self.divergence.saturating_mul(2) }
+    }
+
     fn of(self, solve: Solve) -> u32 {
         match solve {
             Solve::Density => self.density,
@@ -77,12 +84,13 @@ impl Budgets {
 }
 
 /// The iterations to enqueue per solve after a batch whose solves took at
-/// most `most`: half as many again and four more, up to `max_iterations`.
-/// A solve that needs more is marked short on the device and its batch run
-/// again with all of them (`Simulation`), so the budget only saves the
-/// launches of iterations that would return at once.
+/// most `most`: a quarter as many again and two more, up to
+/// `max_iterations`. A solve that needs more is marked short on the device
+/// and its batch run again with twice the budget ([`Budgets::doubled`],
+/// `Simulation`), so the budget only saves the launches of iterations that
+/// would return at once, each three kernel launches.
 pub fn budget(most: u32, max_iterations: u32) -> u32 {
-    (most + most / 2 + 4).min(max_iterations)
+    (most + most / 4 + 2).min(max_iterations)
 }
 
 impl DfsphSolver {
@@ -108,6 +116,11 @@ impl DfsphSolver {
 
     pub fn kernels(&self) -> [&NamedKernel; 6] {
         [&self.begin, &self.stiffness, &self.velocity, &self.check, &self.end, &self.predict]
+    }
+
+    /// The iterations enqueued per solve.
+    pub fn budgets(&self) -> Budgets {
+        self.budgets
     }
 
     /// Sets the iterations enqueued per solve (each at most `max_iterations`).

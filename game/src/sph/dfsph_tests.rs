@@ -107,11 +107,9 @@ fn a_3d_tank_at_rest_stays_at_rest() {
     assert!(fastest < 0.15, "stirred at {fastest:.3} m/s");
 }
 
-#[test]
-fn a_falling_block_keeps_its_volume() {
-    // a block 0.2 m square, 0.1 m above the floor of a tank as wide as it:
-    // it falls, strikes the floor at 1.4 m/s and settles; its centroid then
-    // sits at half its height, which an incompressible block keeps at 0.2 m
+/// A block 0.2 m square, 0.1 m above the floor of a tank as wide as it, at
+/// dp = 1 cm: it falls, strikes the floor at 1.4 m/s and settles.
+fn falling_block() -> Scene {
     let mut scene = coarse_tank(1e-3);
     scene.domain = Aabb { min: [0.0, 0.0, 0.0], max: [0.2, 0.5, 0.0] };
     scene.fluid = vec![FluidBlock { min: [0.0, 0.1, 0.0], max: [0.2, 0.3, 0.0], velocity: InitialVelocity::Rest }];
@@ -119,6 +117,14 @@ fn a_falling_block_keeps_its_volume() {
     scene.spacing = 0.01;
     scene.physics.time_step = TimeStep::Adaptive { cfl: 0.2, max: 0.005 };
     scene.validate().unwrap();
+    scene
+}
+
+#[test]
+fn a_falling_block_keeps_its_volume() {
+    // once settled the block's centroid sits at half its height, which an
+    // incompressible block keeps at 0.2 m
+    let scene = falling_block();
     let mut sim = Simulation::new(opencl(), &scene).unwrap();
     // twice the centroid's height over the block's bottom (the floor's surface once it lies there)
     let height = |sim: &Simulation, bottom: f64| {
@@ -138,6 +144,26 @@ fn a_falling_block_keeps_its_volume() {
         "the block settled {:+.2}% off its height",
         100.0 * (settled / 0.2 - 1.0)
     );
+}
+
+#[test]
+fn a_batch_whose_solve_runs_out_of_iterations_is_run_again_with_more() {
+    // one iteration enqueued a solve, where the density solve takes two at
+    // least and the block's impact a dozen: each batch that runs out is run
+    // again with twice as many, and the run steps as one that never ran
+    // out, to the bit
+    let scene = falling_block();
+    let mut starved = Simulation::new(opencl(), &scene).unwrap();
+    starved.pipeline_mut().set_solver_budget(Some(super::dfsph::Budgets::both(1)));
+    let mut plain = Simulation::new(opencl(), &scene).unwrap();
+    for sim in [&mut starved, &mut plain] {
+        sim.advance(u64::MAX, 0.3).unwrap();
+    }
+    assert_eq!((starved.steps(), starved.retries()), (plain.steps(), 0));
+    let positions = |sim: &Simulation| sim.frame().unwrap().position;
+    assert_eq!(positions(&starved), positions(&plain));
+    let budget = starved.pipeline().solver_budget().unwrap();
+    assert!(budget.density >= 2, "{budget:?}");
 }
 
 #[test]

@@ -655,6 +655,11 @@ impl Pipeline {
         }
     }
 
+    /// DFSPH's iterations enqueued per solve now; `None` without DFSPH.
+    pub fn solver_budget(&self) -> Option<Budgets> {
+        self.kernels.dfsph.as_ref().map(DfsphSolver::budgets)
+    }
+
     /// Reduces the health of the current state into the record, advances
     /// its clock (with `advance`), runs the watch and chooses the next time step.
     pub fn finish_step(&mut self, advance: bool) -> Result<(), ComputeError> {

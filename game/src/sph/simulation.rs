@@ -270,10 +270,11 @@ impl Simulation {
             return Ok(());
         }
         if let (Some(snapshot), WatchCode::SolverBudget) = (&self.snapshot, record.watch_code()) {
-            // a solve needed more iterations than were enqueued: the batch again, with all of them
+            // a solve needed more iterations than were enqueued: the batch again, with twice as many
             self.pipeline.restore_state(snapshot)?;
             examine(&mut self.pipeline, false)?;
-            self.pipeline.set_solver_budget(None);
+            let wider = self.pipeline.solver_budget().map(dfsph::Budgets::doubled);
+            self.pipeline.set_solver_budget(wider);
             return Ok(());
         }
         let Some(snapshot) = &self.snapshot else {
@@ -291,7 +292,7 @@ impl Simulation {
 
     /// DFSPH with retries: after a batch that passed, as many iterations
     /// for each solve as that solve took and some more ([`dfsph::budget`]); a
-    /// short one is run again ([`Simulation::batch`]). Without a snapshot to
+    /// short one is run again with twice as many ([`Simulation::batch`]). Without a snapshot to
     /// run a batch again from, every solve gets all its iterations.
     fn adapt_solver_budget(&mut self, record: &StepRecord) {
         if let (Some(_), PressureSolver::Dfsph { max_iterations, .. }) = (&self.snapshot, self.model.pressure_solver) {
