@@ -93,9 +93,12 @@ convergence)
     step convergence validate convergence --device "$device" --out "$out/validate"
     ;;
 dfsph)
+    # (the runs' frames of 1M particles stay out of OUT, too large to come
+    # back from the device; their summaries are copied in)
     for scene in dam_break_3d dam_break_3d_dfsph; do
-        step "run_$scene" run "data/scenes/$scene.ron" --device "$device" --spacing 0.0063 --until 0.5 --every 0.25 \
-            --overwrite --out "$out/$scene"
+        step "run_$scene" run "data/scenes/$scene.ron" --device "$device" --spacing 0.0063 --until 0.5 \
+            --overwrite --out "/tmp/dfsph_$scene"
+        cp "/tmp/dfsph_$scene/summary.json" "$out/${scene}_summary.json"
     done
     step validate_dam_break validate dam-break --device "$device" --out "$out/validate_dfsph"
     step bench_dfsph bench --device "$device" --scene data/scenes/dam_break_3d_dfsph.ron --sizes 130000,1000000 \

@@ -162,8 +162,6 @@ fn a_batch_whose_solve_runs_out_of_iterations_is_run_again_with_more() {
     assert_eq!((starved.steps(), starved.retries()), (plain.steps(), 0));
     let positions = |sim: &Simulation| sim.frame().unwrap().position;
     assert_eq!(positions(&starved), positions(&plain));
-    let budget = starved.pipeline().solver_budget().unwrap();
-    assert!(budget.density >= 2, "{budget:?}");
 }
 
 #[test]

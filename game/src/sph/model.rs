@@ -561,7 +561,7 @@ impl Model {
     /// 1.03 (H = 0.5 m, H/dp 100), 1.08 (H/dp 67) and 1.15 h / sqrt(|g| H)
     /// (H = 0.25 m, dp 5 mm), and sank and blew up at 1.18, 1.28 and 1.25,
     /// its bottom rows pairing; at 0.5 (a margin of two) it held for 0.5 s
-    /// with 0.45% of compression at H/dp 100 (docs/VALIDATION.md section
+    /// with 0.62% of compression at H/dp 100 (docs/VALIDATION.md section
     /// 8). In a flow the CFL condition takes over: pressures of rho |v|^2
     /// come with their speeds.
     pub fn pressure_time_step(&self) -> Option<f64> {

@@ -291,9 +291,10 @@ impl Simulation {
     }
 
     /// DFSPH with retries: after a batch that passed, as many iterations
-    /// for each solve as that solve took and some more ([`dfsph::budget`]); a
-    /// short one is run again with twice as many ([`Simulation::batch`]). Without a snapshot to
-    /// run a batch again from, every solve gets all its iterations.
+    /// for each solve as that solve took and some more ([`dfsph::budget`]);
+    /// a short one is run again with twice as many ([`Simulation::batch`]).
+    /// Without a snapshot to run a batch again from, every solve gets all
+    /// its iterations.
     fn adapt_solver_budget(&mut self, record: &StepRecord) {
         if let (Some(_), PressureSolver::Dfsph { max_iterations, .. }) = (&self.snapshot, self.model.pressure_solver) {
             self.pipeline.set_solver_budget(Some(dfsph::Budgets::after(record, max_iterations)));
