@@ -45,6 +45,20 @@ impl Row {
     fn least_bytes_per_particle(&self) -> f64 {
         (self.bytes - self.snapshot_bytes) as f64 / self.particles() as f64
     }
+
+    /// The row's totals after its stages, in the columns' order: kernel,
+    /// wall and host ms a step, fluid particle-steps a second, bytes a
+    /// particle and the least of them.
+    fn totals(&self) -> [f64; 6] {
+        [
+            self.timings.total_per_step(),
+            self.wall_ms,
+            self.host_ms(),
+            self.fluid_rate(),
+            self.bytes_per_particle(),
+            self.least_bytes_per_particle(),
+        ]
+    }
 }
 
 pub(super) fn header() -> String {
@@ -64,15 +78,8 @@ pub(super) fn line(row: &Row) -> String {
     for stage in Stage::ALL {
         line += &format!(" {:>9.3}", row.timings.per_step(stage));
     }
-    line + &format!(
-        " {:>9.3} {:>9.3} {:>9.3} {:>11.3e} {:>7.1} {:>9.1}",
-        row.timings.total_per_step(),
-        row.wall_ms,
-        row.host_ms(),
-        row.fluid_rate(),
-        row.bytes_per_particle(),
-        row.least_bytes_per_particle()
-    )
+    let [kernel, wall, host, rate, bytes, least] = row.totals();
+    line + &format!(" {kernel:>9.3} {wall:>9.3} {host:>9.3} {rate:>11.3e} {bytes:>7.1} {least:>9.1}")
 }
 
 pub(super) fn csv(rows: &[Row]) -> String {
@@ -86,16 +93,8 @@ pub(super) fn csv(rows: &[Row]) -> String {
         for stage in Stage::ALL {
             let _ = write!(text, ",{:.5}", row.timings.per_step(stage));
         }
-        let _ = writeln!(
-            text,
-            ",{:.5},{:.5},{:.5},{:.4e},{:.1},{:.1}",
-            row.timings.total_per_step(),
-            row.wall_ms,
-            row.host_ms(),
-            row.fluid_rate(),
-            row.bytes_per_particle(),
-            row.least_bytes_per_particle()
-        );
+        let [kernel, wall, host, rate, bytes, least] = row.totals();
+        let _ = writeln!(text, ",{kernel:.5},{wall:.5},{host:.5},{rate:.4e},{bytes:.1},{least:.1}");
     }
     text
 }
